@@ -1,0 +1,50 @@
+"""priorlab: prior knowledge in reinforcement learning agents, reproduced and taught.
+
+A reproduction of Dixon, Malak & Khosla, "Incorporating Prior Knowledge and Previously Learned
+Information into Reinforcement Learning Agents". The package is cut by the paper's concepts:
+
+* :mod:`priorlab.mdp` -- finite MDPs as arrays and dynamic programming (Sec. 2.1-2.2);
+* :mod:`priorlab.envs` -- environments (Gymnasium ``Env``s registered as ``priorlab/...-v0``);
+* :mod:`priorlab.learners` -- Q-learning, Eq. (1), tabular and linear;
+* :mod:`priorlab.skills` -- prior-knowledge controllers ``p(a|s)`` (Sec. 3.1, 4.2);
+* :mod:`priorlab.ecm` -- Exploration Control Modules: multiplexor and mixture (Sec. 3.2, 4);
+* :mod:`priorlab.experiments` -- the paper's experiments, run headless by ``priorlab reproduce``.
+
+Public names are imported lazily on first use, so ``from priorlab import Mixture`` is cheap.
+Importing the package registers its environments with Gymnasium, so that
+``gymnasium.make("priorlab/GridWorld-v0")`` works after ``import priorlab``.
+"""
+
+from priorlab import envs as _envs  # registers the environments with Gymnasium
+from priorlab._lazy import lazy_exports
+
+__version__ = "0.1.0"
+
+_EXPORTS = {
+    # mdp
+    "FiniteMDP": "priorlab.mdp",
+    "evaluate_policy": "priorlab.mdp",
+    "value_iteration": "priorlab.mdp",
+    "policy_iteration": "priorlab.mdp",
+    "q_from_v": "priorlab.mdp",
+    "greedy_policy": "priorlab.mdp",
+    "three_state_mdp": "priorlab.mdp",
+    # envs
+    "FiniteMDPEnv": "priorlab.envs",
+    # learners
+    "QLearner": "priorlab.learners",
+    "q_learning_update": "priorlab.learners",
+    # skills
+    "Skill": "priorlab.skills",
+    "FunctionSkill": "priorlab.skills",
+    "TabularSkill": "priorlab.skills",
+    "UniformSkill": "priorlab.skills",
+    # ecm
+    "ECM": "priorlab.ecm",
+    "Mixture": "priorlab.ecm",
+    # paper
+    "paper_facts": "priorlab.paper",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+del _envs

@@ -1,0 +1,170 @@
+"""The ``priorlab`` command: ``priorlab reproduce`` reruns the paper's experiments headless.
+
+Errors in what the user asked for (an unknown option, a bad map, an output folder that is a
+file) print one line ``priorlab: error: ...`` and exit with code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from priorlab.experiments import EXPERIMENTS, load_experiment
+from priorlab.experiments.common import ReproduceOptions, StderrProgress
+
+__all__ = ["main", "build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``priorlab: error: message`` (one line) and exit with code 2."""
+        self.exit(2, f"priorlab: error: {message} (see 'priorlab --help')\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line parser, with every option explained in ``--help``."""
+    parser = _Parser(
+        prog="priorlab",
+        description=(
+            "Reproduce and teach Dixon, Malak & Khosla, 'Incorporating Prior Knowledge and "
+            "Previously Learned Information into Reinforcement Learning Agents'."
+        ),
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    rep = sub.add_parser(
+        "reproduce",
+        help="rerun the paper's experiments and write CSVs, figures, summaries and report.md",
+        description=(
+            "Rerun the paper's experiments headless. Each experiment writes OUT/NAME/ "
+            "(a tidy CSV, PNG figures and summary.json); OUT/report.md sets every summary "
+            "beside the paper's numbers. With no EXPERIMENT, all of them run in order."
+        ),
+    )
+    rep.set_defaults(subparser=rep)
+    rep.add_argument(
+        "experiments",
+        nargs="*",
+        metavar="EXPERIMENT",
+        help=f"which experiments to run, any of: {', '.join(EXPERIMENTS)} (default: all)",
+    )
+    rep.add_argument(
+        "--out",
+        type=Path,
+        default=Path("results"),
+        metavar="DIR",
+        help="output folder (default: results/, created if missing)",
+    )
+    rep.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        metavar="N",
+        help="base seed; every run draws its own stream from it (default: 0)",
+    )
+    rep.add_argument(
+        "--runs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="independent runs (seeds) per condition (default: the paper's numbers)",
+    )
+    rep.add_argument(
+        "--map",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        dest="map_file",
+        help="gridworld only: run on this map instead of the paper's two worlds",
+    )
+    rep.add_argument(
+        "--homing-map",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        dest="homing_map_file",
+        help="gridworld only: the homing world for --map (default: --map with its interior "
+        "obstacles cleared)",
+    )
+    nb = sub.add_parser(
+        "run-notebooks",
+        help="re-execute notebooks in place so their stored outputs match the current code",
+        description="Execute every notebook (or those given) top to bottom and save outputs.",
+    )
+    nb.add_argument("paths", nargs="*", type=Path, metavar="NOTEBOOK", help="default: notebooks/")
+    nb.add_argument(
+        "--timeout", type=int, default=600, metavar="S", help="per-cell timeout (default: 600)"
+    )
+    return parser
+
+
+def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from priorlab.io import ensure_dir
+    from priorlab.report import write_report
+
+    names = args.experiments or list(EXPERIMENTS)
+    unknown = [n for n in names if n not in EXPERIMENTS]
+    if unknown:
+        parser.error(f"unknown experiment {unknown[0]!r}; choose from {', '.join(EXPERIMENTS)}")
+    if (args.map_file or args.homing_map_file) and "gridworld" not in names:
+        parser.error("--map and --homing-map apply to the gridworld experiment only")
+    if args.homing_map_file and not args.map_file:
+        parser.error("--homing-map needs --map")
+    for flag, path in (("--map", args.map_file), ("--homing-map", args.homing_map_file)):
+        if path is not None and not path.is_file():
+            parser.error(f"{flag} {path}: no such file")
+    try:
+        options = ReproduceOptions(
+            seed=args.seed,
+            runs=args.runs,
+            map_file=args.map_file,
+            homing_map_file=args.homing_map_file,
+        )
+        ensure_dir(args.out)
+    except ValueError as exc:
+        parser.error(str(exc))
+    progress = StderrProgress()
+    for name in names:
+        progress(f"{name}: starting")
+        try:
+            load_experiment(name).reproduce(args.out, options, progress)
+        except ValueError as exc:
+            parser.error(f"{name}: {exc}")
+        progress(f"{name}: done, written to {args.out / name}")
+    report = write_report(args.out)
+    progress(f"report written to {report}")
+    return 0
+
+
+def _run_notebooks(args: argparse.Namespace) -> int:
+    from priorlab.notebooks import execute_notebooks
+
+    execute_notebooks(args.paths or None, timeout=args.timeout)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``priorlab`` console script.
+
+    Args:
+        argv: Arguments (default: ``sys.argv[1:]``).
+
+    Returns:
+        The exit code.
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command == "reproduce":
+        return _reproduce(args, args.subparser)
+    if args.command == "run-notebooks":
+        return _run_notebooks(args)
+    parser.print_help()
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

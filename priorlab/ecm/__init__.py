@@ -1,0 +1,13 @@
+"""Exploration Control Modules (Sec. 3.2): how the executed action is chosen from many sources."""
+
+from priorlab._lazy import lazy_exports
+
+_EXPORTS = {
+    "ECM": ".base",
+    "check_source_distributions": ".base",
+    "Mixture": ".mixture",
+    "check_weights": ".mixture",
+    "Multiplexor": ".multiplexor",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,75 @@
+"""The Exploration Control Module interface (Sec. 3.2, Fig. 6).
+
+An ECM picks the executed action from several sources: source 0 is always the learner's own
+distribution ``p_0^t(.|s)``, sources 1..N are prior-knowledge controllers. Every ECM exposes the
+weights it puts on the sources at learning step ``t``, the resulting action distribution, and a
+selection rule. The multiplexor (Sec. 3.2, 4.1) is the case of one-hot weights that switch over
+time; the mixture (Sec. 4.2.1) is the case of fixed (or scheduled) weights.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["ECM", "check_source_distributions"]
+
+
+def check_source_distributions(p_sources: np.ndarray, n_sources: int) -> np.ndarray:
+    """Check the stacked source distributions ``p[j, a]`` handed to an ECM.
+
+    Args:
+        p_sources: Array of shape ``(n_sources, n_actions)``; row ``j`` is ``p_j(.|s)``.
+        n_sources: How many sources the ECM was built for.
+
+    Returns:
+        ``p_sources`` as a float array.
+
+    Raises:
+        ValueError: If the shape does not match or a row is not a distribution.
+    """
+    p = np.asarray(p_sources, dtype=float)
+    if p.ndim != 2 or p.shape[0] != n_sources or p.shape[1] < 1:
+        raise ValueError(
+            f"source distributions must have shape ({n_sources}, n_actions); got {p.shape}"
+        )
+    if not np.all(np.isfinite(p)) or np.any(p < 0):
+        raise ValueError("source distributions must be finite and non-negative")
+    sums = p.sum(axis=1)
+    if np.any(np.abs(sums - 1.0) > 1e-8):
+        j = int(np.argmax(np.abs(sums - 1.0)))
+        raise ValueError(f"source distribution {j} sums to {sums[j]:.6g}, expected 1")
+    return p
+
+
+class ECM:
+    """Base class of Exploration Control Modules.
+
+    Subclasses implement :meth:`weights_at`; :meth:`distribution` and :meth:`select` follow.
+
+    Attributes:
+        n_sources: Number of sources, the learner (index 0) included.
+    """
+
+    n_sources: int
+
+    def weights_at(self, t: int) -> np.ndarray:
+        """The non-negative weights ``w_j`` on the sources at learning step ``t``."""
+        raise NotImplementedError
+
+    def distribution(self, p_sources: np.ndarray, t: int = 0) -> np.ndarray:
+        """``p_ECM(.|s) = w^T p / sum_j w_j`` at learning step ``t`` (Sec. 4.2.1).
+
+        Args:
+            p_sources: Shape ``(n_sources, n_actions)``: ``p_0^t(.|s)`` then each skill's.
+            t: Learning step (for time-varying weights).
+
+        Returns:
+            ``p_ECM(.|s)``, shape ``(n_actions,)``.
+        """
+        p = check_source_distributions(p_sources, self.n_sources)
+        w = self.weights_at(t)
+        return w @ p / w.sum()
+
+    def select(self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0) -> int:
+        """Pick the action to execute."""
+        raise NotImplementedError

@@ -1,0 +1,128 @@
+"""ECM 2: the weighted mixture of action distributions (Sec. 4.2.1).
+
+``p_ECM(.|s) = (sum_j w_j p_j(.|s)) / (sum_j w_j)`` with ``w_j >= 0`` and ``j = 0`` the learner's
+own distribution at time ``t``. Actions are selected from it by one of the paper's two rules.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from priorlab.ecm.base import ECM
+from priorlab.sampling import categorical, uniform_argmax
+
+__all__ = ["Mixture", "check_weights", "SELECTION_RULES"]
+
+SELECTION_RULES = ("sample", "epsilon_greedy")
+
+
+def check_weights(weights: Sequence[float] | np.ndarray, n_sources: int | None = None) -> np.ndarray:
+    """Check mixture weights at the door.
+
+    Args:
+        weights: Candidate weights ``w_0..w_N``.
+        n_sources: Expected number of weights, if known.
+
+    Returns:
+        The weights as a float array.
+
+    Raises:
+        ValueError: If a weight is negative or not finite, all are zero, or the length is wrong.
+    """
+    w = np.asarray(weights, dtype=float)
+    if w.ndim != 1 or w.size == 0:
+        raise ValueError(f"weights must be a 1-D sequence w_0..w_N; got shape {w.shape}")
+    if n_sources is not None and w.size != n_sources:
+        raise ValueError(
+            f"expected {n_sources} weights (the learner's, then one per skill); got {w.size}"
+        )
+    if not np.all(np.isfinite(w)):
+        raise ValueError(f"weights must be finite; got {w.tolist()}")
+    if np.any(w < 0):
+        raise ValueError(f"weights must be >= 0 (Sec. 4.2.1); got {w.tolist()}")
+    if not np.any(w > 0):
+        raise ValueError("weights must not all be zero: p_ECM would be 0/0")
+    return w
+
+
+class Mixture(ECM):
+    """The paper's mixing ECM (Sec. 4.2.1).
+
+    Args:
+        weights: ``w_0..w_N``, ``w_0`` on the learner's own distribution. Either a sequence, or a
+            schedule: a function of the learning step ``t`` returning the weights at ``t``
+            (checked on every call). The paper uses fixed weights.
+        rule: ``"sample"`` draws the action from ``p_ECM``; ``"epsilon_greedy"`` takes the
+            greedy action of ``p_ECM`` (ties uniformly) with probability
+            ``(N - epsilon (N - 1)) / N`` and another action uniformly otherwise, ``N`` being the
+            number of actions (implemented as: w.p. ``epsilon`` a uniform action over all ``N``).
+        epsilon: Exploration rate of the ``epsilon_greedy`` rule, in ``[0, 1]``.
+        n_sources: Number of sources; required with a schedule, checked against fixed weights.
+
+    Raises:
+        ValueError: If the weights are bad (see :func:`check_weights`), the rule is unknown, or
+            ``epsilon`` is outside ``[0, 1]``.
+    """
+
+    def __init__(
+        self,
+        weights: Sequence[float] | np.ndarray | Callable[[int], Sequence[float]],
+        rule: str = "sample",
+        epsilon: float = 0.1,
+        n_sources: int | None = None,
+    ) -> None:
+        if rule not in SELECTION_RULES:
+            raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
+        epsilon = float(epsilon)
+        if not 0.0 <= epsilon <= 1.0:
+            raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
+        if callable(weights):
+            if n_sources is None:
+                raise ValueError("a weight schedule needs n_sources")
+            self._schedule = weights
+            self._weights = None
+            self.n_sources = int(n_sources)
+            check_weights(weights(0), self.n_sources)
+        else:
+            self._schedule = None
+            self._weights = check_weights(weights, n_sources)
+            self.n_sources = self._weights.size
+        self.rule = rule
+        self.epsilon = epsilon
+
+    @property
+    def weights(self) -> np.ndarray | None:
+        """The fixed weights, or ``None`` for a schedule."""
+        return self._weights
+
+    def weights_at(self, t: int) -> np.ndarray:
+        """Weights at learning step ``t``."""
+        if self._schedule is None:
+            return self._weights
+        return check_weights(self._schedule(t), self.n_sources)
+
+    def select(self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0) -> int:
+        """Select the executed action by this mixture's rule.
+
+        Args:
+            rng: Random generator.
+            p_sources: Shape ``(n_sources, n_actions)``.
+            t: Learning step.
+
+        Returns:
+            The action index.
+        """
+        p = self.distribution(p_sources, t)
+        if self.rule == "sample":
+            return categorical(rng, p)
+        if rng.random() < self.epsilon:
+            return int(rng.random() * p.size)
+        return uniform_argmax(rng, p)
+
+    def __repr__(self) -> str:
+        w = "schedule" if self._schedule is not None else self._weights.tolist()
+        return f"Mixture(weights={w}, rule={self.rule!r}, epsilon={self.epsilon})"
+
+

@@ -1,0 +1,49 @@
+"""``report.md``: each experiment's summary set beside the paper's numbers."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from priorlab.experiments import EXPERIMENTS, load_experiment
+from priorlab.io import write_text
+from priorlab.paper import paper_facts
+
+__all__ = ["build_report", "write_report"]
+
+
+def build_report(out_dir: Path) -> str:
+    """Assemble the report from every ``out_dir/NAME/summary.json`` present.
+
+    Args:
+        out_dir: The folder ``priorlab reproduce`` writes to.
+
+    Returns:
+        The Markdown text.
+    """
+    out_dir = Path(out_dir)
+    paper = paper_facts()
+    parts = [
+        "# priorlab reproduction report",
+        "",
+        f"Our numbers beside the paper's: {paper['citation']}",
+        "",
+        "Each section was written by `priorlab reproduce NAME`; rerun it to refresh the section.",
+        "",
+    ]
+    found = False
+    for name in EXPERIMENTS:
+        summary_path = out_dir / name / "summary.json"
+        if not summary_path.is_file():
+            continue
+        found = True
+        summary = json.loads(summary_path.read_text(encoding="utf-8"))
+        parts.append(load_experiment(name).report_section(summary, paper).rstrip() + "\n")
+    if not found:
+        parts.append("No experiment has been run into this folder yet.\n")
+    return "\n".join(parts)
+
+
+def write_report(out_dir: Path) -> Path:
+    """Write ``out_dir/report.md`` atomically and return its path."""
+    return write_text(Path(out_dir) / "report.md", build_report(out_dir))

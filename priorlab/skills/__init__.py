@@ -1,0 +1,14 @@
+"""Skills: prior-knowledge controllers given as action distributions ``p(a|s)`` (Sec. 3.1, 4.2)."""
+
+from priorlab._lazy import lazy_exports
+
+_EXPORTS = {
+    "Skill": ".base",
+    "FunctionSkill": ".base",
+    "TabularSkill": ".base",
+    "UniformSkill": ".base",
+    "check_distribution": ".base",
+    "tabulate": ".base",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,169 @@
+"""Skills: anything that gives an action distribution ``p(a|s)`` (Sec. 3.1, Sec. 4.2).
+
+"Any controller that maps states to actions can be used as a prior knowledge source." A skill
+here is an object with ``n_actions`` and ``probabilities(state) -> p`` (shape ``(n_actions,)``).
+Its state need not be the learner's: a skill may read whatever the environment offers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Skill", "FunctionSkill", "TabularSkill", "UniformSkill", "check_distribution", "tabulate"]
+
+
+def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np.ndarray:
+    """Check that ``p`` is a distribution over ``n_actions`` actions and return it as floats.
+
+    Args:
+        p: Candidate probabilities.
+        n_actions: Expected length.
+        what: Name used in the error message.
+
+    Returns:
+        ``p`` as a float array.
+
+    Raises:
+        ValueError: If the shape is wrong, an entry is NaN, infinite or negative, or the entries
+            do not sum to 1.
+    """
+    arr = np.asarray(p, dtype=float)
+    if arr.shape != (n_actions,):
+        raise ValueError(f"{what} must have shape ({n_actions},); got {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+        raise ValueError(f"{what} must be finite and non-negative; got {arr.tolist()}")
+    if abs(arr.sum() - 1.0) > 1e-8:
+        raise ValueError(f"{what} must sum to 1; got sum {arr.sum():.6g}")
+    return arr
+
+
+class Skill:
+    """Base class of skills: a controller given as ``p(a|s)``.
+
+    Subclasses set ``n_actions`` and implement :meth:`probabilities`.
+
+    Attributes:
+        n_actions: Number of actions the skill chooses among.
+        name: A short display name.
+    """
+
+    n_actions: int
+    name: str = "skill"
+
+    def probabilities(self, state: Any) -> np.ndarray:
+        """Return ``p(.|state)``, shape ``(n_actions,)``."""
+        raise NotImplementedError
+
+    def __call__(self, state: Any) -> np.ndarray:
+        """Shorthand for :meth:`probabilities`."""
+        return self.probabilities(state)
+
+
+class FunctionSkill(Skill):
+    """Wrap a plain Python function as a skill.
+
+    The function takes the state (whatever the environment's observation is) and returns either
+    an action index (a deterministic controller) or a distribution over the actions.
+
+    Args:
+        fn: The controller.
+        n_actions: Number of actions.
+        name: Display name (defaults to the function's name).
+
+    Raises:
+        ValueError: If ``n_actions < 1`` or ``fn`` is not callable; later, if ``fn`` returns an
+            action out of range or something that is not a distribution.
+    """
+
+    def __init__(self, fn: Callable[[Any], Any], n_actions: int, name: str | None = None) -> None:
+        if not callable(fn):
+            raise ValueError(f"fn must be callable; got {type(fn).__name__}")
+        if int(n_actions) < 1:
+            raise ValueError(f"n_actions must be >= 1; got {n_actions}")
+        self.fn = fn
+        self.n_actions = int(n_actions)
+        self.name = name or getattr(fn, "__name__", "function")
+
+    def probabilities(self, state: Any) -> np.ndarray:
+        """Call the function and turn its answer into ``p(.|state)``."""
+        out = self.fn(state)
+        if np.ndim(out) == 0:
+            if isinstance(out, bool) or not float(out).is_integer():
+                raise ValueError(f"skill {self.name!r} returned {out!r}, not an action index")
+            a = int(out)
+            if not 0 <= a < self.n_actions:
+                raise ValueError(
+                    f"skill {self.name!r} returned action {a}, outside 0..{self.n_actions - 1}"
+                )
+            p = np.zeros(self.n_actions)
+            p[a] = 1.0
+            return p
+        return check_distribution(out, self.n_actions, f"the output of skill {self.name!r}")
+
+
+class TabularSkill(Skill):
+    """A skill over a finite state space given as a table ``p[s, a]``.
+
+    Args:
+        p: Table of shape ``(S, A)``; each row a distribution.
+        name: Display name.
+
+    Raises:
+        ValueError: If ``p`` is not 2-D or a row is not a distribution.
+    """
+
+    def __init__(self, p: Any, name: str = "table") -> None:
+        arr = np.asarray(p, dtype=float)
+        if arr.ndim != 2 or arr.shape[0] < 1 or arr.shape[1] < 1:
+            raise ValueError(f"p must have shape (S, A); got {arr.shape}")
+        bad = ~np.isfinite(arr) | (arr < 0)
+        if bad.any():
+            s = int(np.argwhere(bad)[0][0])
+            raise ValueError(f"row p[{s}] must be finite and non-negative; got {arr[s].tolist()}")
+        sums = arr.sum(axis=1)
+        if np.any(np.abs(sums - 1.0) > 1e-8):
+            s = int(np.argmax(np.abs(sums - 1.0)))
+            raise ValueError(f"row p[{s}] sums to {sums[s]:.6g}, expected 1")
+        arr.setflags(write=False)
+        self.p = arr
+        self.n_actions = arr.shape[1]
+        self.name = name
+
+    def probabilities(self, state: Any) -> np.ndarray:
+        """Return row ``p[state]``."""
+        return self.p[int(state)]
+
+
+class UniformSkill(Skill):
+    """The random controller: every action equally likely.
+
+    Args:
+        n_actions: Number of actions.
+    """
+
+    def __init__(self, n_actions: int) -> None:
+        if int(n_actions) < 1:
+            raise ValueError(f"n_actions must be >= 1; got {n_actions}")
+        self.n_actions = int(n_actions)
+        self.name = "uniform"
+        self._p = np.full(self.n_actions, 1.0 / self.n_actions)
+
+    def probabilities(self, state: Any) -> np.ndarray:
+        """Return the uniform distribution."""
+        return self._p
+
+
+def tabulate(skill: Skill, states: Any) -> np.ndarray:
+    """Tabulate a skill over a list of states: ``p[i, a] = skill.probabilities(states[i])[a]``.
+
+    Args:
+        skill: Any skill.
+        states: The states to evaluate it in (for a finite env, ``range(n_states)``).
+
+    Returns:
+        The table, shape ``(len(states), n_actions)``.
+    """
+    return np.array([skill.probabilities(s) for s in states], dtype=float)
