@@ -10,6 +10,12 @@ from priorlab._lazy import lazy_exports
 
 _EXPORTS = {
     "FiniteMDPEnv": ".finite",
+    "BairdEnv": ".baird",
+    "baird_counterexample": ".baird",
+    "baird_features": ".baird",
+    "baird_mdp": ".baird",
+    "tsitsiklis_van_roy_mdp": ".counterexamples",
+    "two_state_growth_factor": ".counterexamples",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
@@ -17,6 +23,7 @@ __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 #: Environment ids and their entry points; every one is tested with Gymnasium's ``check_env``.
 ENV_IDS = {
     "priorlab/FiniteMDP-v0": "priorlab.envs.finite:FiniteMDPEnv",
+    "priorlab/Baird-v0": "priorlab.envs.baird:BairdEnv",
 }
 
 
