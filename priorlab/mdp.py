@@ -131,9 +131,7 @@ class FiniteMDP:
 
     def with_gamma(self, gamma: float) -> FiniteMDP:
         """Return the same MDP with another discount factor."""
-        return FiniteMDP(
-            self.P, self.R, gamma, self.terminal, self.state_names, self.action_names
-        )
+        return FiniteMDP(self.P, self.R, gamma, self.terminal, self.state_names, self.action_names)
 
 
 @dataclass(frozen=True)
@@ -303,9 +301,7 @@ def greedy_policy(q: np.ndarray, tol: float = _ATOL) -> GreedyPolicy:
     return GreedyPolicy(actions=np.argmax(ties, axis=1), ties=ties)
 
 
-def value_iteration(
-    mdp: FiniteMDP, tol: float = 1e-12, max_iterations: int = 100_000
-) -> DPResult:
+def value_iteration(mdp: FiniteMDP, tol: float = 1e-12, max_iterations: int = 100_000) -> DPResult:
     """Value iteration: repeat ``V <- max_a Q(s, a)`` with ``Q = q_from_v(V)`` to ``V*`` (Sec. 2.2).
 
     Args:
@@ -360,39 +356,50 @@ def policy_iteration(mdp: FiniteMDP, max_iterations: int = 10_000) -> DPResult:
     raise ValueError(f"policy iteration did not stabilise in {max_iterations} steps")
 
 
-def three_state_mdp(gamma: float = 0.9) -> FiniteMDP:
+def three_state_mdp(
+    gamma: float = 0.9, travel_success: float = 0.9, push_success: float = 0.8
+) -> FiniteMDP:
     """A three-state, two-action MDP for the paper's Figure 2 -- our design, not the paper's.
 
     The paper shows "a three-state MDP with two actions in each state" but its figure is not in
     the text, so this one is ours. It is built to teach: it contains the paper's two worked
-    examples (``p(1, 0, 2)`` and ``r(2, 1, 0)``, Sec. 2.1), a stochastic transition, and a
+    examples (``p(1, 0, 2)`` and ``r(2, 1, 0)``, Sec. 2.1), stochastic transitions, and a
     delayed reward, so that the optimal policy changes with ``gamma``.
 
-    ============  =====================  ==========================================
-    state         action 0               action 1
-    ============  =====================  ==========================================
-    0 "home"      "rest": stay, r = +1   "travel": to 1 w.p. 0.9 (else stay), r = 0
-    1 "road"      "push on": to 2 w.p.   "go back": to 0, r = 0
-                  0.8, r = 0; else slip
-                  to 0, r = -1
-    2 "summit"    "linger": stay, r = +1 "cash in": to 0, r = +10
-    ============  =====================  ==========================================
+    ============  =========================  ==========================================
+    state         action 0                   action 1
+    ============  =========================  ==========================================
+    0 "home"      "rest": stay, r = +1       "travel": to 1 w.p. ``travel_success``
+                                             (else stay), r = 0
+    1 "road"      "push on": to 2 w.p.       "go back": to 0, r = 0
+                  ``push_success``, r = 0;
+                  else slip to 0, r = -1
+    2 "summit"    "linger": stay, r = +1     "cash in": to 0, r = +10
+    ============  =========================  ==========================================
 
-    With ``gamma = 0.9`` the optimal policy is travel, push on, cash in; with a short horizon
-    (``gamma`` below about 0.485) resting at home is optimal instead.
+    With the defaults and ``gamma = 0.9`` the optimal policy is travel, push on, cash in; with a
+    short horizon (``gamma`` below about 0.485) resting at home is optimal instead.
 
     Args:
         gamma: Discount factor in ``(0, 1)``.
+        travel_success: Probability that "travel" reaches the road (1 makes it deterministic).
+        push_success: Probability that "push on" reaches the summit (1 makes it deterministic).
 
     Returns:
         The MDP.
+
+    Raises:
+        ValueError: If a probability is outside ``[0, 1]`` or ``gamma`` outside ``(0, 1]``.
     """
+    for name, value in (("travel_success", travel_success), ("push_success", push_success)):
+        if not 0.0 <= value <= 1.0:
+            raise ValueError(f"{name} must lie in [0, 1]; got {value}")
     P = np.zeros((3, 2, 3))
     R = np.zeros((3, 2, 3))
     P[0, 0, 0] = 1.0
     R[0, 0, 0] = 1.0
-    P[0, 1, 1], P[0, 1, 0] = 0.9, 0.1
-    P[1, 0, 2], P[1, 0, 0] = 0.8, 0.2
+    P[0, 1, 1], P[0, 1, 0] = travel_success, 1.0 - travel_success
+    P[1, 0, 2], P[1, 0, 0] = push_success, 1.0 - push_success
     R[1, 0, 0] = -1.0
     P[1, 1, 0] = 1.0
     P[2, 0, 2] = 1.0

@@ -37,7 +37,10 @@ def execute_notebooks(paths: list[Path] | None = None, timeout: int = 600) -> No
         nb = nbformat.read(path, as_version=4)
         start = time.perf_counter()
         NotebookClient(
-            nb, timeout=timeout, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}
+            nb,
+            timeout=timeout,
+            kernel_name="python3",
+            resources={"metadata": {"path": str(path.parent)}},
         ).execute()
         write_text(path, nbformat.writes(nb) + "\n")
         print(f"{path}: executed in {time.perf_counter() - start:.1f} s", file=sys.stderr)

@@ -56,20 +56,29 @@ class ECM:
         """The non-negative weights ``w_j`` on the sources at learning step ``t``."""
         raise NotImplementedError
 
-    def distribution(self, p_sources: np.ndarray, t: int = 0) -> np.ndarray:
+    def distribution(self, p_sources: np.ndarray, t: int = 0, check: bool = True) -> np.ndarray:
         """``p_ECM(.|s) = w^T p / sum_j w_j`` at learning step ``t`` (Sec. 4.2.1).
+
+        This is the one place of the paper's mixing formula; the multiplexor is the case of
+        one-hot weights.
 
         Args:
             p_sources: Shape ``(n_sources, n_actions)``: ``p_0^t(.|s)`` then each skill's.
             t: Learning step (for time-varying weights).
+            check: Check ``p_sources`` first (inner loops that build it themselves pass False).
 
         Returns:
             ``p_ECM(.|s)``, shape ``(n_actions,)``.
+
+        Raises:
+            ValueError: If ``check`` and ``p_sources`` is not a stack of distributions.
         """
-        p = check_source_distributions(p_sources, self.n_sources)
+        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
         w = self.weights_at(t)
         return w @ p / w.sum()
 
-    def select(self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0) -> int:
-        """Pick the action to execute."""
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
+        """Pick the action to execute from the sources' distributions at learning step ``t``."""
         raise NotImplementedError

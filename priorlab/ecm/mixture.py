@@ -18,7 +18,9 @@ __all__ = ["Mixture", "check_weights", "SELECTION_RULES"]
 SELECTION_RULES = ("sample", "epsilon_greedy")
 
 
-def check_weights(weights: Sequence[float] | np.ndarray, n_sources: int | None = None) -> np.ndarray:
+def check_weights(
+    weights: Sequence[float] | np.ndarray, n_sources: int | None = None
+) -> np.ndarray:
     """Check mixture weights at the door.
 
     Args:
@@ -103,18 +105,21 @@ class Mixture(ECM):
             return self._weights
         return check_weights(self._schedule(t), self.n_sources)
 
-    def select(self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0) -> int:
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
         """Select the executed action by this mixture's rule.
 
         Args:
             rng: Random generator.
             p_sources: Shape ``(n_sources, n_actions)``.
             t: Learning step.
+            check: Check ``p_sources`` first (see :meth:`ECM.distribution`).
 
         Returns:
             The action index.
         """
-        p = self.distribution(p_sources, t)
+        p = self.distribution(p_sources, t, check)
         if self.rule == "sample":
             return categorical(rng, p)
         if rng.random() < self.epsilon:
@@ -124,5 +129,3 @@ class Mixture(ECM):
     def __repr__(self) -> str:
         w = "schedule" if self._schedule is not None else self._weights.tolist()
         return f"Mixture(weights={w}, rule={self.rule!r}, epsilon={self.epsilon})"
-
-

@@ -81,7 +81,7 @@ class FiniteMDPEnv(gymnasium.Env):
 
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
         """Take ``action``: sample the next state, return the 5-tuple of Gymnasium."""
-        if not self.action_space.contains(action):
+        if not (isinstance(action, int | np.integer) and 0 <= action < self.mdp.n_actions):
             raise ValueError(f"action must lie in 0..{self.mdp.n_actions - 1}; got {action!r}")
         s, a = self._state, int(action)
         s_next = categorical(self.np_random, self.mdp.P[s, a])

@@ -51,7 +51,9 @@ class StderrProgress:
 
     def __call__(self, message: str) -> None:
         """Print ``[  12.3 s] message``."""
-        print(f"[{time.perf_counter() - self._start:7.1f} s] {message}", file=sys.stderr, flush=True)
+        print(
+            f"[{time.perf_counter() - self._start:7.1f} s] {message}", file=sys.stderr, flush=True
+        )
 
 
 def quiet(message: str) -> None:

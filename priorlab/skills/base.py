@@ -12,7 +12,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Skill", "FunctionSkill", "TabularSkill", "UniformSkill", "check_distribution", "tabulate"]
+__all__ = [
+    "Skill",
+    "FunctionSkill",
+    "TabularSkill",
+    "UniformSkill",
+    "check_distribution",
+    "tabulate",
+]
 
 
 def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np.ndarray:

@@ -1,0 +1,66 @@
+"""Tests of the priorlab command line: one-line errors with exit code 2, complete outputs."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from priorlab.cli import main
+
+
+def _run(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "priorlab", *args], capture_output=True, text=True, cwd=cwd
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["reproduce", "--bogus"], "unrecognized arguments"),
+        (["reproduce", "nonsense"], "unknown experiment"),
+        (["reproduce", "mdp", "--seed", "x"], "invalid int"),
+        (["reproduce", "mdp", "--seed", "-1"], "seed must be"),
+        (["reproduce", "mdp", "--runs", "0"], "runs must be"),
+        (["reproduce", "mdp", "--map", "m.txt"], "gridworld"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_code_2(args, message):
+    """Each mistake prints exactly one line naming it and exits with code 2."""
+    result = _run(*args)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert message in lines[0]
+    assert "Traceback" not in result.stderr
+
+
+def test_output_folder_that_is_a_file(tmp_path):
+    """--out pointing at a file is a one-line error."""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    result = _run("reproduce", "mdp", "--out", str(blocker))
+    assert result.returncode == 2
+    assert "is a file" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_help_explains_every_option():
+    """--help names each option."""
+    result = _run("reproduce", "--help")
+    assert result.returncode == 0
+    for option in ("--out", "--seed", "--runs", "--map", "--homing-map"):
+        assert option in result.stdout
+
+
+def test_reproduce_mdp_writes_report(tmp_path, capsys):
+    """A small run writes the experiment folder and report.md, twice with the same numbers."""
+    out = tmp_path / "out"
+    assert main(["reproduce", "mdp", "--out", str(out), "--runs", "1"]) == 0
+    first = json.loads((out / "mdp" / "summary.json").read_text())
+    assert main(["reproduce", "mdp", "--out", str(out), "--runs", "1"]) == 0
+    assert json.loads((out / "mdp" / "summary.json").read_text()) == first
+    report = (out / "report.md").read_text()
+    assert "## mdp" in report
+    assert "mdp: done" in capsys.readouterr().err

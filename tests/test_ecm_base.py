@@ -1,0 +1,74 @@
+"""Tests of the ECM interface and the mixture's door checks and selection rules (Sec. 4.2.1)."""
+
+import numpy as np
+import pytest
+
+from priorlab.ecm.base import check_source_distributions
+from priorlab.ecm.mixture import Mixture, check_weights
+
+
+def test_mixture_formula_by_hand():
+    """w = (1, 3): p_ECM = (1 * (1, 0) + 3 * (0.5, 0.5)) / 4 = (0.625, 0.375)."""
+    p = np.array([[1.0, 0.0], [0.5, 0.5]])
+    np.testing.assert_allclose(Mixture([1, 3]).distribution(p), [0.625, 0.375])
+
+
+def test_epsilon_greedy_rule_probability_of_the_greedy_action():
+    """The greedy action of p_ECM is chosen w.p. (N - eps (N - 1)) / N (Sec. 4.2.1)."""
+    eps, n = 0.3, 3
+    mix = Mixture([1.0], rule="epsilon_greedy", epsilon=eps)
+    p = np.array([[0.2, 0.5, 0.3]])
+    rng = np.random.default_rng(0)
+    picks = np.array([mix.select(rng, p) for _ in range(40_000)])
+    assert abs((picks == 1).mean() - (n - eps * (n - 1)) / n) < 0.01
+    assert abs((picks == 0).mean() - eps / n) < 0.01
+
+
+def test_sample_rule_frequencies():
+    """The sampling rule draws actions with the frequencies of p_ECM."""
+    mix = Mixture([1.0, 1.0])
+    p = np.array([[1.0, 0.0], [0.0, 1.0]])
+    rng = np.random.default_rng(2)
+    picks = np.array([mix.select(rng, p) for _ in range(10_000)])
+    assert abs(picks.mean() - 0.5) < 0.02
+
+
+def test_schedule_weights():
+    """A weight schedule is a function of the learning step t."""
+    mix = Mixture(lambda t: [t, 10 - t], n_sources=2)
+    p = np.array([[1.0, 0.0], [0.0, 1.0]])
+    np.testing.assert_allclose(mix.distribution(p, t=2), [0.2, 0.8])
+    with pytest.raises(ValueError, match=">= 0"):
+        mix.weights_at(11)
+
+
+@pytest.mark.parametrize(
+    ("weights", "n", "message"),
+    [
+        ([1.0, -1.0], None, ">= 0"),
+        ([0.0, 0.0], None, "all be zero"),
+        ([1.0, 1.0], 3, "expected 3 weights"),
+        ([np.nan, 1.0], None, "finite"),
+        ([], None, "1-D"),
+    ],
+)
+def test_bad_weights(weights, n, message):
+    """Negative, all-zero, non-finite or wrong-length weights raise ValueError."""
+    with pytest.raises(ValueError, match=message):
+        check_weights(weights, n)
+    with pytest.raises(ValueError, match=message):
+        Mixture(weights, n_sources=n)
+
+
+def test_bad_rule_epsilon_and_sources():
+    """Unknown rules, epsilon outside [0, 1] and malformed source stacks are refused."""
+    with pytest.raises(ValueError, match="rule"):
+        Mixture([1.0], rule="greedy")
+    with pytest.raises(ValueError, match="epsilon"):
+        Mixture([1.0], epsilon=1.5)
+    with pytest.raises(ValueError, match="schedule needs"):
+        Mixture(lambda t: [1.0])
+    with pytest.raises(ValueError, match="shape"):
+        Mixture([1.0, 1.0]).distribution(np.ones((3, 2)) / 2)
+    with pytest.raises(ValueError, match="sums to"):
+        check_source_distributions(np.array([[0.5, 0.6]]), 1)

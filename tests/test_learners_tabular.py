@@ -1,0 +1,91 @@
+"""Tests of priorlab.learners.tabular: Eq. (1), distributions, replay order."""
+
+import numpy as np
+import pytest
+
+from priorlab.learners.tabular import (
+    QLearner,
+    epsilon_greedy_distribution,
+    greedy_distribution,
+    q_learning_update,
+)
+
+
+def test_eq1_by_hand():
+    """Q = (1 - 0.5) * 2 + 0.5 * (1 + 0.9 * max(3, 4)) = 1 + 0.5 * 4.6 = 3.3."""
+    q = np.array([[2.0, 0.0], [3.0, 4.0]])
+    assert q_learning_update(q, 0, 0, 1.0, 1, False, alpha=0.5, gamma=0.9) == pytest.approx(3.3)
+    assert q[0, 0] == pytest.approx(3.3)
+
+
+def test_eq1_terminal_has_no_future():
+    """On a terminal transition the target is the reward alone."""
+    q = np.array([[2.0, 0.0], [3.0, 4.0]])
+    q_learning_update(q, 0, 0, 1.0, 1, True, alpha=0.5, gamma=0.9)
+    assert q[0, 0] == pytest.approx(1.5)
+
+
+def test_greedy_and_epsilon_greedy_distributions():
+    """Greedy splits evenly over ties; epsilon-greedy adds epsilon / A everywhere."""
+    np.testing.assert_allclose(greedy_distribution(np.array([1.0, 3.0, 3.0])), [0, 0.5, 0.5])
+    np.testing.assert_allclose(
+        epsilon_greedy_distribution(np.array([1.0, 3.0, 2.0]), 0.3), [0.1, 0.8, 0.1]
+    )
+
+
+def test_replay_goes_in_reverse_and_carries_the_reward_back():
+    """A 3-step corridor 0 -> 1 -> 2 -> goal: one reverse replay propagates the reward to s=0.
+
+    alpha = 1, gamma = 0.5. Online: only Q(2, 0) = 1 (others saw zeros ahead of them).
+    Reverse replay: Q(2,0) = 1, then Q(1,0) = 0.5 * 1, then Q(0,0) = 0.5 * 0.5.
+    A forward replay would give Q(0,0) = 0 -- so the order is tested.
+    """
+    learner = QLearner(4, 1, alpha=1.0, gamma=0.5, replay=True)
+    for s, r, terminal in ((0, 0.0, False), (1, 0.0, False), (2, 1.0, True)):
+        learner.update(s, 0, r, s + 1, terminal)
+    np.testing.assert_allclose(learner.q[:3, 0], [0.0, 0.0, 1.0])
+    learner.end_episode()
+    np.testing.assert_allclose(learner.q[:3, 0], [0.25, 0.5, 1.0])
+
+
+def test_no_replay_without_the_option():
+    """Without replay, end_episode changes nothing."""
+    learner = QLearner(4, 1, alpha=1.0, gamma=0.5)
+    learner.update(2, 0, 1.0, 3, True)
+    before = learner.q.copy()
+    learner.end_episode()
+    np.testing.assert_array_equal(learner.q, before)
+
+
+def test_alpha_decay_step_sizes():
+    """With alpha_decay = 1 the n-th update uses alpha / n: a running average of the rewards."""
+    learner = QLearner(2, 1, alpha=1.0, gamma=0.9, alpha_decay=1.0)
+    for r in (1.0, 2.0, 6.0):
+        learner.update(0, 0, r, 1, True)
+    assert learner.q[0, 0] == pytest.approx(3.0)
+
+
+def test_act_is_seeded():
+    """Same seed, same actions."""
+    learner = QLearner(1, 3)
+    a = [learner.act(np.random.default_rng(7), 0, 0.5) for _ in range(5)]
+    b = [learner.act(np.random.default_rng(7), 0, 0.5) for _ in range(5)]
+    assert a == b
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"alpha": 0.0}, "alpha"),
+        ({"alpha": 1.5}, "alpha"),
+        ({"gamma": 0.0}, "gamma"),
+        ({"q0": float("nan")}, "q0"),
+        ({"alpha_decay": 2.0}, "alpha_decay"),
+        ({"n_states": 0}, "n_states"),
+    ],
+)
+def test_bad_learner_arguments(kwargs, message):
+    """Bad hyper-parameters raise ValueError naming them."""
+    args = {"n_states": 2, "n_actions": 2} | kwargs
+    with pytest.raises(ValueError, match=message):
+        QLearner(**args)

@@ -1,0 +1,174 @@
+"""Tests of priorlab.mdp: hand-computed values, DP agreement, properties, bad input."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from priorlab.mdp import (
+    FiniteMDP,
+    evaluate_policy,
+    greedy_policy,
+    policy_iteration,
+    policy_matrix,
+    q_from_v,
+    three_state_mdp,
+    value_iteration,
+)
+
+
+def test_paper_worked_examples_are_in_the_three_state_mdp():
+    """Sec. 2.1's p(1, 0, 2) and r(2, 1, 0) are entries of our Figure 2 MDP."""
+    mdp = three_state_mdp()
+    assert mdp.P[1, 0, 2] == pytest.approx(0.8)
+    assert mdp.R[2, 1, 0] == pytest.approx(10.0)
+
+
+def test_evaluate_always_action_zero_by_hand():
+    """Policy 'always action 0' at gamma = 0.9, worked on paper.
+
+    V(0) = 1 + 0.9 V(0)                       -> V(0) = 10
+    V(2) = 1 + 0.9 V(2)                       -> V(2) = 10
+    V(1) = 0.8 (0 + 0.9 V(2)) + 0.2 (-1 + 0.9 V(0)) = 0.8 * 9 + 0.2 * 8 = 8.8
+    """
+    mdp = three_state_mdp(0.9)
+    pi = np.zeros(3, dtype=int)
+    np.testing.assert_allclose(evaluate_policy(mdp, pi), [10.0, 8.8, 10.0])
+    np.testing.assert_allclose(evaluate_policy(mdp, pi, method="iterative"), [10.0, 8.8, 10.0])
+
+
+def test_q_from_v_by_hand():
+    """Q(0, travel) = 0.9 * 0.9 * V(1) + 0.1 * 0.9 * V(0) with V = (10, 8.8, 10)."""
+    mdp = three_state_mdp(0.9)
+    q = q_from_v(mdp, np.array([10.0, 8.8, 10.0]))
+    assert q[0, 1] == pytest.approx(0.9 * 0.9 * 8.8 + 0.1 * 0.9 * 10.0)
+    assert q[2, 1] == pytest.approx(10.0 + 0.9 * 10.0)
+
+
+def test_value_iteration_equals_policy_iteration_equals_exact_evaluation():
+    """V* from VI = V* from PI = exact V^pi* ; pi* = (travel, push on, cash in)."""
+    mdp = three_state_mdp(0.9)
+    vi, pi = value_iteration(mdp), policy_iteration(mdp)
+    np.testing.assert_allclose(vi.v, pi.v, atol=1e-9)
+    np.testing.assert_allclose(vi.q, pi.q, atol=1e-9)
+    np.testing.assert_array_equal(vi.policy, [1, 0, 1])
+    np.testing.assert_array_equal(pi.policy, [1, 0, 1])
+    np.testing.assert_allclose(evaluate_policy(mdp, vi.policy), vi.v, atol=1e-9)
+
+
+def test_short_horizon_changes_the_optimal_policy():
+    """Below gamma ~ 0.485 resting at home beats the trip to the summit."""
+    assert value_iteration(three_state_mdp(0.48)).policy[0] == 0
+    assert value_iteration(three_state_mdp(0.49)).policy[0] == 1
+
+
+def test_greedy_policy_reports_ties():
+    """Ties are reported, the first tied action is returned."""
+    g = greedy_policy(np.array([[1.0, 1.0], [0.0, 2.0]]))
+    np.testing.assert_array_equal(g.actions, [0, 1])
+    np.testing.assert_array_equal(g.ties, [[True, True], [False, True]])
+    np.testing.assert_array_equal(g.tied_states, [0])
+
+
+def test_stochastic_policy_evaluation_is_the_average():
+    """A 50/50 policy's V solves the averaged linear system."""
+    mdp = three_state_mdp(0.9)
+    half = np.full((3, 2), 0.5)
+    v = evaluate_policy(mdp, half)
+    q = q_from_v(mdp, v)
+    np.testing.assert_allclose(v, q.mean(axis=1), atol=1e-9)
+
+
+def test_terminal_states_with_gamma_one():
+    """An episodic chain with gamma = 1: V = number of +1 rewards left."""
+    P = np.zeros((3, 1, 3))
+    R = np.zeros((3, 1, 3))
+    P[0, 0, 1] = P[1, 0, 2] = P[2, 0, 2] = 1.0
+    R[0, 0, 1] = R[1, 0, 2] = 1.0
+    mdp = FiniteMDP(P, R, 1.0, terminal=[False, False, True])
+    np.testing.assert_allclose(evaluate_policy(mdp, np.zeros(3, dtype=int)), [2.0, 1.0, 0.0])
+    np.testing.assert_allclose(value_iteration(mdp).v, [2.0, 1.0, 0.0])
+
+
+@st.composite
+def random_mdps(draw):
+    """Random small MDPs with gamma < 1."""
+    n_s = draw(st.integers(1, 5))
+    n_a = draw(st.integers(1, 3))
+    seed = draw(st.integers(0, 2**32 - 1))
+    gamma = draw(st.floats(0.1, 0.95))
+    rng = np.random.default_rng(seed)
+    P = rng.random((n_s, n_a, n_s)) + 1e-3
+    P /= P.sum(axis=2, keepdims=True)
+    R = rng.normal(size=(n_s, n_a, n_s))
+    return FiniteMDP(P, R, gamma)
+
+
+@settings(max_examples=40, deadline=None)
+@given(random_mdps())
+def test_dp_methods_agree_on_random_mdps(mdp):
+    """Property: VI and PI give the same V*, and V* dominates every deterministic policy's V."""
+    vi, pi = value_iteration(mdp), policy_iteration(mdp)
+    np.testing.assert_allclose(vi.v, pi.v, atol=1e-7)
+    np.testing.assert_allclose(evaluate_policy(mdp, pi.policy), vi.v, atol=1e-7)
+    rng = np.random.default_rng(0)
+    other = rng.integers(0, mdp.n_actions, size=mdp.n_states)
+    assert np.all(evaluate_policy(mdp, other) <= vi.v + 1e-7)
+    # Bellman optimality: V* = max_a Q*(s, a) with Q* = q_from_v(V*).
+    np.testing.assert_allclose(q_from_v(mdp, vi.v).max(axis=1), vi.v, atol=1e-7)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"P": np.ones((2, 1)), "R": np.ones((2, 1)), "gamma": 0.9}, "shape"),
+        ({"P": np.full((2, 1, 2), 0.5), "R": np.zeros((2, 1, 3)), "gamma": 0.9}, "same shape"),
+        ({"P": np.full((2, 1, 2), 0.6), "R": np.zeros((2, 1, 2)), "gamma": 0.9}, "sums to"),
+        (
+            {"P": np.array([[[1.5, -0.5]], [[0.5, 0.5]]]), "R": np.zeros((2, 1, 2)), "gamma": 0.9},
+            "not a probability",
+        ),
+        (
+            {
+                "P": np.array([[[np.nan, 1.0]], [[0.5, 0.5]]]),
+                "R": np.zeros((2, 1, 2)),
+                "gamma": 0.9,
+            },
+            "not a probability",
+        ),
+        (
+            {"P": np.full((2, 1, 2), 0.5), "R": np.full((2, 1, 2), np.inf), "gamma": 0.9},
+            "not finite",
+        ),
+        ({"P": np.full((2, 1, 2), 0.5), "R": np.zeros((2, 1, 2)), "gamma": 0.0}, "gamma"),
+        ({"P": np.full((2, 1, 2), 0.5), "R": np.zeros((2, 1, 2)), "gamma": 1.5}, "gamma"),
+    ],
+)
+def test_bad_mdps_raise_value_error(kwargs, message):
+    """Malformed MDPs are refused with a message naming the problem."""
+    with pytest.raises(ValueError, match=message):
+        FiniteMDP(**kwargs)
+
+
+def test_bad_policies_and_values_raise_value_error():
+    """Policies and value vectors are checked at the door."""
+    mdp = three_state_mdp()
+    with pytest.raises(ValueError, match="shape"):
+        policy_matrix(mdp, np.zeros(4, dtype=int))
+    with pytest.raises(ValueError, match="lie in"):
+        policy_matrix(mdp, np.array([0, 1, 2]))
+    with pytest.raises(ValueError, match="sums to"):
+        policy_matrix(mdp, np.full((3, 2), 0.4))
+    with pytest.raises(ValueError, match="method"):
+        evaluate_policy(mdp, np.zeros(3, dtype=int), method="magic")
+    with pytest.raises(ValueError, match="shape"):
+        q_from_v(mdp, np.zeros(2))
+    with pytest.raises(ValueError, match="push_success"):
+        three_state_mdp(push_success=1.2)
+
+
+def test_undefined_values_with_gamma_one_raise():
+    """gamma = 1 on a continuing MDP has no finite V^pi."""
+    mdp = three_state_mdp().with_gamma(1.0)
+    with pytest.raises(ValueError, match="not defined"):
+        evaluate_policy(mdp, np.zeros(3, dtype=int))
