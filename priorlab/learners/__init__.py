@@ -7,6 +7,17 @@ _EXPORTS = {
     "q_learning_update": ".tabular",
     "greedy_distribution": ".tabular",
     "epsilon_greedy_distribution": ".tabular",
+    "semi_gradient_td_update": ".linear",
+    "td_error": ".linear",
+    "importance_ratio": ".linear",
+    "expected_td_update": ".linear",
+    "expected_td_matrix": ".linear",
+    "least_squares_dp_step": ".linear",
+    "stationary_distribution": ".linear",
+    "policy_chain": ".linear",
+    "run_off_policy_td": ".linear",
+    "run_off_policy_td_batch": ".linear",
+    "run_expected_td": ".linear",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
