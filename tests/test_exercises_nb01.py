@@ -1,0 +1,46 @@
+"""The reference solutions of notebook 01 pass its checkers; wrong answers do not, nothing raises."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+from priorlab.exercises import nb01
+
+SOLUTIONS = Path(__file__).resolve().parent.parent / "notebooks" / "solutions" / "01-solutions.md"
+
+
+def _solution_namespace():
+    namespace = {}
+    for block in re.findall(r"```python\n(.*?)```", SOLUTIONS.read_text(), flags=re.S):
+        exec(block, namespace)  # the solutions file is ours, not user input
+    return namespace
+
+
+def test_reference_solutions_pass(capsys):
+    """Both reference answers are accepted."""
+    ns = _solution_namespace()
+    assert nb01.check_policy_values(ns["answer_1"])
+    assert nb01.check_gamma_threshold(ns["answer_2"])
+    assert "Correct" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("answer", [None, "ten", [10.0, 8.8, 10.0], [1, 2], [float("nan")] * 3])
+def test_wrong_policy_values_are_refused_without_raising(answer):
+    """The gamma = 0.9 values, wrong shapes and garbage are all 'not yet'."""
+    assert nb01.check_policy_values(answer) is False
+
+
+@pytest.mark.parametrize("answer", [None, 0.9, 0.3, "x", [0.1, 0.2]])
+def test_wrong_thresholds_are_refused_without_raising(answer):
+    """Thresholds far off, or not numbers, are refused."""
+    assert nb01.check_gamma_threshold(answer) is False
+
+
+def test_threshold_is_where_the_policy_switches():
+    """Just below the threshold home rests, just above it travels."""
+    from priorlab.mdp import three_state_mdp, value_iteration
+
+    g = nb01.gamma_threshold()
+    assert value_iteration(three_state_mdp(g - 1e-3)).policy[0] == 0
+    assert value_iteration(three_state_mdp(g + 1e-3)).policy[0] == 1
