@@ -95,6 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="re-execute notebooks in place so their stored outputs match the current code",
         description="Execute every notebook (or those given) top to bottom and save outputs.",
     )
+    nb.set_defaults(subparser=nb)
     nb.add_argument("paths", nargs="*", type=Path, metavar="NOTEBOOK", help="default: notebooks/")
     nb.add_argument(
         "--timeout", type=int, default=600, metavar="S", help="per-cell timeout (default: 600)"
@@ -143,7 +144,10 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
 def _run_notebooks(args: argparse.Namespace) -> int:
     from priorlab.notebooks import execute_notebooks
 
-    execute_notebooks(args.paths or None, timeout=args.timeout)
+    try:
+        execute_notebooks(args.paths or None, timeout=args.timeout)
+    except ValueError as exc:
+        args.subparser.error(str(exc))
     return 0
 
 
@@ -158,10 +162,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command == "reproduce":
-        return _reproduce(args, args.subparser)
-    if args.command == "run-notebooks":
-        return _run_notebooks(args)
+    try:
+        if args.command == "reproduce":
+            return _reproduce(args, args.subparser)
+        if args.command == "run-notebooks":
+            return _run_notebooks(args)
+    except KeyboardInterrupt:
+        # Every output is written atomically, so what is on disk is complete.
+        print("priorlab: interrupted; files already written are complete", file=sys.stderr)
+        return 130
     parser.print_help()
     return 2
 
