@@ -1,0 +1,73 @@
+"""Tests of priorlab.agent: learners, skills and ECMs on Gymnasium's own environments."""
+
+import gymnasium
+import numpy as np
+import pytest
+
+from priorlab.agent import ECMAgent, run_episodes
+from priorlab.ecm import Mixture
+from priorlab.learners import QLearner
+from priorlab.skills import FunctionSkill
+
+UP, RIGHT, DOWN, LEFT = range(4)
+
+
+def safe_path(obs):
+    """CliffWalking skill as a plain function: climb to the top row, walk right, come down."""
+    row, col = divmod(int(obs), 12)
+    if col == 11:
+        return DOWN
+    if row > 0:
+        return UP
+    return RIGHT
+
+
+def _cliff_returns(weights, seed, episodes=60):
+    env = gymnasium.make("CliffWalking-v1", max_episode_steps=200)
+    skills = [FunctionSkill(safe_path, 4)] if len(weights) > 1 else []
+    agent = ECMAgent(
+        QLearner(48, 4, alpha=0.5, gamma=0.95, replay=True), Mixture(weights), skills, epsilon=0.05
+    )
+    return run_episodes(env, agent, episodes, np.random.default_rng(seed))
+
+
+def test_a_plain_function_skill_mixed_by_the_ecm_speeds_up_cliffwalking():
+    """The safe-path skill, mixed 1:1 with the learner, earns more over the first 5 episodes."""
+    guided = [_cliff_returns([1.0, 1.0], seed, 5)["return"].sum() for seed in range(4)]
+    alone = [_cliff_returns([1.0], seed, 5)["return"].sum() for seed in range(4)]
+    assert np.mean(guided) > 0.5 * np.mean(alone)  # negative returns: guided loses < half
+
+
+def test_runs_are_reproducible():
+    """Same seed, same episodes, on Gymnasium's environment."""
+    assert _cliff_returns([1.0, 1.0], 4, 10).equals(_cliff_returns([1.0, 1.0], 4, 10))
+
+
+@pytest.mark.parametrize("env_id", ["FrozenLake-v1", "Taxi-v4"])
+def test_learner_and_ecm_run_on_other_gymnasium_envs(env_id):
+    """The same agent runs on FrozenLake and Taxi."""
+    env = gymnasium.make(env_id, max_episode_steps=100)
+    n_s, n_a = env.observation_space.n, env.action_space.n
+    agent = ECMAgent(QLearner(n_s, n_a), Mixture([1.0]), epsilon=0.2)
+    frame = run_episodes(env, agent, 5, np.random.default_rng(0))
+    assert list(frame.columns) == ["episode", "return", "length", "learning_steps"]
+    assert frame["learning_steps"].iloc[-1] == frame["length"].sum()
+
+
+def test_mismatches_are_value_errors():
+    """Wrong source counts, action counts and spaces are refused at the door."""
+    learner = QLearner(48, 4)
+    with pytest.raises(ValueError, match="sources"):
+        ECMAgent(learner, Mixture([1.0, 1.0]))
+    with pytest.raises(ValueError, match="actions"):
+        ECMAgent(learner, Mixture([1.0, 1.0]), [FunctionSkill(lambda s: 0, 3)])
+    env = gymnasium.make("Taxi-v4")
+    with pytest.raises(ValueError, match="environment has"):
+        run_episodes(env, ECMAgent(learner, Mixture([1.0])), 1, np.random.default_rng(0))
+    with pytest.raises(ValueError, match="Discrete"):
+        run_episodes(
+            gymnasium.make("CartPole-v1"),
+            ECMAgent(learner, Mixture([1.0])),
+            1,
+            np.random.default_rng(0),
+        )
