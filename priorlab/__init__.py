@@ -31,9 +31,12 @@ _EXPORTS = {
     "three_state_mdp": "priorlab.mdp",
     # envs
     "FiniteMDPEnv": "priorlab.envs",
+    "TagGame": "priorlab.envs",
+    "TagConfig": "priorlab.envs",
     # learners
     "QLearner": "priorlab.learners",
     "q_learning_update": "priorlab.learners",
+    "LinearQ": "priorlab.learners",
     # skills
     "Skill": "priorlab.skills",
     "FunctionSkill": "priorlab.skills",
@@ -42,6 +45,7 @@ _EXPORTS = {
     # ecm
     "ECM": "priorlab.ecm",
     "Mixture": "priorlab.ecm",
+    "Multiplexor": "priorlab.ecm",
     # paper
     "paper_facts": "priorlab.paper",
 }

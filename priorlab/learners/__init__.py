@@ -7,6 +7,7 @@ _EXPORTS = {
     "q_learning_update": ".tabular",
     "greedy_distribution": ".tabular",
     "epsilon_greedy_distribution": ".tabular",
+    "LinearQ": ".linear_q",
     "semi_gradient_td_update": ".linear",
     "td_error": ".linear",
     "importance_ratio": ".linear",
