@@ -46,6 +46,9 @@ _EXPORTS = {
     "ECM": "priorlab.ecm",
     "Mixture": "priorlab.ecm",
     "Multiplexor": "priorlab.ecm",
+    # the agent of Fig. 6 on any discrete Gymnasium env
+    "ECMAgent": "priorlab.agent",
+    "run_episodes": "priorlab.agent",
     # paper
     "paper_facts": "priorlab.paper",
 }
