@@ -1,25 +1,13 @@
-"""The reference solutions of notebook 01 pass its checkers; wrong answers do not, nothing raises."""
-
-import re
-from pathlib import Path
+"""Notebook 01: the reference solutions pass the checkers; wrong answers fail, nothing raises."""
 
 import pytest
 
 from priorlab.exercises import nb01
 
-SOLUTIONS = Path(__file__).resolve().parent.parent / "notebooks" / "solutions" / "01-solutions.md"
 
-
-def _solution_namespace():
-    namespace = {}
-    for block in re.findall(r"```python\n(.*?)```", SOLUTIONS.read_text(), flags=re.S):
-        exec(block, namespace)  # the solutions file is ours, not user input
-    return namespace
-
-
-def test_reference_solutions_pass(capsys):
+def test_reference_solutions_pass(capsys, solutions):
     """Both reference answers are accepted."""
-    ns = _solution_namespace()
+    ns = solutions("01")
     assert nb01.check_policy_values(ns["answer_1"])
     assert nb01.check_gamma_threshold(ns["answer_2"])
     assert "Correct" in capsys.readouterr().out

@@ -1,25 +1,13 @@
 """Notebook 02: the reference solutions pass the checkers; wrong answers fail, nothing raises."""
 
-import re
-from pathlib import Path
-
 import pytest
 
 from priorlab.exercises import nb02
 
-SOLUTIONS = Path(__file__).resolve().parent.parent / "notebooks" / "solutions" / "02-solutions.md"
 
-
-def _solution_namespace():
-    namespace = {}
-    for block in re.findall(r"```python\n(.*?)```", SOLUTIONS.read_text(), flags=re.S):
-        exec(block, namespace)  # the solutions file is ours, not user input
-    return namespace
-
-
-def test_reference_solutions_pass(capsys):
+def test_reference_solutions_pass(capsys, solutions):
     """All three reference answers are accepted."""
-    ns = _solution_namespace()
+    ns = solutions("02")
     assert nb02.check_two_state_threshold(ns["answer_1"])
     assert nb02.check_tvr_threshold(ns["answer_2"])
     assert nb02.check_baird_beta_threshold(ns["answer_3"])
