@@ -79,6 +79,7 @@ __all__ = [
     "run_tsitsiklis_van_roy",
     "measured_gamma_threshold",
     "run_baird",
+    "final_weight_norms",
     "run_beta_sweep",
     "expected_growth_table",
     "summarise_sweep",
@@ -498,6 +499,19 @@ def run_baird(
     )
 
 
+def final_weight_norms(weights: pd.DataFrame) -> dict[str, float]:
+    """``||w||`` at the last step of each method of a :func:`run_baird` table.
+
+    Returns:
+        Method name -> the norm of its final weight vector.
+    """
+    last = weights[weights["step"] == weights["step"].max()]
+    return {
+        str(method): float(np.linalg.norm(rows.sort_values("component")["w"].to_numpy()))
+        for method, rows in last.groupby("method")
+    }
+
+
 def run_beta_sweep(config: DivergenceConfig, seed: int = 0) -> pd.DataFrame:
     """Semi-gradient off-policy TD(0) on Baird's problem for every ``beta`` and run.
 
@@ -913,10 +927,7 @@ def reproduce(
     exact_discrete = beta_threshold_from_eigenvalues(problem, config.alpha)
     progress(f"divergence: beta sweep done ({len(config.betas)} betas x {config.runs} runs)")
 
-    def final_norm(frame: pd.DataFrame, method: str) -> float:
-        rows = frame[(frame["method"] == method) & (frame["step"] == frame["step"].max())]
-        return float(np.linalg.norm(rows.sort_values("component")["w"].to_numpy()))
-
+    norms_off, norms_on = final_weight_norms(fig_off), final_weight_norms(fig_on)
     last = sweep["step"].max()
     at = table.set_index("beta")
     eps = config.tvr_epsilons[len(config.tvr_epsilons) // 2]
@@ -939,9 +950,9 @@ def reproduce(
         "gamma": config.gamma,
         "alpha": config.alpha,
         "figure_steps": config.figure_steps,
-        "baird_td_norm_fig_11_2": final_norm(fig_off, "semi-gradient TD(0)"),
-        "baird_dp_norm_fig_11_2": final_norm(fig_off, "semi-gradient DP"),
-        "baird_onpolicy_td_norm_fig_steps": final_norm(fig_on, "semi-gradient TD(0)"),
+        "baird_td_norm_fig_11_2": norms_off["semi-gradient TD(0)"],
+        "baird_dp_norm_fig_11_2": norms_off["semi-gradient DP"],
+        "baird_onpolicy_td_norm_fig_steps": norms_on["semi-gradient TD(0)"],
         "baird_onpolicy_fixed_point": on_policy_fixed_point(problem).tolist(),
         "baird_onpolicy_fixed_point_error": on_policy_fixed_point_error(
             problem, config.alpha, 10 * config.sweep_steps
