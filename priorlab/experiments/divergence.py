@@ -669,15 +669,25 @@ def figure_baird_star():
             "connectionstyle": "arc3,rad=1.2",
         },
     )
-    ax.annotate(
-        "",
-        xy=(-1.0, 3.05),
-        xytext=(1.0, 3.05),
-        arrowprops={"arrowstyle": "<->", "lw": 1.2, "ls": "--", "color": "tab:orange"},
-    )
+    # Dashed: from every state to the six upper states; drawn as a bus above the upper row,
+    # fed from the lower state (the upper states reach it directly).
+    bus = top + 1.0
+    ax.plot([xs[0], xs[-1]], [bus, bus], ls="--", lw=1.2, color="tab:orange")
+    for x in xs:
+        ax.annotate(
+            "",
+            xy=(x, top + 0.62),
+            xytext=(x, bus),
+            arrowprops={"arrowstyle": "->", "lw": 1.2, "ls": "--", "color": "tab:orange"},
+        )
+    ax.plot([5.9, 5.9, 0.75], [bus, bottom, bottom], ls="--", lw=1.2, color="tab:orange")
+    ax.plot([xs[-1], 5.9], [bus, bus], ls="--", lw=1.2, color="tab:orange")
+    for i, x in enumerate(xs):
+        ax.text(x - 0.75, top + 0.55, str(i + 1), fontsize=8, color="grey")
+    ax.text(-0.95, bottom + 0.6, "7", fontsize=8, color="grey")
     ax.text(
         0,
-        3.35,
+        bus + 0.25,
         "dashed: to one of the six upper states, each w.p. 1/6 (from every state)",
         ha="center",
         fontsize=9,
@@ -692,15 +702,15 @@ def figure_baird_star():
         color="tab:blue",
     )
     ax.text(
-        5.9,
+        -5.9,
         -0.3,
         "$b$: dashed 6/7, solid 1/7\n$\\pi$: solid always\nreward 0, $\\gamma = 0.99$",
         fontsize=9,
-        ha="right",
+        ha="left",
         va="top",
     )
-    ax.set_xlim(-6, 6)
-    ax.set_ylim(-3.3, 3.8)
+    ax.set_xlim(-6, 6.2)
+    ax.set_ylim(-3.3, bus + 0.8)
     ax.set_aspect("equal")
     ax.axis("off")
     ax.set_title("Baird's counterexample (Sutton & Barto Fig. 11.1)")
