@@ -31,6 +31,7 @@ _EXPORTS = {
     "three_state_mdp": "priorlab.mdp",
     # envs
     "FiniteMDPEnv": "priorlab.envs",
+    "GridWorld": "priorlab.envs",
     "TagGame": "priorlab.envs",
     "TagConfig": "priorlab.envs",
     # learners
@@ -42,6 +43,9 @@ _EXPORTS = {
     "FunctionSkill": "priorlab.skills",
     "TabularSkill": "priorlab.skills",
     "UniformSkill": "priorlab.skills",
+    "ObstacleAvoidance": "priorlab.skills",
+    "GoalHoming": "priorlab.skills",
+    "load_skill": "priorlab.skills",
     # ecm
     "ECM": "priorlab.ecm",
     "Mixture": "priorlab.ecm",

@@ -10,6 +10,7 @@ from priorlab._lazy import lazy_exports
 
 _EXPORTS = {
     "FiniteMDPEnv": ".finite",
+    "GridWorld": ".gridworld",
     "TagGame": ".tag",
     "TagConfig": ".tag",
     "BairdEnv": ".baird",
@@ -25,6 +26,7 @@ __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 #: Environment ids and their entry points; every one is tested with Gymnasium's ``check_env``.
 ENV_IDS = {
     "priorlab/FiniteMDP-v0": "priorlab.envs.finite:FiniteMDPEnv",
+    "priorlab/GridWorld-v0": "priorlab.envs.gridworld:GridWorld",
     "priorlab/TagGame-v0": "priorlab.envs.tag:TagGame",
     "priorlab/Baird-v0": "priorlab.envs.baird:BairdEnv",
 }

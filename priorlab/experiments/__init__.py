@@ -19,6 +19,7 @@ from types import ModuleType
 #: Experiment name -> module, in the order ``priorlab reproduce`` runs them.
 EXPERIMENTS: dict[str, str] = {
     "mdp": "priorlab.experiments.mdp",
+    "gridworld": "priorlab.experiments.gridworld",
     "tag": "priorlab.experiments.tag",
     "divergence": "priorlab.experiments.divergence",
 }

@@ -9,6 +9,9 @@ _EXPORTS = {
     "UniformSkill": ".base",
     "check_distribution": ".base",
     "tabulate": ".base",
+    "ObstacleAvoidance": ".gridworld",
+    "GoalHoming": ".gridworld",
+    "load_skill": ".gridworld",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

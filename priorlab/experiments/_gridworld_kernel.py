@@ -1,0 +1,325 @@
+"""Compiled (numba) form of the grid-world learning loop of :mod:`priorlab.experiments.gridworld`.
+
+This module is the fast form; the readable reference form is
+:func:`priorlab.experiments.gridworld.run_reference`. Both consume the run's
+``np.random.Generator`` in exactly the same order (one ``random()`` draw per sample, per
+epsilon test, per tie broken), so for the same seed they give bit-for-bit the same results;
+``tests/test_experiments_gridworld.py`` checks it.
+
+Every piece of the algorithm is one small ``@njit`` function named after the paper's concept,
+so a new ECM rule is a new code in :func:`mix_sources` / :func:`select_action` plus its branch:
+
+* :func:`p0_row` -- the learner's own distribution ``p_0^t(.|s)`` (greedy with ties, or
+  epsilon-greedy), as :func:`priorlab.learners.tabular.greedy_distribution` /
+  :func:`~priorlab.learners.tabular.epsilon_greedy_distribution`;
+* :func:`mix_sources` -- ``p_ECM = w^T p / sum w`` (Sec. 4.2.1), as
+  :meth:`priorlab.ecm.ECM.distribution`;
+* :func:`select_action` -- the selection rules of :class:`priorlab.ecm.Mixture`;
+* :func:`q_update` -- Eq. (1), as :func:`priorlab.learners.tabular.q_learning_update`;
+* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking;
+* :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "P0_GREEDY",
+    "P0_EPSILON_GREEDY",
+    "RULE_SAMPLE",
+    "RULE_EPSILON_GREEDY",
+    "STOP_NEVER",
+    "STOP_OPTIMAL",
+    "STOP_CERTIFIED",
+    "run_agent",
+    "evaluate_greedy",
+    "greedy_is_optimal",
+]
+
+#: Codes of the learner's own distribution p_0.
+P0_GREEDY = 0
+P0_EPSILON_GREEDY = 1
+#: Codes of the ECM's selection rule.
+RULE_SAMPLE = 0
+RULE_EPSILON_GREEDY = 1
+#: Codes of the early-stopping rule of a run.
+STOP_NEVER = 0
+STOP_OPTIMAL = 1
+STOP_CERTIFIED = 2
+
+
+@njit(cache=True, nogil=True)
+def index_from_uniform(p: np.ndarray, u: float) -> int:
+    """Inverse-CDF index, exactly :func:`priorlab.sampling.index_from_uniform`."""
+    c = 0.0
+    last = 0
+    for i in range(p.shape[0]):
+        if p[i] > 0.0:
+            last = i
+            c += p[i]
+            if u < c:
+                return i
+    return last
+
+
+@njit(cache=True, nogil=True)
+def uniform_argmax(gen: np.random.Generator, values: np.ndarray) -> int:
+    """Index of the largest value, ties by one draw: :func:`priorlab.sampling.uniform_argmax`."""
+    best = values[0]
+    for i in range(1, values.shape[0]):
+        if values[i] > best:
+            best = values[i]
+    n_ties = 0
+    first = 0
+    for i in range(values.shape[0]):
+        if values[i] == best:
+            if n_ties == 0:
+                first = i
+            n_ties += 1
+    if n_ties == 1:
+        return first
+    k = int(gen.random() * n_ties)
+    for i in range(values.shape[0]):
+        if values[i] == best:
+            if k == 0:
+                return i
+            k -= 1
+    return first
+
+
+@njit(cache=True, nogil=True)
+def p0_row(q_row: np.ndarray, kind: int, epsilon: float, out: np.ndarray) -> None:
+    """Write the learner's own distribution ``p_0(.|s)`` into ``out``."""
+    best = q_row[0]
+    for i in range(1, q_row.shape[0]):
+        if q_row[i] > best:
+            best = q_row[i]
+    n_best = 0
+    for i in range(q_row.shape[0]):
+        if q_row[i] == best:
+            n_best += 1
+    n = q_row.shape[0]
+    for i in range(n):
+        g = 1.0 / n_best if q_row[i] == best else 0.0
+        if kind == P0_EPSILON_GREEDY:
+            out[i] = (1.0 - epsilon) * g + epsilon / n
+        else:
+            out[i] = g
+
+
+@njit(cache=True, nogil=True)
+def mix_sources(p_sources: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
+    """``p_ECM = w^T p / sum_j w_j`` (Sec. 4.2.1) into ``out``; ``p_sources[j]`` is ``p_j``."""
+    w_sum = 0.0
+    for j in range(weights.shape[0]):
+        w_sum += weights[j]
+    for a in range(p_sources.shape[1]):
+        acc = 0.0
+        for j in range(weights.shape[0]):
+            acc += weights[j] * p_sources[j, a]
+        out[a] = acc / w_sum
+
+
+@njit(cache=True, nogil=True)
+def select_action(gen: np.random.Generator, p_ecm: np.ndarray, rule: int, epsilon: float) -> int:
+    """The ECM's selection rule, exactly :meth:`priorlab.ecm.Mixture.select`."""
+    if rule == RULE_SAMPLE:
+        return index_from_uniform(p_ecm, gen.random())
+    if gen.random() < epsilon:
+        return int(gen.random() * p_ecm.shape[0])
+    return uniform_argmax(gen, p_ecm)
+
+
+@njit(cache=True, nogil=True)
+def q_update(
+    q: np.ndarray, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float, gamma: float
+) -> None:
+    """Eq. (1), exactly :func:`priorlab.learners.tabular.q_learning_update`."""
+    if terminal:
+        target = r
+    else:
+        m = q[s_next, 0]
+        for i in range(1, q.shape[1]):
+            if q[s_next, i] > m:
+                m = q[s_next, i]
+        target = r + gamma * m
+    q[s, a] = (1.0 - alpha) * q[s, a] + alpha * target
+
+
+@njit(cache=True, nogil=True)
+def evaluate_greedy(
+    gen: np.random.Generator,
+    q: np.ndarray,
+    next_state: np.ndarray,
+    terminal: np.ndarray,
+    start: int,
+    cap: int,
+) -> int:
+    """Steps the greedy policy (ties broken at random) takes from ``start`` to G, or ``cap``."""
+    s = start
+    for step in range(1, cap + 1):
+        a = uniform_argmax(gen, q[s])
+        if terminal[s, a]:
+            return step
+        s = next_state[s, a]
+    return cap
+
+
+@njit(cache=True, nogil=True)
+def greedy_is_optimal(
+    q: np.ndarray,
+    next_state: np.ndarray,
+    terminal: np.ndarray,
+    dist: np.ndarray,
+    start: int,
+    v_star: np.ndarray,
+    exact: bool,
+) -> bool:
+    """Whether every greedy path from ``start`` (every way of breaking ties) is a shortest path.
+
+    It is when every greedy action in every state those paths reach lowers the distance to G
+    (``dist``, from BFS on the model) by one. With ``exact`` the greedy value must moreover
+    equal ``v_star`` (the optimal value) in each of those states: the *certificate* of
+    :func:`priorlab.experiments.gridworld.certified`, after which no later update can make the
+    greedy policy from ``start`` suboptimal.
+    """
+    n = q.shape[0]
+    seen = np.zeros(n, dtype=np.bool_)
+    stack = np.empty(n, dtype=np.int64)
+    stack[0] = start
+    top = 1
+    seen[start] = True
+    while top > 0:
+        top -= 1
+        s = stack[top]
+        best = q[s, 0]
+        for i in range(1, q.shape[1]):
+            if q[s, i] > best:
+                best = q[s, i]
+        if exact and best != v_star[s]:
+            return False
+        for a in range(q.shape[1]):
+            if q[s, a] != best:
+                continue
+            if terminal[s, a]:
+                if dist[s] != 1:
+                    return False
+                continue
+            s2 = next_state[s, a]
+            if dist[s2] != dist[s] - 1:
+                return False
+            if not seen[s2]:
+                seen[s2] = True
+                stack[top] = s2
+                top += 1
+    return True
+
+
+@njit(cache=True, nogil=True)
+def run_agent(
+    gen: np.random.Generator,
+    next_state: np.ndarray,
+    reward: np.ndarray,
+    terminal: np.ndarray,
+    start: int,
+    skills: np.ndarray,
+    weights: np.ndarray,
+    alpha: float,
+    gamma: float,
+    q0: float,
+    p0_kind: int,
+    p0_epsilon: float,
+    rule: int,
+    epsilon: float,
+    budget: int,
+    eval_every: int,
+    eval_cap: int,
+    episode_cap: int,
+    dist: np.ndarray,
+    v_star: np.ndarray,
+    stop_rule: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One learning run of the agent: the fast form of ``run_reference``.
+
+    Args:
+        gen: The run's random generator.
+        next_state: Model ``next_state[s, a]``.
+        reward: Model ``reward[s, a]``.
+        terminal: Model ``terminal[s, a]``.
+        start: Start state.
+        skills: Tabulated skills, shape ``(K, S, A)`` (``K = 0`` for the tabula rasa agent).
+        weights: ``w_0..w_K``, ``w_0`` on the learner's own distribution.
+        alpha: Step size of Eq. (1).
+        gamma: Discount factor.
+        q0: Initial Q value.
+        p0_kind: :data:`P0_GREEDY` or :data:`P0_EPSILON_GREEDY`.
+        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``.
+        rule: :data:`RULE_SAMPLE` or :data:`RULE_EPSILON_GREEDY`.
+        epsilon: Epsilon of the epsilon-greedy selection rule.
+        budget: Learning steps (actions taken) in the run.
+        eval_every: Learning steps between evaluations (the first is at step 0).
+        eval_cap: Step cap of an evaluation run.
+        episode_cap: Step cap of a learning episode (0 for none).
+        dist: Distance to G of every state (BFS on the model).
+        v_star: Optimal value of every state (for the certificate).
+        stop_rule: :data:`STOP_NEVER` (run the whole budget), :data:`STOP_OPTIMAL` (stop at
+            the first evaluation point where every greedy path from S is shortest) or
+            :data:`STOP_CERTIFIED` (stop once that holds with exact values).
+
+    Returns:
+        ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, the greedy
+        policy's steps to G there, the final Q-table, and the learning steps taken.
+    """
+    n_states = next_state.shape[0]
+    n_actions = next_state.shape[1]
+    n_skills = skills.shape[0]
+    q = np.full((n_states, n_actions), q0)
+    n_evals = budget // eval_every + 1
+    eval_t = np.zeros(n_evals, dtype=np.int64)
+    eval_steps = np.zeros(n_evals, dtype=np.int64)
+    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
+    ep_s = np.empty(ep_cap, dtype=np.int64)
+    ep_a = np.empty(ep_cap, dtype=np.int64)
+    p_sources = np.empty((n_skills + 1, n_actions))
+    p_ecm = np.empty(n_actions)
+    s = start
+    ep_len = 0
+    k = 0
+    t = 0
+    while True:
+        if t % eval_every == 0:
+            eval_t[k] = t
+            eval_steps[k] = evaluate_greedy(gen, q, next_state, terminal, start, eval_cap)
+            k += 1
+            if stop_rule != STOP_NEVER and greedy_is_optimal(
+                q, next_state, terminal, dist, start, v_star, stop_rule == STOP_CERTIFIED
+            ):
+                break
+        if t >= budget:
+            break
+        p0_row(q[s], p0_kind, p0_epsilon, p_sources[0])
+        for j in range(n_skills):
+            for i in range(n_actions):
+                p_sources[j + 1, i] = skills[j, s, i]
+        mix_sources(p_sources, weights, p_ecm)
+        a = select_action(gen, p_ecm, rule, epsilon)
+        s2 = next_state[s, a]
+        q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
+        ep_s[ep_len] = s
+        ep_a[ep_len] = a
+        ep_len += 1
+        t += 1
+        if terminal[s, a] or ep_len >= ep_cap:
+            for i in range(ep_len - 1, -1, -1):
+                si = ep_s[i]
+                ai = ep_a[i]
+                q_update(
+                    q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma
+                )
+            ep_len = 0
+            s = start
+        else:
+            s = s2
+    return eval_t[:k].copy(), eval_steps[:k].copy(), q, t
