@@ -482,7 +482,6 @@ def _run_seed(config: TagExperimentConfig, seed: int, seq: np.random.SeedSequenc
     eval_game = config.game.with_setup(*config.eval_setup)
     for method, increments in config.methods().items():
         rng = np.random.default_rng(learn_seq)
-        start = time.perf_counter()
         w, log = run_curriculum(rng, increments, config.game, config.learning, config.carry_weights)
         result = evaluate(np.random.default_rng(eval_seq), eval_game, w, config.eval_games)
         k, n = result["scored"], result["games"]
@@ -503,7 +502,6 @@ def _run_seed(config: TagExperimentConfig, seed: int, seq: np.random.SeedSequenc
                 "learning_steps": int(log["steps"].sum()),
                 "learning_sim_days": float(log["sim_seconds"].sum()) / _SECONDS_PER_DAY,
                 "learning_scored": int(log["scored"].sum()),
-                "wall_seconds": time.perf_counter() - start,
             }
         )
     return rows
@@ -526,7 +524,7 @@ def run_experiment(
     Returns:
         One row per method x seed: ``method, seed, p_score, ci_low, ci_high, eval_games,
         eval_scored, eval_tagged, eval_out, eval_draws, learning_games, learning_steps,
-        learning_sim_days, learning_scored, wall_seconds``.
+        learning_sim_days, learning_scored``.
     """
     config = config if config is not None else TagExperimentConfig()
     if int(seed) < 0 or int(workers) < 1:
@@ -759,14 +757,17 @@ def scripted_score_rates(
 # priorlab reproduce tag
 
 
-def reproduce(out_dir: Path, options: ReproduceOptions, progress: Progress) -> dict[str, Any]:
+def reproduce(
+    out_dir: Path, options: ReproduceOptions, progress: Progress = quiet
+) -> dict[str, Any]:
     """Run Sec. 4.1 (both methods, ``options.runs`` seeds, default 10) and write ``tag/``.
 
     Writes ``tag/results.csv`` (one row per method x seed), ``tag/figure_9.png``,
     ``tag/figure_10.png`` and ``tag/summary.json``.
 
     Returns:
-        The summary (see :func:`summarize`), plus the configuration and the wall time.
+        The summary (see :func:`summarize`) and the configuration. Wall time goes to
+        ``progress`` only, so that the files are the same for the same seed.
     """
     config = TagExperimentConfig()
     if options.runs is not None:
@@ -777,7 +778,6 @@ def reproduce(out_dir: Path, options: ReproduceOptions, progress: Progress) -> d
     folder = ensure_dir(Path(out_dir) / "tag")
     paper = paper_facts("tag")
     summary = summarize(results)
-    summary["wall_seconds"] = wall
     summary["base_seed"] = int(options.seed)
     summary["config"] = {
         "game": config.game.as_dict(),

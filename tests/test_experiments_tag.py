@@ -1,0 +1,202 @@
+"""Tests of the tag-game experiment (Sec. 4.1): curriculum, Wilson interval, fast == reference."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from priorlab.envs.tag import SCORED, TagConfig
+from priorlab.experiments import tag
+from priorlab.experiments.common import ReproduceOptions
+from priorlab.experiments.tag import (
+    N_FEATURES,
+    Increment,
+    LearningConfig,
+    TagExperimentConfig,
+    paper_curriculum,
+    play_games,
+    play_games_reference,
+    run_curriculum,
+    run_experiment,
+    summarize,
+    tabula_rasa_curriculum,
+    wilson_interval,
+)
+from priorlab.learners.linear_q import LinearQ
+from priorlab.paper import paper_facts
+
+
+def test_wilson_interval_textbook_case():
+    """5 of 10: the textbook Wilson 95% interval is [0.2366, 0.7634]."""
+    low, high = wilson_interval(5, 10)
+    assert low == pytest.approx(0.2366, abs=1e-4) and high == pytest.approx(0.7634, abs=1e-4)
+
+
+def test_wilson_interval_at_the_papers_number():
+    """The paper's 0.5724 over its 2,500 games (1,431 scores): [0.5530, 0.5916] by hand."""
+    low, high = wilson_interval(1431, 2500)
+    assert low == pytest.approx(0.5530, abs=2e-4) and high == pytest.approx(0.5916, abs=2e-4)
+
+
+def test_wilson_interval_edges_and_errors():
+    """0 of n has lower bound 0; k outside 0..n raises."""
+    assert wilson_interval(0, 20)[0] == 0.0 and wilson_interval(20, 20)[1] == 1.0
+    with pytest.raises(ValueError):
+        wilson_interval(3, 2)
+    with pytest.raises(ValueError):
+        wilson_interval(0, 0)
+
+
+def test_curricula_are_the_papers():
+    """100 solo, 1,900 vs the Defender, 2,000 two Runners; baseline 4,000 two Runners."""
+    assert paper_curriculum() == (
+        Increment(1, False, 100),
+        Increment(1, True, 1900),
+        Increment(2, True, 2000),
+    )
+    assert tabula_rasa_curriculum() == (Increment(2, True, 4000),)
+    assert sum(i.games for i in paper_curriculum()) == paper_facts("tag")["tabula_rasa_games"]
+
+
+def _fake_play_games(calls):
+    def fake(rng, game, w, priors, n_games, learning, learn, t0=0):
+        calls.append({"w": w.copy(), "priors": None if priors is None else priors.copy()})
+        w[:] = len(calls)  # mark the learned weights with the increment number
+        return np.full(n_games, SCORED), np.full(n_games, 3), 0
+
+    return fake
+
+
+def test_curriculum_hands_each_greedy_controller_to_the_next(monkeypatch):
+    """Increment k+1's prior is increment k's learned weights; 1 -> 2 Runners copies Runner 0."""
+    calls = []
+    monkeypatch.setattr(tag, "play_games", _fake_play_games(calls))
+    incs = (Increment(1, False, 2), Increment(1, True, 3), Increment(2, True, 4))
+    w, log = run_curriculum(np.random.default_rng(0), incs, TagConfig(), LearningConfig())
+    assert calls[0]["priors"] is None and not calls[0]["w"].any()
+    assert calls[1]["priors"].shape == (1, 1, 8, N_FEATURES) and (calls[1]["priors"] == 1).all()
+    assert calls[2]["priors"].shape == (1, 2, 8, N_FEATURES) and (calls[2]["priors"] == 2).all()
+    assert not calls[2]["w"].any()  # a fresh learner: knowledge passes through the ECM only
+    assert (w == 3).all()
+    assert log["games"].tolist() == [2, 3, 4] and log["steps"].tolist() == [6, 9, 12]
+    assert log["n_runners"].tolist() == [1, 1, 2]
+
+
+def test_carry_weights_starts_from_the_previous_weights(monkeypatch):
+    """With carry_weights the learner also starts from the previous increment's weights."""
+    calls = []
+    monkeypatch.setattr(tag, "play_games", _fake_play_games(calls))
+    incs = (Increment(1, False, 1), Increment(2, True, 1))
+    run_curriculum(
+        np.random.default_rng(0), incs, TagConfig(), LearningConfig(), carry_weights=True
+    )
+    assert (calls[1]["w"] == 1).all()
+
+
+@pytest.mark.parametrize("learn", [True, False])
+def test_fast_equals_reference_for_one_seed(learn):
+    """The numba kernel and the readable loop give the same games and weights, bit for bit."""
+    learning = LearningConfig(period=3)
+    game = TagConfig()
+    prior_w = np.random.default_rng(7).normal(size=(1, 2, 8, N_FEATURES))
+    w = np.random.default_rng(8).normal(size=(2, 8, N_FEATURES)) * (0.0 if learn else 1.0)
+    learners = [LinearQ(N_FEATURES, 8, learning.alpha, learning.gamma) for _ in range(2)]
+    priors = [LinearQ(N_FEATURES, 8) for _ in range(2)]
+    for i in range(2):
+        learners[i].w = w[i].copy()
+        priors[i].w = prior_w[0, i].copy()
+    fast = play_games(
+        np.random.default_rng(3), game, w, prior_w if learn else None, 25, learning, learn
+    )
+    ref = play_games_reference(
+        np.random.default_rng(3), game, learners, [priors] if learn else [], 25, learning, learn
+    )
+    assert np.array_equal(fast[0], ref[0]) and np.array_equal(fast[1], ref[1])
+    assert fast[2] == ref[2]
+    for i in range(2):
+        assert np.array_equal(w[i], learners[i].w)
+
+
+def _small_config(seeds=2):
+    return TagExperimentConfig(
+        curriculum=paper_curriculum(scale=0.02),
+        baseline=tabula_rasa_curriculum(scale=0.02),
+        eval_games=40,
+        seeds=seeds,
+    )
+
+
+def test_run_experiment_is_tidy_and_reproducible():
+    """One row per method x seed; the same seed gives the same numbers."""
+    a = run_experiment(_small_config(), seed=4)
+    b = run_experiment(_small_config(), seed=4, workers=1)
+    cols = ["method", "seed", "p_score", "eval_scored", "learning_steps", "learning_sim_days"]
+    pd.testing.assert_frame_equal(a[cols], b[cols])
+    assert sorted(a["method"].unique()) == ["incremental", "tabula_rasa"] and len(a) == 4
+    assert (a["learning_games"] == 80).all()
+    assert np.allclose(a["learning_sim_days"], a["learning_steps"] / 86400.0)
+
+
+def test_summarize_by_hand():
+    """Mean P over seeds, Wilson CI of the pooled games, count of seeds where incremental wins."""
+    rows = []
+    for seed, (k_tr, k_inc) in enumerate([(3, 6), (5, 4), (2, 8)]):
+        for method, k in (("tabula_rasa", k_tr), ("incremental", k_inc)):
+            rows.append(
+                {
+                    "method": method,
+                    "seed": seed,
+                    "p_score": k / 10,
+                    "eval_scored": k,
+                    "eval_games": 10,
+                    "eval_tagged": 0,
+                    "eval_out": 0,
+                    "eval_draws": 10 - k,
+                    "learning_sim_days": 1.0 + seed,
+                }
+            )
+    s = summarize(pd.DataFrame(rows))
+    assert s["tabula_rasa"]["p_score"] == pytest.approx(1 / 3)
+    assert s["incremental"]["ci95"] == list(wilson_interval(18, 30))
+    assert s["incremental_better_seeds"] == 2 and s["incremental"]["seeds"] == 3
+    assert s["tabula_rasa"]["learning_sim_days"] == pytest.approx(2.0)
+
+
+def test_reproduce_writes_results_and_report(tmp_path):
+    """reproduce writes results.csv, both figures and summary.json; the report cites the paper."""
+    summary = tag.reproduce(tmp_path, ReproduceOptions(seed=1, runs=1), lambda m: None)
+    folder = tmp_path / "tag"
+    for name in ("results.csv", "figure_9.png", "figure_10.png", "summary.json"):
+        assert (folder / name).is_file()
+    saved = json.loads((folder / "summary.json").read_text())
+    for method in ("tabula_rasa", "incremental"):
+        assert set(saved[method]) >= {"p_score", "ci95", "seeds", "learning_sim_days"}
+    assert saved["incremental_better_seeds"] in (0, 1)
+    text = tag.report_section(summary, paper_facts())
+    assert "0.2916" in text and "0.5724" in text and "9.6" in text and "3.6" in text
+    assert "tag/figure_9.png" in text
+
+
+def test_game_is_hard_but_winnable():
+    """A straight-in Runner never beats the Defender; the hand-written dodger usually does."""
+    rates = tag.scripted_score_rates(TagConfig(n_runners=1), np.random.default_rng(0), 40)
+    assert rates["straight_in"] == 0.0 and rates["dodger"] > 0.8
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: Increment(3, True, 10), "1 or 2"),
+        (lambda: Increment(1, True, 0), "games"),
+        (lambda: LearningConfig(alpha=0.0), "alpha"),
+        (lambda: LearningConfig(period=0), "period"),
+        (lambda: TagExperimentConfig(curriculum=()), "curriculum"),
+        (lambda: TagExperimentConfig(curriculum=(Increment(1, True, 5),)), "evaluation"),
+        (lambda: TagExperimentConfig(seeds=0), "seeds"),
+    ],
+)
+def test_bad_configuration_is_refused(make, match):
+    """Bad increments or settings raise ValueError naming the problem."""
+    with pytest.raises(ValueError, match=match):
+        make()
