@@ -97,6 +97,9 @@ __all__ = [
 
 NAME = "divergence"
 
+#: Subscript digits for figure labels (plain text renders much faster than mathtext).
+_SUB = "₀₁₂₃₄₅₆₇₈₉"
+
 
 def _default_betas() -> tuple[float, ...]:
     coarse = np.round(np.arange(0.0, 1.0001, 0.05), 4)
@@ -646,7 +649,7 @@ def figure_baird_star():
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     xs = np.linspace(-5, 5, 6)
     top, bottom = 2.0, -1.5
-    labels = [f"$2w_{i + 1}+w_8$" for i in range(6)]
+    labels = [f"2w{_SUB[i + 1]} + w₈" for i in range(6)]
     for x, label in zip(xs, labels, strict=True):
         ax.add_patch(plt.Circle((x, top), 0.62, fill=False, lw=1.5))
         ax.text(x, top, label, ha="center", va="center", fontsize=9)
@@ -657,7 +660,7 @@ def figure_baird_star():
             arrowprops={"arrowstyle": "->", "lw": 1.2, "color": "tab:blue"},
         )
     ax.add_patch(plt.Circle((0.0, bottom), 0.7, fill=False, lw=1.5))
-    ax.text(0.0, bottom, "$w_7+2w_8$", ha="center", va="center", fontsize=9)
+    ax.text(0.0, bottom, "w₇ + 2w₈", ha="center", va="center", fontsize=9)
     ax.annotate(
         "",
         xy=(0.45, bottom - 0.55),
@@ -704,7 +707,7 @@ def figure_baird_star():
     ax.text(
         -5.9,
         -0.3,
-        "$b$: dashed 6/7, solid 1/7\n$\\pi$: solid always\nreward 0, $\\gamma = 0.99$",
+        "b: dashed 6/7, solid 1/7\nπ: solid always\nreward 0, γ = 0.99",
         fontsize=9,
         ha="left",
         va="top",
@@ -740,7 +743,7 @@ def figure_two_state(two_state: pd.DataFrame, tvr: pd.DataFrame):
         "o",
         color="k",
         ms=4,
-        label=f"w -> 2w, TD(0), $\\alpha$ = {alpha:g}: $1+\\alpha(2\\gamma-1)$",
+        label=f"w → 2w, TD(0), α = {alpha:g}: 1 + α(2γ − 1)",
     )
     for eps, rows in tvr.groupby("epsilon"):
         line = ax.plot(rows["gamma"], rows["closed_form"], lw=1)[0]
@@ -750,11 +753,11 @@ def figure_two_state(two_state: pd.DataFrame, tvr: pd.DataFrame):
             "s",
             ms=3.5,
             color=line.get_color(),
-            label=f"T&VR, LS-DP, $\\epsilon$ = {eps:g}: $(6-4\\epsilon)\\gamma/5$",
+            label=f"T&VR, LS-DP, ε = {eps:g}: (6 − 4ε)γ/5",
         )
     ax.axhline(1.0, color="grey", ls=":")
-    ax.set_xlabel("$\\gamma$")
-    ax.set_ylabel("$w_{k+1} / w_k$")
+    ax.set_xlabel("γ")
+    ax.set_ylabel("w(k+1) / w(k)")
     ax.set_title("Growth per update (above 1: divergence)")
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -778,7 +781,7 @@ def figure_trajectories(weights: pd.DataFrame, title: str | None = None):
     for ax, method in zip(axes[0], methods, strict=True):
         rows = weights[weights["method"] == method]
         for comp, c in rows.groupby("component"):
-            ax.plot(c["step"], c["w"], lw=1.2, label=f"$w_{comp}$")
+            ax.plot(c["step"], c["w"], lw=1.2, label=f"w{_SUB[comp]}")
         ax.set_title(method)
         ax.set_xlabel("steps" if "TD" in method else "sweeps")
         ax.axhline(0.0, color="grey", lw=0.5)
@@ -843,7 +846,7 @@ def figure_beta_sweep(
         expected["beta"], expected["w_norm_final"], "--", color="k", lw=1, label="expected update"
     )
     w0_norm = float(np.linalg.norm(baird_counterexample().w0))
-    ax.axhline(w0_norm, color="grey", ls=":", label="$||w_0||$")
+    ax.axhline(w0_norm, color="grey", ls=":", label="‖w₀‖")
     for a in (ax, ax2):
         a.axvline(exact_threshold, color="k", lw=0.8)
         if np.isfinite(measured_threshold):
@@ -859,12 +862,12 @@ def figure_beta_sweep(
             color="tab:red",
             fontsize=8,
         )
-    ax.set_ylabel(f"$||w||$ after {last:,} steps")
+    ax.set_ylabel(f"‖w‖ after {last:,} steps")
     ax.set_title("ECM behaviour Mixture([beta, 1 - beta]) over (target, static controller)")
     ax.legend(fontsize=8, loc="lower left")
     ax2.plot(expected["beta"], expected["rate"], "k-", lw=1)
     ax2.axhline(0.0, color="grey", lw=0.5)
-    ax2.set_ylabel("max Re $\\lambda(A(\\beta))$")
+    ax2.set_ylabel("max Re λ(A(β))")
     ax2.set_xlabel("beta: ECM weight on the learner (0 = off-policy, 1 = on-policy)")
     fig.tight_layout()
     return fig
