@@ -31,6 +31,8 @@ _EXPORTS = {
     "three_state_mdp": "priorlab.mdp",
     # envs
     "FiniteMDPEnv": "priorlab.envs",
+    "BairdEnv": "priorlab.envs",
+    "baird_counterexample": "priorlab.envs",
     "GridWorld": "priorlab.envs",
     "TagGame": "priorlab.envs",
     "TagConfig": "priorlab.envs",

@@ -33,7 +33,7 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -54,7 +54,7 @@ from priorlab.envs.counterexamples import (
     two_state_gamma_threshold,
     two_state_growth_factor,
 )
-from priorlab.experiments.common import ReproduceOptions, quiet, spawn_generators
+from priorlab.experiments.common import Progress, ReproduceOptions, quiet, spawn_generators
 from priorlab.learners.linear import (
     expected_td_matrix,
     least_squares_dp_step,
@@ -65,6 +65,9 @@ from priorlab.learners.linear import (
     semi_gradient_td_update,
     stationary_distribution,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "DivergenceConfig",
@@ -228,7 +231,9 @@ def expected_update_matrix(problem: BairdCounterexample, beta: float) -> np.ndar
     return A
 
 
-def expected_growth_rate(problem: BairdCounterexample, beta: float, alpha: float | None = None):
+def expected_growth_rate(
+    problem: BairdCounterexample, beta: float, alpha: float | None = None
+) -> float:
     """How fast the expected update grows the weights, per update.
 
     Only the part of ``w`` the features see can change (every update is a combination of
@@ -638,7 +643,7 @@ def measured_beta_threshold(summary: pd.DataFrame) -> float:
 # --- Figures --------------------------------------------------------------------------------
 
 
-def figure_baird_star():
+def figure_baird_star() -> Figure:
     """Baird's star (S&B Fig. 11.1): six upper states, the lower state, both actions.
 
     Returns:
@@ -721,7 +726,7 @@ def figure_baird_star():
     return fig
 
 
-def figure_two_state(two_state: pd.DataFrame, tvr: pd.DataFrame):
+def figure_two_state(two_state: pd.DataFrame, tvr: pd.DataFrame) -> Figure:
     """Growth factor per update against ``gamma``: measured (points) and closed form (lines).
 
     Args:
@@ -764,7 +769,7 @@ def figure_two_state(two_state: pd.DataFrame, tvr: pd.DataFrame):
     return fig
 
 
-def figure_trajectories(weights: pd.DataFrame, title: str | None = None):
+def figure_trajectories(weights: pd.DataFrame, title: str | None = None) -> Figure:
     """The components ``w_1..w_8`` against steps, one panel per method (S&B Fig. 11.2 style).
 
     Args:
@@ -793,7 +798,7 @@ def figure_trajectories(weights: pd.DataFrame, title: str | None = None):
     return fig
 
 
-def figure_11_2(weights: pd.DataFrame):
+def figure_11_2(weights: pd.DataFrame) -> Figure:
     """S&B Fig. 11.2: off-policy semi-gradient TD(0) and semi-gradient DP diverge (``beta = 0``).
 
     Args:
@@ -812,7 +817,7 @@ def figure_beta_sweep(
     expected: pd.DataFrame,
     measured_threshold: float,
     exact_threshold: float,
-):
+) -> Figure:
     """``||w||`` after the sweep's steps against the ECM weight ``beta``, and the exact rates.
 
     Args:
@@ -898,7 +903,7 @@ def on_policy_fixed_point_error(problem: BairdCounterexample, alpha: float, n: i
 def reproduce(
     out_dir: Path,
     options: ReproduceOptions,
-    progress=quiet,
+    progress: Progress = quiet,
     config: DivergenceConfig | None = None,
 ) -> dict[str, Any]:
     """Run the divergence experiment and write ``out_dir/divergence/``.
