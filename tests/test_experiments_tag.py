@@ -200,3 +200,11 @@ def test_bad_configuration_is_refused(make, match):
     """Bad increments or settings raise ValueError naming the problem."""
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def test_custom_curriculum_drops_empty_steps():
+    """Zero games drop a step; the target task must have games."""
+    assert tag.custom_curriculum(0, 5, 7) == (Increment(1, True, 5), Increment(2, True, 7))
+    assert len(tag.custom_curriculum(1, 2, 3)) == 3
+    with pytest.raises(ValueError, match="two_runners"):
+        tag.custom_curriculum(5, 5, 0)

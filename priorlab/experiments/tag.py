@@ -71,6 +71,8 @@ __all__ = [
     "straight_in",
     "dodger",
     "scripted_score_rates",
+    "custom_curriculum",
+    "quick_comparison",
     "METHODS",
 ]
 
@@ -552,6 +554,59 @@ def _warm_up() -> None:
         LearningConfig(),
         learn=True,
     )
+
+
+def custom_curriculum(solo: int, vs_defender: int, two_runners: int) -> tuple[Increment, ...]:
+    """A three-step curriculum like the paper's, with other game counts (0 drops a step).
+
+    Args:
+        solo: Games of one Runner alone.
+        vs_defender: Games of one Runner vs the Defender.
+        two_runners: Games of two Runners vs the Defender (the target task, >= 1).
+
+    Returns:
+        The increments with a positive number of games, in the paper's order.
+
+    Raises:
+        ValueError: If a count is negative or ``two_runners < 1``.
+    """
+    counts = (int(solo), int(vs_defender), int(two_runners))
+    if min(counts) < 0 or counts[2] < 1:
+        raise ValueError(f"game counts must be >= 0 and two_runners >= 1; got {counts}")
+    setups = ((1, False), (1, True), (2, True))
+    return tuple(Increment(n, d, g) for (n, d), g in zip(setups, counts, strict=True) if g > 0)
+
+
+def quick_comparison(
+    curriculum: Sequence[Increment],
+    period: int | None = None,
+    seeds: int = 2,
+    eval_games: int = 500,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """A smaller experiment: ``curriculum`` vs tabula rasa with as many games (for widgets).
+
+    Args:
+        curriculum: The incremental method's increments.
+        period: Multiplexor period (default: :class:`LearningConfig`'s).
+        seeds: Seeds.
+        eval_games: Evaluation games per method and seed.
+        seed: Base seed.
+
+    Returns:
+        :func:`summarize` of the run.
+    """
+    curriculum = tuple(curriculum)
+    learning = LearningConfig() if period is None else LearningConfig(period=int(period))
+    total = sum(i.games for i in curriculum)
+    config = TagExperimentConfig(
+        learning=learning,
+        curriculum=curriculum,
+        baseline=(Increment(2, True, total),),
+        eval_games=int(eval_games),
+        seeds=int(seeds),
+    )
+    return summarize(run_experiment(config, seed=seed))
 
 
 # ---------------------------------------------------------------------------------------------

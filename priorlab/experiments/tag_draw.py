@@ -170,6 +170,7 @@ def animate_games(
     titles: Sequence[str],
     max_frames: int = 40,
     interval: int = 150,
+    dpi: int = 60,
 ):
     """Animate several games side by side (one panel each), as a matplotlib animation.
 
@@ -179,6 +180,7 @@ def animate_games(
         titles: Panel titles.
         max_frames: Frames at most (longer games are shown every k-th step).
         interval: Milliseconds per frame.
+        dpi: Resolution (small keeps an embedded animation small).
 
     Returns:
         A ``matplotlib.animation.FuncAnimation`` (``HTML(anim.to_jshtml())`` shows it inline).
@@ -191,7 +193,7 @@ def animate_games(
     frames = list(range(0, longest, stride))
     if frames[-1] != longest - 1:
         frames.append(longest - 1)
-    fig, axes = plt.subplots(1, len(games), figsize=(2.4 * len(games), 2.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(games), figsize=(2.4 * len(games), 2.6), squeeze=False, dpi=dpi)
     axes = axes[0]
 
     def draw(f: int) -> None:
