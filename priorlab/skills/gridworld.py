@@ -151,7 +151,7 @@ class GoalHoming(Skill):
 
     ``p(a|s) = exp(Q(s,a)/T) / sum_a' exp(Q(s,a')/T)`` over the Q-table learned on the homing
     world. With ``T = 1`` (the paper's) and Q-values in ``[-1, 1]`` this is a weak preference:
-    e.g. ``Q = (0.5, 0.45, 0.45)`` gives ``(0.35, 0.33, 0.33)``.
+    e.g. ``Q = (0.5, 0.45, 0.45)`` gives ``(0.345, 0.328, 0.328)``.
 
     Build it with :meth:`learn`, or from a Q-table. The homing world has the target world's size,
     so its states are the target world's states.

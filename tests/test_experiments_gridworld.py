@@ -1,0 +1,165 @@
+"""The grid-world experiment (Sec. 4.2): replay order, fast == reference, convergence, summary."""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from priorlab.experiments import gridworld as gw
+from priorlab.experiments.common import ReproduceOptions
+from priorlab.paper import paper_facts
+from priorlab.skills import FunctionSkill
+
+SMALL = "#######\n#S..#.#\n#..#..#\n#....G#\n#######\n"
+CORRIDOR = "######\n#S..G#\n######\n"
+
+
+@pytest.fixture(scope="module")
+def small():
+    """The small world prepared (GH learned) with the default config."""
+    return gw.prepare(SMALL, None, gw.GridConfig(), np.random.default_rng(0))
+
+
+def test_replay_runs_the_episode_in_reverse():
+    """One 3-step episode down a corridor gives Q(S, FWD) = gamma**2: only reverse replay can."""
+    config = gw.GridConfig(epsilon=0.0, eval_every=1000)
+    setup = gw.prepare(CORRIDOR, None, config, np.random.default_rng(0))
+    setup = replace(setup, world=gw.GridWorld.from_text(CORRIDOR, start_orientation="E"))
+    setup.skills["F"] = FunctionSkill(lambda s: 0, 3, "forward")
+    setup.tables["F"] = np.tile([1.0, 0.0, 0.0], (setup.world.n_states, 1))
+    agent = gw.AgentSpec("F", ("F",), (0.0, 1.0))
+    for runner in (gw.run_reference, gw.run_fast):
+        _, _, q, t = runner(
+            setup, agent, replace(config, stop="never"), np.random.default_rng(1), 3
+        )
+        s0 = setup.world.start_state
+        assert t == 3
+        assert q[s0, 0] == pytest.approx(0.9**2)
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        gw.GridConfig(),
+        gw.GridConfig(epsilon=0.1, rule="sample", p0="epsilon_greedy", p0_epsilon=0.2),
+        gw.GridConfig(alpha=0.5, gamma=0.95, episode_cap=40, stop="never", eval_cap=60),
+    ],
+)
+def test_fast_equals_reference_exactly(small, config):
+    """Same seed: the compiled kernel and the readable loop give identical evaluations and Q."""
+    for agent in gw.AGENTS:
+        for r in range(3):
+            a = gw.run_reference(small, agent, config, np.random.default_rng(r), 3000)
+            b = gw.run_fast(small, agent, config, np.random.default_rng(r), 3000)
+            np.testing.assert_array_equal(a[0], b[0])
+            np.testing.assert_array_equal(a[1], b[1])
+            np.testing.assert_array_equal(a[2], b[2])
+            assert a[3] == b[3]
+
+
+def test_certificate_is_safe(small):
+    """After a run stops at the certificate, running on never gives a non-optimal evaluation."""
+    config = gw.GridConfig()
+    for agent in gw.AGENTS:
+        for r in range(4):
+            t_stop, s_stop, _, taken = gw.run_fast(
+                small, agent, config, np.random.default_rng(r), 200_000
+            )
+            assert taken < 200_000, "expected the small world to be certified"
+            t_on, s_on, _, _ = gw.run_fast(
+                small,
+                agent,
+                replace(config, stop="never"),
+                np.random.default_rng(r),
+                taken + 20_000,
+            )
+            n = len(t_stop)
+            np.testing.assert_array_equal(t_on[:n], t_stop)
+            np.testing.assert_array_equal(s_on[:n], s_stop)
+            assert np.all(s_on[n - 1 :] == small.optimal)
+
+
+@pytest.mark.parametrize(
+    ("steps", "expected"),
+    [
+        ([30, 9, 7, 7, 7], 500),  # optimal from the third evaluation on
+        ([7, 7, 7], 0),  # optimal from the start
+        ([30, 7, 9, 7, 7], 750),  # a relapse resets the point
+        ([30, 7, 7, 9], None),  # not optimal at the end: not converged
+        ([], None),
+    ],
+)
+def test_convergence_definition(steps, expected):
+    """Converged = first evaluation from which every later one is optimal (here 7 steps)."""
+    t = np.arange(len(steps)) * 250
+    assert gw.convergence_step(t, np.array(steps), 7) == expected
+
+
+def test_learning_curves_and_summary_keys(small):
+    """A tiny experiment: tidy rows, curves with a band, every summary key the issue asks for."""
+    spec = gw.WorldSpec("7x5", SMALL, None, 3, 20_000)
+    results, setups = gw.run_experiment([spec], gw.GridConfig(), seed=1)
+    assert list(results.columns) == ["world", "agent", "run", "t", "steps", "optimal", "certified"]
+    assert set(results["agent"]) == {"TRA", "SBA"}
+    curves = gw.learning_curves(results, "7x5")
+    assert np.all(curves["low"] <= curves["mean"]) and np.all(curves["mean"] <= curves["high"])
+    summary = gw.summarise(results, setups)
+    for agent in ("TRA", "SBA"):
+        entry = summary["7x5"][agent]
+        for key in ("runs", "converged_runs", "convergence_steps_mean", "convergence_steps_median"):
+            assert key in entry
+        assert entry["runs"] == 3
+    assert "ratio_mean" in summary["7x5"]
+    again, _ = gw.run_experiment([spec], gw.GridConfig(), seed=1)
+    pd.testing.assert_frame_equal(results, again)
+
+
+def test_reproduce_on_a_user_map(tmp_path):
+    """--map runs one world keyed WxH and writes results.csv, the figure and summary.json."""
+    path = tmp_path / "mine.txt"
+    path.write_text(SMALL, encoding="utf-8")
+    summary = gw.reproduce(tmp_path / "out", ReproduceOptions(seed=2, runs=2, map_file=path))
+    folder = tmp_path / "out" / "gridworld"
+    assert (folder / "results.csv").is_file() and (folder / "figure_14_7x5.png").is_file()
+    on_disk = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    assert on_disk["7x5"]["TRA"]["runs"] == 2
+    assert summary["7x5"]["SBA"]["runs"] == 2
+    text = gw.report_section(on_disk, paper_facts())
+    assert "gridworld/figure_14_7x5.png" in text and "| 7x5 | TRA |" in text
+
+
+def test_report_section_sets_paper_numbers_beside_ours():
+    """The paper's numbers come from data/paper.json."""
+    summary = {
+        "10x10": {
+            "TRA": {
+                "runs": 30,
+                "converged_runs": 30,
+                "convergence_steps_mean": 5e4,
+                "convergence_steps_median": 1e4,
+            },
+            "SBA": {
+                "runs": 30,
+                "converged_runs": 30,
+                "convergence_steps_mean": 2e3,
+                "convergence_steps_median": 1e3,
+            },
+            "ratio_mean": 25.0,
+        }
+    }
+    text = gw.report_section(summary, paper_facts())
+    assert "< 2,500" in text and "~ 47,500" in text and "25.0" in text
+
+
+def test_config_and_agents_are_checked():
+    """Bad settings raise ValueError naming the field."""
+    with pytest.raises(ValueError, match="epsilon"):
+        gw.GridConfig(epsilon=2.0)
+    with pytest.raises(ValueError, match="rule"):
+        gw.GridConfig(rule="softmax")
+    with pytest.raises(ValueError, match="weights"):
+        gw.AgentSpec("X", ("OA",), (1.0,))
+    with pytest.raises(ValueError, match="same size"):
+        gw.prepare(SMALL, "#####\n#S.G#\n#####\n", gw.GridConfig(), np.random.default_rng(0))
