@@ -1002,7 +1002,7 @@ def reproduce(
         figure_trajectories(fig_on, "The same learners on-policy: beta = 1"),
     )
     write_figure(folder / "beta_sweep.png", figure_beta_sweep(sweep, expected, measured, exact))
-    summary["seconds"] = round(time.perf_counter() - start, 2)
+    progress(f"divergence: written in {time.perf_counter() - start:.1f} s")
     write_json(folder / "summary.json", summary)
     return summary
 
