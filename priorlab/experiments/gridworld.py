@@ -674,7 +674,9 @@ def summarise(results: pd.DataFrame, setups: dict[str, Setup] | None = None) -> 
     """Summary per world and agent: runs, converged runs, mean and median convergence step.
 
     ``ratio_mean`` is the TRA mean over the SBA mean (over converged runs); when some TRA runs
-    did not converge it is a lower bound (``ratio_is_lower_bound``).
+    did not converge it understates the gap (``ratio_is_lower_bound``). ``ratio_mean_floor``
+    counts a run that did not converge as converging at its last step (a floor on its true
+    step); ``ratio_median`` compares medians, which a few very slow runs do not dominate.
     """
     conv = convergence_table(results)
     summary: dict[str, Any] = {}
@@ -694,12 +696,22 @@ def summarise(results: pd.DataFrame, setups: dict[str, Setup] | None = None) -> 
                 "convergence_steps_mean": None if c.empty else float(c.mean()),
                 "convergence_steps_median": None if c.empty else float(c.median()),
                 "convergence_steps_max": None if c.empty else float(c.max()),
+                # runs that did not converge counted as converging at their last step: a floor
+                "convergence_steps_mean_floor": float(
+                    a["convergence_step"].fillna(a["steps_taken"].astype(float)).mean()
+                ),
                 "budget_steps_max": int(a["steps_taken"].max()),
             }
         tra, sba = entry.get("TRA"), entry.get("SBA")
         if tra and sba and tra["convergence_steps_mean"] and sba["convergence_steps_mean"]:
             entry["ratio_mean"] = tra["convergence_steps_mean"] / sba["convergence_steps_mean"]
             entry["ratio_is_lower_bound"] = tra["converged_runs"] < tra["runs"]
+            entry["ratio_median"] = (
+                tra["convergence_steps_median"] / sba["convergence_steps_median"]
+            )
+            entry["ratio_mean_floor"] = (
+                tra["convergence_steps_mean_floor"] / sba["convergence_steps_mean_floor"]
+            )
         summary[world] = entry
     return summary
 
@@ -722,14 +734,18 @@ def figure_14(results: pd.DataFrame, world: str, log: bool = True) -> Any:
     fig, ax = plt.subplots(figsize=(7, 4.2))
     colours = {"TRA": "tab:red", "SBA": "tab:blue"}
     for agent, c in curves.groupby("agent", sort=False):
-        x = c["t"].to_numpy() + (1 if log else 0)
+        if log:
+            c = c[c["t"] > 0]  # the evaluation before any learning has no place on a log axis
+        x = c["t"].to_numpy()
         ax.plot(x, c["mean"], label=agent, color=colours.get(agent))
-        ax.fill_between(x, c["low"].clip(lower=1), c["high"], alpha=0.2, color=colours.get(agent))
+        ax.fill_between(
+            x, c["low"].clip(lower=optimal), c["high"], alpha=0.2, color=colours.get(agent)
+        )
     ax.axhline(optimal, color="k", lw=0.8, ls="--", label=f"optimal ({optimal} steps)")
     if log:
         ax.set_xscale("log")
         ax.set_yscale("log")
-    ax.set_xlabel("learning steps" + (" (+1, log scale)" if log else ""))
+    ax.set_xlabel("learning steps" + (" (log scale)" if log else ""))
     ax.set_ylabel("steps to goal of the greedy policy")
     n = results[results["world"] == world].groupby("agent")["run"].nunique().max()
     ax.set_title(f"Fig. 14 ({world}): mean over {n} runs, 95% band")
@@ -812,7 +828,11 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
                 f"{_fmt(a['convergence_steps_mean'])} | {_fmt(a['convergence_steps_median'])} | "
                 f"{format_fact(fact) if fact else '-'} |"
             )
-    lines += ["", "| world | TRA / SBA (ours) | paper |", "| --- | ---: | --- |"]
+    lines += [
+        "",
+        "| world | TRA / SBA, means (ours) | medians (ours) | paper |",
+        "| --- | ---: | ---: | --- |",
+    ]
     for key in sizes:
         entry = summary[key]
         fact = facts.get("sizes", {}).get(key, {}).get("ratio")
@@ -822,7 +842,9 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             if ratio is None
             else f"{ratio:.1f}" + (" (lower bound)" if entry.get("ratio_is_lower_bound") else "")
         )
-        lines.append(f"| {key} | {text} | {format_fact(fact) if fact else '-'} |")
+        median = entry.get("ratio_median")
+        med = "-" if median is None else f"{median:.1f}"
+        lines.append(f"| {key} | {text} | {med} | {format_fact(fact) if fact else '-'} |")
     lines.append("")
     for key, path in summary.get("figures", {}).items():
         lines.append(f"![Fig. 14, {key}]({path})")
