@@ -390,19 +390,23 @@ def run_off_policy_td(
 class _RowSampler:
     """Row-wise :func:`priorlab.sampling.index_from_uniform` for a fixed stack of distributions.
 
-    The cumulative sums are taken once (``np.cumsum`` adds left to right, as the reference
-    does), so that sampling row ``i`` with uniform ``u`` costs one comparison per outcome.
+    The distributions are flattened to rows ``(n_rows, K)`` and their cumulative sums taken
+    once (``np.cumsum`` adds left to right, as the reference does). The reference returns the
+    first positive outcome ``i`` with ``u < cdf[i]``, or the last positive outcome when rounding
+    leaves ``u`` past the end; setting ``cdf`` to infinity at the last positive outcome makes
+    that the first ``i`` with ``u < cdf[i]`` in every case (zero-probability outcomes can never
+    come first: their ``cdf`` equals their predecessor's, or 0 before the first positive one).
     """
 
     def __init__(self, p: np.ndarray) -> None:
-        self.cdf = np.cumsum(p, axis=-1)
-        self.positive = p > 0.0
-        self.last = p.shape[-1] - 1 - np.argmax(self.positive[..., ::-1], axis=-1)
+        p = np.asarray(p, dtype=float).reshape(-1, np.shape(p)[-1])
+        self.cdf = np.cumsum(p, axis=1)
+        last = p.shape[1] - 1 - np.argmax(p[:, ::-1] > 0.0, axis=1)
+        self.cdf[np.arange(len(p)), last] = np.inf
 
-    def sample(self, index: tuple[np.ndarray, ...], u: np.ndarray) -> np.ndarray:
-        """Sample one outcome per run from rows ``p[index]`` with uniforms ``u``, shape ``(R,)``."""
-        hit = self.positive[index] & (u[:, None] < self.cdf[index])
-        return np.where(hit.any(axis=1), np.argmax(hit, axis=1), self.last[index])
+    def sample(self, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Sample one outcome per run from the flattened rows ``rows`` with uniforms ``u``."""
+        return np.argmax(u[:, None] < self.cdf[rows], axis=1)
 
 
 def run_off_policy_td_batch(
@@ -467,16 +471,17 @@ def run_off_policy_td_batch(
     records = np.empty((R, n_steps // record_every + 1, w0.size))
     w = np.tile(w0, (R, 1))
     records[:, 0] = w
-    starts = _RowSampler(np.broadcast_to(start, (R, start.size)))
-    actions = _RowSampler(behaviours)
-    transitions = _RowSampler(mdp.P)
-    s = starts.sample((runs,), np.array([rng.random() for rng in rngs]))
+    S, A = mdp.n_states, mdp.n_actions
+    starts = _RowSampler(start[None])
+    actions = _RowSampler(behaviours)  # row r * S + s is b_r(.|s)
+    transitions = _RowSampler(mdp.P)  # row s * A + a is p(s, a, .)
+    s = starts.sample(np.zeros(R, dtype=int), np.array([rng.random() for rng in rngs]))
     for t0 in range(0, n_steps, chunk):
         m = min(chunk, n_steps - t0)
         u = np.stack([rng.random(2 * m) for rng in rngs])
         for k in range(m):
-            a = actions.sample((runs, s), u[:, 2 * k])
-            s_next = transitions.sample((s, a), u[:, 2 * k + 1])
+            a = actions.sample(runs * S + s, u[:, 2 * k])
+            s_next = transitions.sample(s * A + a, u[:, 2 * k + 1])
             rho_t = target[s, a] / behaviours[runs, s, a]
             x_t, x_tp1 = features[s], features[s_next]
             delta_t = mdp.R[s, a, s_next] + gamma * (x_tp1 * w).sum(axis=1) - (x_t * w).sum(axis=1)
