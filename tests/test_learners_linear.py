@@ -188,3 +188,21 @@ def test_bad_arguments_raise_value_error():
         )
     with pytest.raises(ValueError, match="d must be"):
         expected_td_matrix(p.features, np.ones(7), np.eye(7), np.zeros(7), 0.9)
+
+
+def test_row_sampler_is_index_from_uniform():
+    """The batch inverse CDF picks what the reference picks, zeros and rounding included."""
+    from priorlab.learners.linear import _RowSampler
+    from priorlab.sampling import index_from_uniform
+
+    rng = np.random.default_rng(4)
+    p = rng.random((200, 5)) * (rng.random((200, 5)) < 0.6)
+    p[p.sum(axis=1) == 0, 2] = 1.0
+    p /= p.sum(axis=1, keepdims=True)
+    p[0] = [0.0, 0.3, 0.0, 0.7, 0.0]
+    sampler = _RowSampler(p)
+    rows = np.repeat(np.arange(200), 12)
+    u = rng.random(rows.size)
+    u[:12] = [0.0, 0.3, 0.2999999, 0.9999999999, 1.0, 1.5, 0.5, 0.7, 0.31, 0.0, 0.3, 0.99]
+    expected = [index_from_uniform(p[r], x) for r, x in zip(rows, u, strict=True)]
+    np.testing.assert_array_equal(sampler.sample(rows, u), expected)
