@@ -73,6 +73,7 @@ __all__ = [
     "scripted_score_rates",
     "custom_curriculum",
     "quick_comparison",
+    "show_quick_comparison",
     "METHODS",
 ]
 
@@ -607,6 +608,29 @@ def quick_comparison(
         seeds=int(seeds),
     )
     return summarize(run_experiment(config, seed=seed))
+
+
+def show_quick_comparison(
+    solo: int = 100, vs_defender: int = 1900, two_runners: int = 2000, period: int = 25
+) -> dict[str, Any]:
+    """Run :func:`quick_comparison` on :func:`custom_curriculum` and print P(score) (the widget).
+
+    Args:
+        solo: Games of one Runner alone.
+        vs_defender: Games of one Runner vs the Defender.
+        two_runners: Games of two Runners vs the Defender.
+        period: Multiplexor period.
+
+    Returns:
+        The summary.
+    """
+    start = time.perf_counter()
+    s = quick_comparison(custom_curriculum(solo, vs_defender, two_runners), period=period)
+    for m in METHODS:
+        low, high = s[m]["ci95"]
+        print(f"{_LABELS[m]:12s} P(score) = {s[m]['p_score']:.3f}  95% CI [{low:.3f}, {high:.3f}]")
+    print(f"({time.perf_counter() - start:.1f} s)")
+    return s
 
 
 # ---------------------------------------------------------------------------------------------
