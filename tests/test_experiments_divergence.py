@@ -117,7 +117,9 @@ def test_sweep_diverges_at_zero_and_not_at_one():
 def test_config_checks_at_the_door():
     """Bad settings raise ValueError."""
     with pytest.raises(ValueError, match="betas"):
-        dv.DivergenceConfig(betas=(0.5, 1.5))
+        dv.DivergenceConfig(betas=(0.0, 0.5, 1.5))
+    with pytest.raises(ValueError, match="include 0"):
+        dv.DivergenceConfig(betas=(0.5, 1.0))
     with pytest.raises(ValueError, match="multiple"):
         dv.DivergenceConfig(sweep_steps=1050, record_every=100)
     with pytest.raises(ValueError, match="gamma"):

@@ -122,7 +122,7 @@ class DivergenceConfig:
             slow growth just below the threshold shows.
         record_every: Keep ``w`` every this many steps in the sweep.
         betas: The ECM weights ``beta`` on the learner swept: steps of 0.05 over ``[0, 1]``,
-            and of 0.01 over ``[0.75, 0.95]`` where the threshold lies.
+            and of 0.01 over ``[0.75, 0.95]`` where the threshold lies; must include 0 and 1.
         runs: Independent runs (seeds) per ``beta``.
         two_state_alpha: Step size of the two-state example (S&B give none).
         two_state_gamma: Discount of the two-state example's headline growth factor.
@@ -156,6 +156,8 @@ class DivergenceConfig:
             raise ValueError("sweep_steps must be a multiple of record_every")
         if not self.betas or any(not 0.0 <= b <= 1.0 for b in self.betas):
             raise ValueError(f"betas must lie in [0, 1]; got {self.betas}")
+        if 0.0 not in self.betas or 1.0 not in self.betas:
+            raise ValueError("betas must include 0 (off-policy, Fig. 4) and 1 (on-policy, Fig. 3)")
 
 
 # --- The ECM view: behaviour = Mixture([beta, 1 - beta]) over (target, static) ------------
