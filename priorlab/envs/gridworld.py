@@ -388,6 +388,27 @@ class GridWorld(gymnasium.Env):
                     todo.append(s)
         return dist
 
+    def steps_from(self, state: int) -> np.ndarray:
+        """Fewest actions from ``state`` to every state (BFS on the model); -1 if unreachable.
+
+        ``steps_from(s)`` shows how far apart neighbouring *cells* can be as *states*: the cell
+        behind the agent is five actions away (four turns, then FWD).
+        """
+        m = self.model
+        dist = np.full(m.n_states, -1, dtype=np.int64)
+        dist[int(state)] = 0
+        todo = deque([int(state)])
+        while todo:
+            s = todo.popleft()
+            for a in range(3):
+                if m.terminal[s, a]:
+                    continue
+                s2 = int(m.next_state[s, a])
+                if dist[s2] < 0:
+                    dist[s2] = dist[s] + 1
+                    todo.append(s2)
+        return dist
+
     def optimal_path_length(self) -> int:
         """Fewest actions from the start state to G."""
         return int(self.distance_to_goal()[self.start_state])

@@ -57,6 +57,7 @@ __all__ = [
     "optimal_values",
     "certified",
     "evaluate_greedy",
+    "greedy_path",
     "run_reference",
     "run_fast",
     "learn_homing_q",
@@ -297,6 +298,26 @@ def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, c
             return step
         s = int(m.next_state[s, a])
     return cap
+
+
+def greedy_path(
+    q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int = 200
+) -> list[int]:
+    """The states an evaluation run visits: the greedy policy from S, ties at random, no learning.
+
+    Returns:
+        The visited states, S first, ending with the state that entered G (or after ``cap``).
+    """
+    m = world.model
+    s = m.start
+    path = [s]
+    for _ in range(cap):
+        a = uniform_argmax(rng, q[s])
+        if m.terminal[s, a]:
+            break
+        s = int(m.next_state[s, a])
+        path.append(s)
+    return path
 
 
 def run_reference(
