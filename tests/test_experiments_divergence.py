@@ -104,6 +104,28 @@ def test_summarise_sweep_by_hand():
     assert np.isnan(dv.measured_beta_threshold(table))
 
 
+def test_per_run_thresholds_and_their_maximum():
+    """Each run's own threshold; the all-runs threshold is the largest of them."""
+    growing, shrinking = [1, 2, 4, 8], [1, 0.5, 0.4, 0.3]
+    curves = {
+        (0.0, 0): growing,
+        (0.0, 1): growing,
+        (0.5, 0): growing,
+        (0.5, 1): shrinking,
+        (1.0, 0): shrinking,
+        (1.0, 1): shrinking,
+    }
+    rows = [
+        (beta, run, step, v, v)
+        for (beta, run), values in curves.items()
+        for step, v in enumerate(values)
+    ]
+    sweep = pd.DataFrame(rows, columns=["beta", "run", "step", "w_norm", "value_norm"])
+    per_run = dv.per_run_beta_thresholds(sweep)
+    assert per_run["beta_threshold"].tolist() == [1.0, 0.5]
+    assert dv.measured_beta_threshold(dv.summarise_sweep(sweep)) == 1.0
+
+
 def test_sweep_diverges_at_zero_and_not_at_one():
     """Fixed seeds: beta = 0 grows by orders of magnitude, beta = 1 stays below ||w0||."""
     config = dv.DivergenceConfig(betas=(0.0, 1.0), runs=3, sweep_steps=3000)

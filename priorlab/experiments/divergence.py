@@ -87,6 +87,8 @@ __all__ = [
     "expected_growth_table",
     "summarise_sweep",
     "measured_beta_threshold",
+    "bounded_runs",
+    "per_run_beta_thresholds",
     "on_policy_fixed_point",
     "on_policy_fixed_point_error",
     "figure_baird_star",
@@ -596,22 +598,29 @@ def expected_growth_table(config: DivergenceConfig) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["beta", "p_solid", "rate", "rate_discrete", "w_norm_final"])
 
 
-def summarise_sweep(sweep: pd.DataFrame) -> pd.DataFrame:
-    """Per ``beta``: final ``||w||`` across runs and how many runs stayed bounded.
+def bounded_runs(sweep: pd.DataFrame) -> pd.Series:
+    """Whether each run of a sweep stayed bounded, indexed by ``(beta, run)``.
 
     A run counts as bounded when the largest value error ``||Phi w||`` of the second half of
     the run is no larger than the largest of the first half (step 0 included): the envelope
     did not grow. (A single late snapshot would mislead: near the threshold the weights
     oscillate with a period of several thousand steps.)
-
-    Returns:
-        Rows ``beta, runs, w_norm_median, w_norm_min, w_norm_max, bounded_runs, bounded``.
     """
-    last = sweep["step"].max()
-    half = last / 2
+    half = sweep["step"].max() / 2
     first = sweep[sweep["step"] <= half].groupby(["beta", "run"])["value_norm"].max()
     second = sweep[sweep["step"] > half].groupby(["beta", "run"])["value_norm"].max()
-    bounded = (second <= first).groupby(level="beta").agg(["sum", "size"])
+    return (second <= first).rename("bounded")
+
+
+def summarise_sweep(sweep: pd.DataFrame) -> pd.DataFrame:
+    """Per ``beta``: final ``||w||`` across runs and how many runs stayed bounded.
+
+    Returns:
+        Rows ``beta, runs, w_norm_median, w_norm_min, w_norm_max, bounded_runs, bounded``
+        (:func:`bounded_runs` says what bounded means; ``bounded``: every run was).
+    """
+    last = sweep["step"].max()
+    bounded = bounded_runs(sweep).groupby(level="beta").agg(["sum", "size"])
     final = sweep[sweep["step"] == last].groupby("beta")["w_norm"]
     out = pd.DataFrame(
         {
@@ -640,6 +649,23 @@ def measured_beta_threshold(summary: pd.DataFrame) -> float:
     while k > 0 and bounded[k - 1]:
         k -= 1
     return float(s["beta"].iloc[k])
+
+
+def per_run_beta_thresholds(sweep: pd.DataFrame) -> pd.DataFrame:
+    """For each run (seed), the smallest swept ``beta`` from which that run stays bounded.
+
+    Every run uses the same generator at every ``beta``, so each run gives its own measured
+    threshold; their spread shows how much the sampled threshold depends on the seed.
+    :func:`measured_beta_threshold` is their maximum.
+
+    Returns:
+        Rows ``run, beta_threshold`` (``nan`` where the run is unbounded at the largest beta).
+    """
+    flags = bounded_runs(sweep).reset_index()
+    rows = []
+    for run, part in flags.groupby("run"):
+        rows.append((run, measured_beta_threshold(part)))
+    return pd.DataFrame(rows, columns=["run", "beta_threshold"])
 
 
 # --- Figures --------------------------------------------------------------------------------
@@ -943,6 +969,7 @@ def reproduce(
     expected = expected_growth_table(config)
     table = summarise_sweep(sweep)
     measured = measured_beta_threshold(table)
+    per_run = per_run_beta_thresholds(sweep)
     exact = beta_threshold_from_eigenvalues(problem)
     exact_discrete = beta_threshold_from_eigenvalues(problem, config.alpha)
     progress(f"divergence: beta sweep done ({len(config.betas)} betas x {config.runs} runs)")
@@ -984,6 +1011,9 @@ def reproduce(
         "baird_td_final_norm": float(at.loc[0.0, "w_norm_median"]),
         "baird_onpolicy_final_norm": float(at.loc[1.0, "w_norm_median"]),
         "beta_threshold": measured,
+        "beta_threshold_per_run_min": float(per_run["beta_threshold"].min()),
+        "beta_threshold_per_run_median": float(per_run["beta_threshold"].median()),
+        "beta_threshold_per_run_max": float(per_run["beta_threshold"].max()),
         "beta_threshold_exact": exact,
         "beta_threshold_exact_discrete_alpha": exact_discrete,
         "beta_threshold_closed_form": beta_threshold_closed_form(config.gamma),
@@ -1069,6 +1099,12 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             "--",
         ),
         (
+            "the same, run by run (each run its own seed): min / median / max",
+            f"{s['beta_threshold_per_run_min']:.3g} / {s['beta_threshold_per_run_median']:.3g} / "
+            f"{s['beta_threshold_per_run_max']:.3g}",
+            "--",
+        ),
+        (
             f"the same from the eigenvalues of A(beta) (continuous / alpha = {s['alpha']:g})",
             f"{s['beta_threshold_exact']:.4f} / {s['beta_threshold_exact_discrete_alpha']:.4f}",
             f"{s['beta_threshold_closed_form']:.4f} (worked by hand)",
@@ -1107,6 +1143,9 @@ time -- the opposite of strong guidance by the prior controller; and the target 
 fixed, whereas the paper's learner is a Q-learner whose greedy target changes as it learns.
 The sampled threshold is measured on a grid of {len(s["betas"])} values of beta (step 0.01 near
 the threshold) over {sweep_n} steps and {s["runs"]} runs, so it is known only to that
-resolution; it lies {relation} the expected-update threshold. The paper's own experiments
+resolution; it lies {relation} the expected-update threshold. It also depends on the seeds:
+run by run the threshold ranges from {s["beta_threshold_per_run_min"]:.3g} to
+{s["beta_threshold_per_run_max"]:.3g}, and the all-runs threshold is the largest of these, so
+more runs can only raise it. The paper's own experiments
 (Sec. 4) are tabular or use a multiplexor, where the question does not arise in this form.
 """
