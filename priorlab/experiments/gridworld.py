@@ -52,6 +52,7 @@ __all__ = [
     "WorldSpec",
     "AGENTS",
     "PAPER_WORLDS",
+    "paper_world",
     "Setup",
     "prepare",
     "optimal_values",
@@ -200,7 +201,8 @@ class WorldSpec:
     budget: int
 
 
-def _paper_world(size: str, runs: int, budget: int) -> WorldSpec:
+def paper_world(size: str, runs: int, budget: int) -> WorldSpec:
+    """The paper's world of ``size`` (``"10x10"`` or ``"25x25"``) from ``data/maps/``."""
     return WorldSpec(
         size,
         map_path(f"gridworld-{size}").read_text(encoding="utf-8"),
@@ -778,7 +780,7 @@ def figure_14(results: pd.DataFrame, world: str, log: bool = True) -> Any:
 def _worlds_from_options(options: ReproduceOptions) -> tuple[WorldSpec, ...]:
     if options.map_file is None:
         return tuple(
-            _paper_world(size, options.runs or runs, budget) for size, runs, budget in PAPER_WORLDS
+            paper_world(size, options.runs or runs, budget) for size, runs, budget in PAPER_WORLDS
         )
     world = GridWorld.from_file(options.map_file)
     homing = None
