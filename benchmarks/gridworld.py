@@ -55,9 +55,7 @@ def main() -> None:
     world = gw.map_path("gridworld-10x10").read_text(encoding="utf-8")
     t0 = time.perf_counter()
     setup = gw.prepare(world, None, config, np.random.default_rng(0))
-    print(
     print(f"setup (GH learned, numba loaded or compiled): {time.perf_counter() - t0:.2f} s")
-    )
     rows = []
     for agent in gw.AGENTS:
         t0 = time.perf_counter()
