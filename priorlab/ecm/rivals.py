@@ -1,0 +1,295 @@
+"""Methods that came after the paper, as ECMs on the same sources (for the ablations, Sec. 6).
+
+Each is a small rule for choosing the executed action from the learner's own distribution
+``p_0`` (source 0) and prior-knowledge skills (sources 1..N), so it plugs into the same agent and
+experiment as the paper's :class:`~priorlab.ecm.Mixture`:
+
+* :class:`PolicyReuse` -- probabilistic policy reuse, pi-reuse (Fernandez & Veloso 2006);
+* :class:`RollIn` -- a JumpStart-style roll-in curriculum (Uchendu et al. 2022);
+* :class:`ProductMixture` -- multiplicative policy shaping (Griffith et al. 2013).
+
+Two more rivals change the learner rather than the ECM and live in
+:mod:`priorlab.experiments.ablations`: Q-table initialisation from a skill
+(:func:`~priorlab.experiments.ablations.q_init_from_skill`) and reward shaping
+(:func:`~priorlab.experiments.ablations.shaping_reward`).
+
+The episodic rules (:class:`PolicyReuse`, :class:`RollIn`) need to know where an episode starts:
+an agent loop calls :meth:`EpisodicECM.begin_episode` at each episode's first step. Every random
+choice is one ``rng.random()`` draw (see :mod:`priorlab.sampling`) so the compiled forms in
+:mod:`priorlab.experiments._ablations_kernel` reproduce them bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from priorlab.ecm.base import ECM, check_source_distributions
+from priorlab.ecm.mixture import SELECTION_RULES, check_weights
+from priorlab.sampling import categorical, uniform_argmax
+
+__all__ = ["EpisodicECM", "PolicyReuse", "RollIn", "ProductMixture", "select_by_rule"]
+
+
+def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: float) -> int:
+    """The paper's two selection rules on a distribution ``p`` (Sec. 4.2.1).
+
+    ``"sample"`` draws from ``p`` (one draw); ``"epsilon_greedy"`` takes, w.p. ``epsilon``, a
+    uniform action (two draws), otherwise the greedy action of ``p`` (ties by one draw) -- exactly
+    :meth:`priorlab.ecm.Mixture.select`.
+
+    Args:
+        rng: Random generator.
+        p: A distribution over the actions.
+        rule: ``"sample"`` or ``"epsilon_greedy"``.
+        epsilon: Epsilon of the epsilon-greedy rule.
+
+    Returns:
+        The action index.
+    """
+    if rule == "sample":
+        return categorical(rng, p)
+    if rng.random() < epsilon:
+        return int(rng.random() * p.size)
+    return uniform_argmax(rng, p)
+
+
+def _check_rule(rule: str, epsilon: float) -> float:
+    if rule not in SELECTION_RULES:
+        raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
+    epsilon = float(epsilon)
+    if not 0.0 <= epsilon <= 1.0:
+        raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
+    return epsilon
+
+
+def _skill_mixture(p: np.ndarray, skill_weights: np.ndarray) -> np.ndarray:
+    """``sum_j w_j p_j / sum_j w_j`` over the skills (rows 1..N), summed in source order."""
+    w_sum = 0.0
+    for w in skill_weights:
+        w_sum += w
+    out = np.zeros(p.shape[1])
+    for a in range(p.shape[1]):
+        acc = 0.0
+        for j, w in enumerate(skill_weights):
+            acc += w * p[j + 1, a]
+        out[a] = acc / w_sum
+    return out
+
+
+class EpisodicECM(ECM):
+    """An ECM whose rule depends on the step within the episode.
+
+    Attributes:
+        h: Actions selected since the episode began.
+        episode_start: Learning step ``t`` at which the current episode began.
+    """
+
+    h: int = 0
+    episode_start: int = 0
+
+    def begin_episode(self, t: int) -> None:
+        """Start a new episode at learning step ``t``."""
+        self.h = 0
+        self.episode_start = int(t)
+
+
+class PolicyReuse(EpisodicECM):
+    """Probabilistic policy reuse, pi-reuse (Fernandez & Veloso 2006, AAMAS, Table 1).
+
+    At the ``h``-th step of an episode (``h = 0, 1, ...``) the past policy -- here the skills'
+    mixture ``sum_j w_j p_j / sum_j w_j`` -- is followed with probability ``psi_h = psi
+    upsilon^h``, and otherwise the learner acts by the experiment's selection rule on its own
+    ``p_0``. One draw decides which; then the chosen policy draws the action. As a mixture this
+    is ``p_ECM = (1 - psi_h) p_0 + psi_h p_skills`` with a weight that decays *within* each
+    episode instead of over learning.
+
+    Args:
+        skill_weights: Weights ``w_1..w_N`` of the skills in the reused policy.
+        psi: Probability of reusing at an episode's first step, in ``[0, 1]`` (default 1.0, the
+            value Fernandez & Veloso use).
+        upsilon: Decay of ``psi`` per step within an episode, in ``[0, 1]`` (default 0.95, theirs).
+        rule: Selection rule for the learner's own steps.
+        epsilon: Epsilon of the ``"epsilon_greedy"`` rule.
+
+    Raises:
+        ValueError: For bad weights, ``psi`` or ``upsilon`` outside ``[0, 1]``, or a bad rule.
+    """
+
+    def __init__(
+        self,
+        skill_weights: Sequence[float] | np.ndarray,
+        psi: float = 1.0,
+        upsilon: float = 0.95,
+        rule: str = "sample",
+        epsilon: float = 0.1,
+    ) -> None:
+        self.skill_weights = check_weights(skill_weights)
+        self.n_sources = 1 + self.skill_weights.size
+        for name, value in (("psi", psi), ("upsilon", upsilon)):
+            if not 0.0 <= float(value) <= 1.0:
+                raise ValueError(f"{name} must lie in [0, 1]; got {value}")
+        self.psi = float(psi)
+        self.upsilon = float(upsilon)
+        self.rule = rule
+        self.epsilon = _check_rule(rule, epsilon)
+        self.psi_h = self.psi
+
+    def begin_episode(self, t: int) -> None:
+        """Start an episode: ``psi_h`` back to ``psi``."""
+        super().begin_episode(t)
+        self.psi_h = self.psi
+
+    def weights_at(self, t: int) -> np.ndarray:
+        """``(1 - psi_h, psi_h w_1 / sum w, ...)``: the weights of the equivalent mixture."""
+        return np.concatenate(
+            ([1.0 - self.psi_h], self.psi_h * self.skill_weights / self.skill_weights.sum())
+        )
+
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
+        """Reuse the skills w.p. ``psi_h`` (sampling them), else the learner's rule on ``p_0``."""
+        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
+        if rng.random() < self.psi_h:
+            a = categorical(rng, _skill_mixture(p, self.skill_weights))
+        else:
+            a = select_by_rule(rng, p[0], self.rule, self.epsilon)
+        self.psi_h = self.psi_h * self.upsilon
+        self.h += 1
+        return a
+
+
+class RollIn(EpisodicECM):
+    """A JumpStart-style roll-in curriculum (Uchendu et al. 2022, "Jump-Start RL", ICML).
+
+    A guide policy -- the skills' mixture -- acts for the first ``h`` steps of each episode; the
+    learner (the experiment's selection rule on ``p_0``) acts for the rest. ``h`` shrinks as
+    learning goes on: an episode beginning at learning step ``t`` gets
+    ``h = (h0 * max(0, anneal_steps - t)) // anneal_steps`` guide steps (integer arithmetic), so
+    the roll-in shortens linearly to nothing at ``anneal_steps``. JSRL shortens ``h`` when the
+    learner's evaluation return passes a threshold; a fixed linear schedule is our simplification
+    (it needs no evaluation during learning).
+
+    Args:
+        skill_weights: Weights ``w_1..w_N`` of the skills in the guide policy.
+        h0: Guide steps in the first episode (>= 0; default 50).
+        anneal_steps: Learning steps over which ``h`` shrinks to 0 (>= 1; default 5000).
+        rule: Selection rule for the learner's steps.
+        epsilon: Epsilon of the ``"epsilon_greedy"`` rule.
+
+    Raises:
+        ValueError: For bad weights, ``h0 < 0``, ``anneal_steps < 1`` or a bad rule.
+    """
+
+    def __init__(
+        self,
+        skill_weights: Sequence[float] | np.ndarray,
+        h0: int = 50,
+        anneal_steps: int = 5000,
+        rule: str = "sample",
+        epsilon: float = 0.1,
+    ) -> None:
+        self.skill_weights = check_weights(skill_weights)
+        self.n_sources = 1 + self.skill_weights.size
+        if int(h0) < 0:
+            raise ValueError(f"h0 must be >= 0; got {h0}")
+        if int(anneal_steps) < 1:
+            raise ValueError(f"anneal_steps must be >= 1; got {anneal_steps}")
+        self.h0 = int(h0)
+        self.anneal_steps = int(anneal_steps)
+        self.rule = rule
+        self.epsilon = _check_rule(rule, epsilon)
+        self.horizon = self.h0
+
+    def guide_steps(self, t: int) -> int:
+        """Guide steps ``h`` of an episode beginning at learning step ``t``."""
+        return (self.h0 * max(0, self.anneal_steps - int(t))) // self.anneal_steps
+
+    def begin_episode(self, t: int) -> None:
+        """Start an episode at learning step ``t``: fix its roll-in length."""
+        super().begin_episode(t)
+        self.horizon = self.guide_steps(t)
+
+    def weights_at(self, t: int) -> np.ndarray:
+        """One-hot on the guide (skills) during the roll-in, on the learner after it."""
+        if self.h < self.horizon:
+            return np.concatenate(([0.0], self.skill_weights / self.skill_weights.sum()))
+        return np.concatenate(([1.0], np.zeros(self.skill_weights.size)))
+
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
+        """The guide samples during the roll-in; afterwards the learner's rule on ``p_0``."""
+        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
+        if self.h < self.horizon:
+            a = categorical(rng, _skill_mixture(p, self.skill_weights))
+        else:
+            a = select_by_rule(rng, p[0], self.rule, self.epsilon)
+        self.h += 1
+        return a
+
+
+class ProductMixture(ECM):
+    """Multiplicative policy shaping (Griffith et al. 2013, "Policy Shaping", NeurIPS, Sec. 4).
+
+    Griffith et al. combine the learner's policy with the advice policy by *product*:
+    ``p(a) = p_0(a) p_1(a) / sum_a' p_0(a') p_1(a')``, so that an action either source rules out
+    is ruled out, where the paper's sum (Sec. 4.2.1) keeps it. With weights it is the normalised
+    weighted geometric mixture ``p(a) ∝ prod_j p_j(a)^{w_j}`` (``w_j = 0`` ignores source ``j``).
+    When the sources have no action in common (the product is zero everywhere) we fall back on
+    the learner's own ``p_0`` (our choice: the learner overrules advice that contradicts it).
+
+    Args:
+        weights: Exponents ``w_0..w_N`` (``w_0`` on the learner; default use 1 for every source).
+        rule: Selection rule on the combined distribution.
+        epsilon: Epsilon of the ``"epsilon_greedy"`` rule.
+
+    Raises:
+        ValueError: For bad weights or a bad rule.
+    """
+
+    def __init__(
+        self, weights: Sequence[float] | np.ndarray, rule: str = "sample", epsilon: float = 0.1
+    ) -> None:
+        self.weights = check_weights(weights)
+        self.n_sources = self.weights.size
+        self.rule = rule
+        self.epsilon = _check_rule(rule, epsilon)
+
+    def weights_at(self, t: int) -> np.ndarray:
+        """The exponents ``w_j`` (fixed)."""
+        return self.weights
+
+    def distribution(self, p_sources: np.ndarray, t: int = 0, check: bool = True) -> np.ndarray:
+        """``prod_j p_j^{w_j}``, normalised; ``p_0`` if the product vanishes.
+
+        Args:
+            p_sources: Shape ``(n_sources, n_actions)``.
+            t: Learning step (unused).
+            check: Check ``p_sources`` first.
+
+        Returns:
+            The combined distribution.
+        """
+        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
+        out = np.ones(p.shape[1])
+        for a in range(p.shape[1]):
+            for j in range(self.n_sources):
+                w = self.weights[j]
+                if w > 0.0:
+                    out[a] = out[a] * math.pow(p[j, a], w)
+        total = 0.0
+        for a in range(p.shape[1]):
+            total += out[a]
+        if total <= 0.0:
+            return np.array(p[0], dtype=float)
+        return out / total
+
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
+        """Select the action from the product distribution by the rule."""
+        return select_by_rule(rng, self.distribution(p_sources, t, check), self.rule, self.epsilon)

@@ -1,0 +1,277 @@
+"""Compiled (numba) form of the new ECM rules and learner options of the ablations.
+
+The readable reference form is :func:`priorlab.experiments.ablations.run_reference`, built from
+:class:`~priorlab.ecm.adaptive.AdaptiveMixture`, :class:`~priorlab.ecm.rivals.PolicyReuse`,
+:class:`~priorlab.ecm.rivals.RollIn` and :class:`~priorlab.ecm.rivals.ProductMixture`. Both forms
+consume the run's generator in the same order, so for the same seed they agree bit for bit
+(``tests/test_experiments_ablations.py``).
+
+The loop is the grid-world experiment's (:func:`priorlab.experiments._gridworld_kernel.run_agent`:
+act, learn by Eq. (1), replay each episode in reverse, evaluate every ``eval_every`` steps) and is
+built from that kernel's ``@njit`` pieces (:func:`p0_row`, :func:`mix_sources`,
+:func:`select_action`, :func:`q_update`, :func:`evaluate_greedy`, :func:`greedy_is_optimal`,
+:func:`index_from_uniform`). What is new: the ECM rule is a code (:data:`METHOD_MIXTURE`, ...),
+the initial Q-table is an array (Q-initialisation from a skill), and the reward array may carry a
+shaping term.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from priorlab.experiments._gridworld_kernel import (
+    STOP_NEVER,
+    evaluate_greedy,
+    greedy_is_optimal,
+    index_from_uniform,
+    mix_sources,
+    p0_row,
+    q_update,
+    select_action,
+)
+
+__all__ = [
+    "METHOD_MIXTURE",
+    "METHOD_ADAPTIVE",
+    "METHOD_POLICY_REUSE",
+    "METHOD_ROLL_IN",
+    "METHOD_PRODUCT",
+    "run_rule",
+]
+
+#: The paper's mixture (fixed weights), Sec. 4.2.1.
+METHOD_MIXTURE = 0
+#: :class:`priorlab.ecm.adaptive.AdaptiveMixture`.
+METHOD_ADAPTIVE = 1
+#: :class:`priorlab.ecm.rivals.PolicyReuse`.
+METHOD_POLICY_REUSE = 2
+#: :class:`priorlab.ecm.rivals.RollIn`.
+METHOD_ROLL_IN = 3
+#: :class:`priorlab.ecm.rivals.ProductMixture`.
+METHOD_PRODUCT = 4
+
+
+@njit(cache=True, nogil=True)
+def _normalise_by_max(w: np.ndarray) -> None:
+    """Divide every weight by the largest (``w / max_j w_j``)."""
+    top = w[0]
+    for j in range(1, w.shape[0]):
+        if w[j] > top:
+            top = w[j]
+    for j in range(w.shape[0]):
+        w[j] = w[j] / top
+
+
+@njit(cache=True, nogil=True)
+def adapt_weights(
+    local: np.ndarray,
+    quality: np.ndarray,
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    eta: float,
+    eta_quality: float,
+    loss_scale: float,
+) -> None:
+    """Multiplicative-weights step of :meth:`priorlab.ecm.adaptive.AdaptiveMixture.observe`."""
+    n = q_row.shape[0]
+    best = q_row[0]
+    mean = 0.0
+    for i in range(n):
+        if q_row[i] > best:
+            best = q_row[i]
+        mean += q_row[i]
+    mean = mean / n
+    for j in range(local.shape[0]):
+        expected = 0.0
+        for a in range(n):
+            expected += p_sources[j, a] * q_row[a]
+        regret = min(1.0, max(0.0, (best - expected) / loss_scale))
+        worse = min(1.0, max(0.0, (mean - expected) / loss_scale))
+        local[j] = local[j] * (1.0 - eta * regret)
+        quality[j] = quality[j] * (1.0 - eta_quality * worse)
+    _normalise_by_max(local)
+    _normalise_by_max(quality)
+
+
+@njit(cache=True, nogil=True)
+def product_row(p_sources: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
+    """``prod_j p_j^{w_j}`` normalised, else ``p_0``: as ``ProductMixture.distribution``."""
+    n_actions = p_sources.shape[1]
+    for a in range(n_actions):
+        out[a] = 1.0
+        for j in range(weights.shape[0]):
+            if weights[j] > 0.0:
+                out[a] = out[a] * p_sources[j, a] ** weights[j]
+    total = 0.0
+    for a in range(n_actions):
+        total += out[a]
+    if total <= 0.0:
+        for a in range(n_actions):
+            out[a] = p_sources[0, a]
+    else:
+        for a in range(n_actions):
+            out[a] = out[a] / total
+
+
+@njit(cache=True, nogil=True)
+def run_rule(
+    gen: np.random.Generator,
+    next_state: np.ndarray,
+    reward: np.ndarray,
+    terminal: np.ndarray,
+    start: int,
+    skills: np.ndarray,
+    weights: np.ndarray,
+    q_init: np.ndarray,
+    alpha: float,
+    gamma: float,
+    p0_kind: int,
+    p0_epsilon: float,
+    rule: int,
+    epsilon: float,
+    method: int,
+    params: np.ndarray,
+    budget: int,
+    eval_every: int,
+    eval_cap: int,
+    episode_cap: int,
+    dist: np.ndarray,
+    v_star: np.ndarray,
+    stop_rule: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """One learning run with an ablation's ECM rule: the fast form of ``ablations.run_reference``.
+
+    Args:
+        gen: The run's random generator.
+        next_state: Model ``next_state[s, a]``.
+        reward: Reward ``reward[s, a]`` the learner receives (the model's, plus any shaping).
+        terminal: Model ``terminal[s, a]``.
+        start: Start state.
+        skills: Tabulated skills, shape ``(K, S, A)``.
+        weights: ``w_0..w_K`` (prior weights, skill weights or exponents, by method).
+        q_init: Initial Q-table, shape ``(S, A)`` (copied).
+        alpha: Step size of Eq. (1).
+        gamma: Discount factor.
+        p0_kind: Code of the learner's own distribution (``_gridworld_kernel.P0_*``).
+        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``.
+        rule: Selection-rule code (``_gridworld_kernel.RULE_*``).
+        epsilon: Epsilon of the epsilon-greedy rule.
+        method: :data:`METHOD_MIXTURE`, :data:`METHOD_ADAPTIVE`, :data:`METHOD_POLICY_REUSE`,
+            :data:`METHOD_ROLL_IN` or :data:`METHOD_PRODUCT`.
+        params: ``[eta, loss_scale, per_state, psi, upsilon, h0, anneal_steps, eta_quality]``
+            (each used only by its method).
+        budget: Learning steps in the run.
+        eval_every: Learning steps between evaluations (the first at step 0).
+        eval_cap: Step cap of an evaluation run.
+        episode_cap: Step cap of a learning episode (0 for none).
+        dist: Distance to G of every state.
+        v_star: Optimal value of every state (for the certificate).
+        stop_rule: ``_gridworld_kernel.STOP_*``.
+
+    Returns:
+        ``(eval_t, eval_steps, q, w, quality, steps_taken)``: as ``run_agent``, plus the adaptive
+        rule's local weight table and quality factors at the end (ones for the other methods).
+    """
+    n_states = next_state.shape[0]
+    n_actions = next_state.shape[1]
+    n_skills = skills.shape[0]
+    q = q_init.copy()
+    n_evals = budget // eval_every + 1
+    eval_t = np.zeros(n_evals, dtype=np.int64)
+    eval_steps = np.zeros(n_evals, dtype=np.int64)
+    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
+    ep_s = np.empty(ep_cap, dtype=np.int64)
+    ep_a = np.empty(ep_cap, dtype=np.int64)
+    p_sources = np.empty((n_skills + 1, n_actions))
+    p_ecm = np.empty(n_actions)
+    eta = params[0]
+    loss_scale = params[1]
+    per_state = params[2] > 0.0
+    psi = params[3]
+    upsilon = params[4]
+    h0 = int(params[5])
+    anneal = int(params[6])
+    eta_quality = params[7]
+    rows = n_states if (method == METHOD_ADAPTIVE and per_state) else 1
+    w_table = np.ones((rows, n_skills + 1))
+    quality = np.ones(n_skills + 1)
+    w_row = np.empty(n_skills + 1)
+    if method == METHOD_ADAPTIVE:
+        prior = weights.copy()
+        _normalise_by_max(prior)
+        for r in range(rows):
+            for j in range(n_skills + 1):
+                w_table[r, j] = prior[j]
+    skill_w = weights[1:]
+    psi_h = psi
+    horizon = 0
+    h = 0
+    s = start
+    ep_len = 0
+    k = 0
+    t = 0
+    while True:
+        if t % eval_every == 0:
+            eval_t[k] = t
+            eval_steps[k] = evaluate_greedy(gen, q, next_state, terminal, start, eval_cap)
+            k += 1
+            if stop_rule != STOP_NEVER and greedy_is_optimal(
+                q, next_state, terminal, dist, start, v_star, True
+            ):
+                break
+        if t >= budget:
+            break
+        if ep_len == 0:
+            h = 0
+            psi_h = psi
+            horizon = (h0 * max(0, anneal - t)) // anneal
+        p0_row(q[s], p0_kind, p0_epsilon, p_sources[0])
+        for j in range(n_skills):
+            for i in range(n_actions):
+                p_sources[j + 1, i] = skills[j, s, i]
+        if method == METHOD_MIXTURE:
+            mix_sources(p_sources, weights, p_ecm)
+            a = select_action(gen, p_ecm, rule, epsilon)
+        elif method == METHOD_ADAPTIVE:
+            row = s if per_state else 0
+            adapt_weights(w_table[row], quality, q[s], p_sources, eta, eta_quality, loss_scale)
+            for j in range(n_skills + 1):
+                w_row[j] = quality[j] * w_table[row, j]
+            mix_sources(p_sources, w_row, p_ecm)
+            a = select_action(gen, p_ecm, rule, epsilon)
+        elif method == METHOD_POLICY_REUSE:
+            if gen.random() < psi_h:
+                mix_sources(p_sources[1:], skill_w, p_ecm)
+                a = index_from_uniform(p_ecm, gen.random())
+            else:
+                a = select_action(gen, p_sources[0], rule, epsilon)
+            psi_h = psi_h * upsilon
+        elif method == METHOD_ROLL_IN:
+            if h < horizon:
+                mix_sources(p_sources[1:], skill_w, p_ecm)
+                a = index_from_uniform(p_ecm, gen.random())
+            else:
+                a = select_action(gen, p_sources[0], rule, epsilon)
+        else:
+            product_row(p_sources, weights, p_ecm)
+            a = select_action(gen, p_ecm, rule, epsilon)
+        h += 1
+        s2 = next_state[s, a]
+        q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
+        ep_s[ep_len] = s
+        ep_a[ep_len] = a
+        ep_len += 1
+        t += 1
+        if terminal[s, a] or ep_len >= ep_cap:
+            for i in range(ep_len - 1, -1, -1):
+                si = ep_s[i]
+                ai = ep_a[i]
+                q_update(
+                    q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma
+                )
+            ep_len = 0
+            s = start
+        else:
+            s = s2
+    return eval_t[:k].copy(), eval_steps[:k].copy(), q, w_table, quality, t
