@@ -55,12 +55,10 @@ def test_help_explains_every_option():
 
 
 def test_reproduce_mdp_writes_report(tmp_path, capsys):
-    """A small run writes the experiment folder and report.md, twice with the same numbers."""
+    """A small run writes the experiment folder and report.md (reruns: test_reproducibility)."""
     out = tmp_path / "out"
     assert main(["reproduce", "mdp", "--out", str(out), "--runs", "1"]) == 0
-    first = json.loads((out / "mdp" / "summary.json").read_text())
-    assert main(["reproduce", "mdp", "--out", str(out), "--runs", "1"]) == 0
-    assert json.loads((out / "mdp" / "summary.json").read_text()) == first
+    assert json.loads((out / "mdp" / "summary.json").read_text())["dp_methods_agree"]
     report = (out / "report.md").read_text()
     assert "## mdp" in report
     assert "mdp: done" in capsys.readouterr().err

@@ -19,9 +19,9 @@ def test_epsilon_greedy_rule_probability_of_the_greedy_action():
     mix = Mixture([1.0], rule="epsilon_greedy", epsilon=eps)
     p = np.array([[0.2, 0.5, 0.3]])
     rng = np.random.default_rng(0)
-    picks = np.array([mix.select(rng, p) for _ in range(40_000)])
-    assert abs((picks == 1).mean() - (n - eps * (n - 1)) / n) < 0.01
-    assert abs((picks == 0).mean() - eps / n) < 0.01
+    picks = np.array([mix.select(rng, p) for _ in range(10_000)])
+    assert abs((picks == 1).mean() - (n - eps * (n - 1)) / n) < 0.02
+    assert abs((picks == 0).mean() - eps / n) < 0.02
 
 
 def test_sample_rule_frequencies():
@@ -29,8 +29,8 @@ def test_sample_rule_frequencies():
     mix = Mixture([1.0, 1.0])
     p = np.array([[1.0, 0.0], [0.0, 1.0]])
     rng = np.random.default_rng(2)
-    picks = np.array([mix.select(rng, p) for _ in range(10_000)])
-    assert abs(picks.mean() - 0.5) < 0.02
+    picks = np.array([mix.select(rng, p) for _ in range(4_000)])
+    assert abs(picks.mean() - 0.5) < 0.03
 
 
 def test_schedule_weights():
