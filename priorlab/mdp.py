@@ -30,6 +30,8 @@ __all__ = [
     "policy_iteration",
     "greedy_policy",
     "policy_matrix",
+    "policy_chain",
+    "stationary_distribution",
     "three_state_mdp",
 ]
 
@@ -206,6 +208,50 @@ def policy_matrix(mdp: FiniteMDP, policy: np.ndarray) -> np.ndarray:
     raise ValueError(f"policy must have shape ({S},) or ({S}, {A}); got {pol.shape}")
 
 
+def policy_chain(mdp: FiniteMDP, policy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The Markov chain a policy induces: ``P_pi[s, s']`` and expected reward ``r_pi[s]``.
+
+    Args:
+        mdp: The MDP.
+        policy: A deterministic ``(S,)`` or stochastic ``(S, A)`` policy.
+
+    Returns:
+        ``P_pi = sum_a pi(a|s) p(s, a, s')`` and ``r_pi = sum_a pi(a|s) sum_s' p r``.
+
+    Raises:
+        ValueError: If the policy is malformed (see :func:`priorlab.mdp.policy_matrix`).
+    """
+    pi = policy_matrix(mdp, policy)
+    return np.einsum("sa,sat->st", pi, mdp.P), np.einsum("sa,sa->s", pi, mdp.expected_reward)
+
+
+def stationary_distribution(P: np.ndarray) -> np.ndarray:
+    """The stationary distribution ``d`` of a Markov chain: ``d P = d``, ``sum d = 1``.
+
+    Args:
+        P: Transition matrix ``P[s, s']``, rows summing to 1.
+
+    Returns:
+        ``d``, shape ``(S,)``.
+
+    Raises:
+        ValueError: If ``P`` is not a square stochastic matrix or its stationary distribution
+            is not unique (more than one closed class).
+    """
+    P = np.asarray(P, dtype=float)
+    if P.ndim != 2 or P.shape[0] != P.shape[1] or P.shape[0] == 0:
+        raise ValueError(f"P must be a square matrix (S, S); got shape {P.shape}")
+    if np.any(P < 0) or np.any(np.abs(P.sum(axis=1) - 1.0) > 1e-8):
+        raise ValueError("P must be a stochastic matrix: entries >= 0, rows summing to 1")
+    n = P.shape[0]
+    system = np.vstack([P.T - np.eye(n), np.ones((1, n))])
+    if np.linalg.matrix_rank(system, tol=1e-10) < n:
+        raise ValueError("the chain has more than one stationary distribution")
+    d = np.linalg.lstsq(system, np.r_[np.zeros(n), 1.0], rcond=None)[0]
+    d = np.clip(d, 0.0, None)
+    return d / d.sum()
+
+
 def q_from_v(mdp: FiniteMDP, v: np.ndarray) -> np.ndarray:
     """One-step lookahead: ``Q(s, a) = sum_s' p(s, a, s') (r(s, a, s') + gamma V(s'))`` (Sec. 2.1).
 
@@ -254,9 +300,7 @@ def evaluate_policy(
         ValueError: If the method is unknown, the policy is malformed, the values are not
             defined (``gamma = 1`` and the policy never ends), or iteration does not converge.
     """
-    pi = policy_matrix(mdp, policy)
-    P_pi = np.einsum("ij,ijk->ik", pi, mdp.P)
-    r_pi = np.einsum("ij,ij->i", pi, mdp.expected_reward)
+    P_pi, r_pi = policy_chain(mdp, policy)
     S = mdp.n_states
     if method == "exact":
         live = ~mdp.terminal
