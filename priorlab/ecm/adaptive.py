@@ -108,7 +108,7 @@ class AdaptiveMixture(ECM):
         eta: Learning rate of the per-state weights ``l_j(s)`` (regret), in ``(0, 1)``: a full
             loss multiplies the weight by ``1 - eta``. Default 0.2 (our choice).
         eta_quality: Learning rate of the shared quality factors ``g_j`` (worse than random),
-            in ``[0, 1)``; 0 switches them off. Default 0.05 (our choice).
+            in ``[0, 1)``; 0 switches them off. Default 0.3 (our choice).
         loss_scale: Value counted as a full loss (default 1.0, the size of the paper's rewards).
         per_state: Keep a weight table ``l_j(s)`` (default True), or one weight per source.
         n_states: Number of states (required with ``per_state``).
@@ -124,7 +124,7 @@ class AdaptiveMixture(ECM):
         self,
         weights: Sequence[float] | np.ndarray,
         eta: float = 0.2,
-        eta_quality: float = 0.05,
+        eta_quality: float = 0.3,
         loss_scale: float = 1.0,
         per_state: bool = True,
         n_states: int | None = None,

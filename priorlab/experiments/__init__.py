@@ -22,6 +22,7 @@ EXPERIMENTS: dict[str, str] = {
     "gridworld": "priorlab.experiments.gridworld",
     "tag": "priorlab.experiments.tag",
     "divergence": "priorlab.experiments.divergence",
+    "ablations": "priorlab.experiments.ablations",
 }
 
 

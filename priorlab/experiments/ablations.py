@@ -66,6 +66,7 @@ __all__ = [
     "final_weights",
     "run_conditions",
     "paper_worlds",
+    "ABLATION_WORLDS",
     "convergence",
     "bootstrap_ci",
     "convergence_stats",
@@ -108,7 +109,8 @@ class Condition:
             (:class:`~priorlab.ecm.rivals.ProductMixture`).
         eta: Learning rate of the adaptive per-state weights (default 0.2, our choice, the same
             for every task).
-        eta_quality: Learning rate of the adaptive quality factors (default 0.05, ours).
+        eta_quality: Learning rate of the adaptive quality factors (default 0.3, ours: the best
+            of 0, 0.05 and 0.3 on these tasks, with ``per_state``; see notebook 06).
         loss_scale: Regret counted as a full loss by the adaptive rule (default 1).
         per_state: Adaptive weights per state (default True) or one per source.
         psi: pi-reuse's reuse probability at an episode's first step (default 1, Fernandez &
@@ -131,7 +133,7 @@ class Condition:
     weights: tuple[float, ...] = (1.0,)
     method: str = "mixture"
     eta: float = 0.2
-    eta_quality: float = 0.05
+    eta_quality: float = 0.3
     loss_scale: float = 1.0
     per_state: bool = True
     psi: float = 1.0
@@ -591,24 +593,31 @@ def run_conditions(
     return pd.concat(frames, ignore_index=True), setups
 
 
-def paper_worlds(runs: int | None = None, budget_scale: float = 1.0) -> tuple[gw.WorldSpec, ...]:
-    """The grid-world experiment's two worlds (its runs, 30 and 20, and budgets).
+#: Runs and budgets of ``priorlab reproduce ablations`` per world: fewer than the grid-world
+#: experiment's (30 / 20 runs, 1M / 3M steps) so that its ~40 conditions finish in well under a
+#: minute on two cores. A run that has not converged within the budget counts as not converged.
+ABLATION_WORLDS = (("10x10", 30, 300_000), ("25x25", 10, 1_000_000))
+
+
+def paper_worlds(
+    runs: int | None = None, sizes: tuple[tuple[str, int, int], ...] = ABLATION_WORLDS
+) -> tuple[gw.WorldSpec, ...]:
+    """The paper's two worlds with the ablations' runs and budgets.
 
     Args:
-        runs: Runs per condition (default the paper's).
-        budget_scale: Multiply each budget by this (default 1: the grid-world experiment's).
+        runs: Runs per condition in every world (default: each world's own, from ``sizes``).
+        sizes: ``(size, runs, budget)`` per world (default :data:`ABLATION_WORLDS`; pass
+            ``gridworld.PAPER_WORLDS`` for the grid-world experiment's 30 / 20 runs).
 
     Returns:
         ``(10x10, 25x25)`` world specs.
+
+    Raises:
+        ValueError: If ``runs < 1``.
     """
     if runs is not None and int(runs) < 1:
         raise ValueError(f"runs must be >= 1; got {runs}")
-    if not budget_scale > 0:
-        raise ValueError(f"budget_scale must be > 0; got {budget_scale}")
-    return tuple(
-        gw.paper_world(size, int(runs or n), max(1, int(budget * budget_scale)))
-        for size, n, budget in gw.PAPER_WORLDS
-    )
+    return tuple(gw.paper_world(size, int(runs or n), budget) for size, n, budget in sizes)
 
 
 def convergence(results: pd.DataFrame) -> pd.DataFrame:
@@ -852,6 +861,8 @@ def summarise(results: pd.DataFrame) -> dict[str, Any]:
     """Per world and condition: ``convergence_steps_mean``, ``converged_runs``, ``runs``, ...
 
     Means and medians are over converged runs (``None`` if none converged).
+    ``convergence_steps_censored_mean`` counts a run that did not converge at the steps it used
+    (its budget): a lower bound on the true mean, fair to compare across conditions.
     """
     conv = convergence(results)
     out: dict[str, Any] = {}
@@ -861,8 +872,10 @@ def summarise(results: pd.DataFrame) -> dict[str, Any]:
         }
         for cond, a in g.groupby("condition", sort=False):
             c = a.loc[a["converged"], "convergence_step"]
+            censored = a["convergence_step"].fillna(a["steps_taken"].astype(float))
             entry[cond] = {
                 "convergence_steps_mean": None if c.empty else float(c.mean()),
+                "convergence_steps_censored_mean": float(censored.mean()),
                 "convergence_steps_median": None if c.empty else float(c.median()),
                 "converged_runs": int(a["converged"].sum()),
                 "runs": int(len(a)),
@@ -877,8 +890,9 @@ def reproduce(out_dir: Path, options: ReproduceOptions, progress: Any = quiet) -
 
     Writes ``results.csv`` (run x evaluation), ``convergence.csv`` (one row per run), one
     strip-plot figure per world and ``summary.json`` (per world and condition:
-    ``convergence_steps_mean``, ``converged_runs``, ``runs``). ``options.runs`` lowers the
-    runs per condition (default the paper's 30 and 20).
+    ``convergence_steps_mean``, ``converged_runs``, ``runs``). Runs and budgets are
+    :data:`ABLATION_WORLDS` (30 runs of 300k steps on 10x10, 10 of 1M on 25x25);
+    ``options.runs`` sets the runs of both worlds.
 
     Returns:
         The summary.
@@ -912,7 +926,8 @@ def _fmt(entry: dict[str, Any] | None) -> str:
         return "-"
     mean = entry["convergence_steps_mean"]
     text = "never" if mean is None else f"{mean:,.0f}"
-    return f"{text} ({entry['converged_runs']}/{entry['runs']})"
+    censored = entry["convergence_steps_censored_mean"]
+    return f"{text} ({entry['converged_runs']}/{entry['runs']}; >= {censored:,.0f})"
 
 
 def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
@@ -925,9 +940,10 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     lines = [
         "## Ablations and beyond the paper (Sec. 6)",
         "",
-        "Same protocol, settings and seeds as the grid-world experiment. Mean convergence step "
-        "over converged runs (converged runs / runs); 'never' if no run converged within the "
-        "budget.",
+        "Same protocol, settings and seeds as the grid-world experiment. Each cell: mean "
+        "convergence step over converged runs (converged runs / runs; censored mean, counting "
+        "a run that did not converge at its budget, a lower bound); 'never' if no run "
+        "converged within the budget.",
         "",
         "| condition | what | " + " | ".join(sizes) + " |",
         "| --- | --- | " + " | ".join("---:" for _ in sizes) + " |",
@@ -944,23 +960,26 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
 
 def _mean(summary: dict[str, Any], size: str, name: str) -> float | None:
     entry = summary.get(size, {}).get(name)
-    if not entry or entry["convergence_steps_mean"] is None:
-        return None
-    return entry["convergence_steps_mean"]
+    return None if not entry else entry["convergence_steps_censored_mean"]
 
 
 def _reading(summary: dict[str, Any], sizes: list[str]) -> str:
-    """An honest sentence per question, computed from the numbers."""
+    """An honest sentence per world, computed from the censored means (lower bounds)."""
     parts = []
     for size in sizes:
         tra, both = _mean(summary, size, "TRA"), _mean(summary, size, "OA+GH")
-        oa, gh = _mean(summary, size, "OA"), _mean(summary, size, "GH")
-        if tra and both:
-            bits = [f"{size}: OA+GH is {tra / both:.1f}x faster than TRA"]
-            for label, v in (("OA", oa), ("GH", gh)):
-                bits.append(f"{label} alone {tra / v:.1f}x" if v else f"{label} alone never")
-            parts.append(", ".join(bits) + ".")
-    return " ".join(parts) + (
-        " Means are over converged runs only: compare the converged counts before the means. "
-        "See notebooks/05-ablations.ipynb and notebooks/06-beyond-the-paper.ipynb."
+        if not (tra and both):
+            continue
+        bits = [f"{size}: TRA / OA+GH = {tra / both:.1f}"]
+        for name in ("OA", "GH", "ADAPT:OA+GH", "WALL", "ADAPT:WALL", "AVOID", "ADAPT:AVOID"):
+            v = _mean(summary, size, name)
+            if v:
+                bits.append(f"TRA / {name} = {tra / v:.1f}")
+        parts.append(", ".join(bits) + ".")
+    return (
+        "Speed-ups below use the censored means (a run that did not converge counts at its "
+        "budget, so TRA's mean, and every ratio to it, is a lower bound). "
+        + " ".join(parts)
+        + " See notebooks/05-ablations.ipynb and notebooks/06-beyond-the-paper.ipynb for the "
+        "distributions and the reading."
     )
