@@ -16,9 +16,7 @@ def _distributions(draw_rows: list[list[float]]) -> np.ndarray:
     return p / p.sum(axis=1, keepdims=True)
 
 
-rows = st.lists(
-    st.lists(st.floats(0.0, 1.0), min_size=3, max_size=3), min_size=3, max_size=3
-)
+rows = st.lists(st.lists(st.floats(0.0, 1.0), min_size=3, max_size=3), min_size=3, max_size=3)
 q_rows = st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3)
 
 
@@ -42,7 +40,7 @@ def test_every_new_rule_yields_a_distribution(raw, q, h):
 
 
 def test_losses_by_hand():
-    """Q = (-1, 0.5, 0.2), mean -0.1: FWD-always has regret 1 (1.5 clipped), worse-than-random 0.9."""
+    """Q = (-1, 0.5, 0.2), mean -0.1: FWD-always has regret 1 (1.5 clipped), worse 0.9."""
     q = np.array([-1.0, 0.5, 0.2])
     p = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.5, 0.5]])
     regret, worse = source_losses(q, p)
@@ -59,7 +57,7 @@ def test_flat_q_charges_nobody():
 
 @pytest.mark.parametrize("per_state", [True, False])
 def test_a_source_that_always_hits_the_wall_is_down_weighted(per_state):
-    """After one strike Q(s, FWD) = -1; a skill that keeps suggesting FWD loses weight each visit."""
+    """After one strike Q(s, FWD) = -1; a skill that keeps saying FWD loses weight each visit."""
     ecm = AdaptiveMixture([1.0, 1.0, 1.0], eta=0.2, per_state=per_state, n_states=4)
     q_row = np.array([-1.0, 0.0, 0.0])  # FWD strikes the wall, the turns are unexplored
     p_learner = np.array([0.0, 0.5, 0.5])  # greedy on Q

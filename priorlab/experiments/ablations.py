@@ -885,7 +885,12 @@ def summarise(results: pd.DataFrame) -> dict[str, Any]:
     return out
 
 
-def reproduce(out_dir: Path, options: ReproduceOptions, progress: Any = quiet) -> dict[str, Any]:
+def reproduce(
+    out_dir: Path,
+    options: ReproduceOptions,
+    progress: Any = quiet,
+    sizes: tuple[tuple[str, int, int], ...] | None = None,
+) -> dict[str, Any]:
     """Run every condition on both worlds; write ``out_dir/ablations/``.
 
     Writes ``results.csv`` (run x evaluation), ``convergence.csv`` (one row per run), one
@@ -894,13 +899,19 @@ def reproduce(out_dir: Path, options: ReproduceOptions, progress: Any = quiet) -
     :data:`ABLATION_WORLDS` (30 runs of 300k steps on 10x10, 10 of 1M on 25x25);
     ``options.runs`` sets the runs of both worlds.
 
+    Args:
+        out_dir: The output folder (``ablations/`` is made inside it).
+        options: Seed and runs.
+        progress: Progress callback.
+        sizes: ``(size, runs, budget)`` per world (default :data:`ABLATION_WORLDS`).
+
     Returns:
         The summary.
     """
     from priorlab.io import ensure_dir, write_csv, write_figure, write_json
 
     config = gw.GridConfig()
-    worlds = paper_worlds(options.runs)
+    worlds = paper_worlds(options.runs, sizes or ABLATION_WORLDS)
     results, _ = run_conditions(worlds, CONDITIONS, config, options.seed, progress)
     folder = ensure_dir(Path(out_dir) / NAME)
     conv = convergence(results)

@@ -1,0 +1,122 @@
+"""Tests of the ablations experiment: fast == reference, same protocol as gridworld, summary."""
+
+import json
+
+import numpy as np
+import pytest
+
+from priorlab.experiments import EXPERIMENTS
+from priorlab.experiments import ablations as ab
+from priorlab.experiments import gridworld as gw
+from priorlab.experiments.common import ReproduceOptions
+
+SMALL = gw.paper_world("10x10", 2, 4000)
+
+
+@pytest.fixture(scope="module")
+def prepared():
+    """The 10x10 world with all skills, and its run seeds."""
+    return ab.prepare_world(SMALL, gw.GridConfig(), 0, 0)
+
+
+NEW_RULES = [c for c in ab.CONDITIONS if not c.is_paper_mixture]
+
+
+@pytest.mark.parametrize("cond", NEW_RULES, ids=[c.name for c in NEW_RULES])
+def test_fast_equals_reference_for_every_new_rule(prepared, cond):
+    """Same seed, same evaluations, same Q-table, bit for bit."""
+    setup, seeds = prepared
+    config = gw.GridConfig()
+    fast = ab.run_fast(setup, cond, config, np.random.default_rng(seeds[1]), 2500)
+    ref = ab.run_reference(setup, cond, config, np.random.default_rng(seeds[1]), 2500)
+    for f, r in zip(fast[:3], ref[:3], strict=True):
+        np.testing.assert_array_equal(f, r)
+    assert fast[3] == ref[3]
+
+
+def test_sample_rule_fast_equals_reference(prepared):
+    """The new rules under the sampling rule too."""
+    setup, seeds = prepared
+    config = gw.GridConfig(rule="sample")
+    for name in ("ADAPT:WALL", "PRODUCT", "REUSE"):
+        cond = {c.name: c for c in ab.CONDITIONS}[name]
+        fast = ab.run_fast(setup, cond, config, np.random.default_rng(seeds[0]), 1500)
+        ref = ab.run_reference(setup, cond, config, np.random.default_rng(seeds[0]), 1500)
+        np.testing.assert_array_equal(fast[2], ref[2])
+
+
+def test_same_protocol_and_seeds_as_the_gridworld_experiment():
+    """TRA and OA+GH here give exactly the rows gridworld.run_experiment gives."""
+    conds = ab.PAPER_CONDITIONS[0], ab.PAPER_CONDITIONS[3]
+    ours, _ = ab.run_conditions([SMALL], conds)
+    agents = tuple(gw.AgentSpec(c.name, c.skills, c.weights) for c in conds)
+    theirs, _ = gw.run_experiment([SMALL], gw.GridConfig(), agents)
+    np.testing.assert_array_equal(ours["steps"], theirs["steps"])
+    np.testing.assert_array_equal(ours["t"], theirs["t"])
+
+
+def test_adaptive_down_weights_the_wall_seeking_skill(prepared):
+    """After learning with WALL, its weight is below the learner's in most visited states."""
+    setup, seeds = prepared
+    cond = {c.name: c for c in ab.CONDITIONS}["ADAPT:WALL"]
+    local, quality = ab.final_weights(
+        setup, cond, gw.GridConfig(), np.random.default_rng(seeds[0]), 4000
+    )
+    touched = np.any(local != 1.0, axis=1)
+    assert touched.sum() > 50
+    assert quality[1] < quality[0] == 1.0
+    assert np.mean(quality[1] * local[touched, 1] < local[touched, 0]) > 0.9
+
+
+def test_summary_keys_and_censored_mean():
+    """Each world and condition has the keys of summary.json; censored mean >= mean."""
+    results, _ = ab.run_conditions([SMALL], ab.PAPER_CONDITIONS[:2])
+    summary = ab.summarise(results)
+    for name in ("TRA", "OA"):
+        entry = summary["10x10"][name]
+        assert {"convergence_steps_mean", "converged_runs", "runs"} <= set(entry)
+        assert entry["runs"] == 2
+        if entry["convergence_steps_mean"] is not None:
+            assert entry["convergence_steps_censored_mean"] >= entry["convergence_steps_mean"]
+    text = ab.report_section(summary, {})
+    assert "| TRA |" in text and "lower bound" in text
+
+
+def test_registered_and_condition_names_unique():
+    """``priorlab reproduce ablations`` finds the module; condition names are unique."""
+    assert EXPERIMENTS["ablations"] == "priorlab.experiments.ablations"
+    names = [c.name for c in ab.CONDITIONS]
+    assert len(names) == len(set(names))
+    assert {"TRA", "OA", "GH", "OA+GH", "WALL", "AVOID", "GH-WRONG"} <= set(names)
+
+
+def test_condition_door_checks():
+    """Bad conditions are refused with a message."""
+    with pytest.raises(ValueError, match="method"):
+        ab.Condition("X", ("OA",), (1.0, 1.0), "magic")
+    with pytest.raises(ValueError, match="weights"):
+        ab.Condition("X", ("OA",), (1.0,))
+    with pytest.raises(ValueError, match="skill"):
+        ab.Condition("X", (), (1.0,), "product")
+
+
+def test_bootstrap_interval_brackets_the_mean():
+    """The 95% interval of a sample's mean contains it; empty samples give NaN; checks."""
+    x = np.arange(10.0)
+    low, high = ab.bootstrap_ci(x, np.random.default_rng(0))
+    assert low < x.mean() < high
+    assert np.isnan(ab.bootstrap_ci([], np.random.default_rng(0))[0])
+    with pytest.raises(ValueError, match="level"):
+        ab.bootstrap_ci(x, np.random.default_rng(0), level=1.5)
+
+
+def test_reproduce_writes_summary(tmp_path):
+    """reproduce writes summary.json with every condition of both worlds (tiny budgets here)."""
+    tiny = (("10x10", 1, 1000), ("25x25", 1, 1000))
+    summary = ab.reproduce(tmp_path, ReproduceOptions(seed=0), sizes=tiny)
+    data = json.loads((tmp_path / "ablations" / "summary.json").read_text())
+    for size in ("10x10", "25x25"):
+        for cond in ab.CONDITIONS:
+            assert data[size][cond.name]["runs"] == 1
+    assert (tmp_path / "ablations" / "convergence_25x25.png").exists()
+    assert summary["seed"] == 0
