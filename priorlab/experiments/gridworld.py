@@ -871,15 +871,50 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     lines.append("")
     for key, path in summary.get("figures", {}).items():
         lines.append(f"![Fig. 14, {key}]({path})")
-    lines += [
-        "",
-        "Where we differ: with the paper's setting (tabular Q-learning from q0 = 0, a reward only "
-        "at G, greedy evaluation) both agents quickly find a near-optimal path but can stay on "
-        "it for a long time, because the values of untried alternatives are stale "
-        "underestimates that the greedy policy never revisits (the exploration trap of Koenig "
-        "& Simmons, 1993, whom the paper cites). The tabula rasa agent's convergence times are "
-        "therefore heavy-tailed; and at the paper's temperature 1 the goal-homing skill's "
-        "preference is so weak that under epsilon-greedy selection on p_ECM it only breaks ties "
-        "of obstacle avoidance. See notebooks/04-skill-mixing.ipynb for the choices we made.",
-    ]
+    lines += ["", *_differences(summary, sizes, facts)]
     return "\n".join(lines) + "\n"
+
+
+def _differences(summary: dict[str, Any], sizes: list[str], facts: dict[str, Any]) -> list[str]:
+    """Sentences saying where our numbers meet the paper's and where not, and why."""
+    out = []
+    for key in sizes:
+        entry, paper_size = summary[key], facts.get("sizes", {}).get(key)
+        if not paper_size:
+            continue
+        tra, sba = entry["TRA"], entry["SBA"]
+        sba_fact, ratio_fact = paper_size["SBA_convergence_steps"], paper_size["ratio"]
+        parts = []
+        if sba["convergence_steps_mean"] is not None:
+            within = sba["convergence_steps_mean"] < sba_fact["value"]
+            parts.append(
+                f"our SBA converges in {sba['convergence_steps_mean']:,.0f} steps on average, "
+                + ("within" if within else "above")
+                + f" the paper's {sba_fact['relation']} {sba_fact['value']:,}"
+            )
+        if tra["converged_runs"] < tra["runs"]:
+            parts.append(
+                f"{tra['runs'] - tra['converged_runs']} of {tra['runs']} TRA runs did not converge "
+                f"within {tra.get('budget_steps_max', 0):,} steps, so the ratio is a lower bound"
+            )
+        ratio = entry.get("ratio_mean")
+        if ratio is not None:
+            paper_ratio = f"{ratio_fact['relation']} {ratio_fact['value']}"
+            text = f"the ratio of means is {ratio:.1f} (paper {paper_ratio})"
+            if entry.get("ratio_median") is not None:
+                text += f" and the ratio of medians {entry['ratio_median']:.1f}"
+            parts.append(text)
+        out.append(f"- {key}: " + "; ".join(parts) + ".")
+    out += [
+        "",
+        "Why we differ: from q0 = 0, with a reward only at G, both agents soon find a path a few "
+        "steps too long; alternatives tried once keep stale low values that the greedy policy "
+        "never revisits (the exploration trap studied by Koenig & Simmons, 1993, cited by the "
+        "paper). The tabula rasa agent's convergence times are therefore heavy-tailed -- a few "
+        "runs take millions of steps while the median takes thousands -- and they dominate every "
+        "mean. And at the paper's temperature 1 the goal-homing skill's probabilities differ by "
+        "a few hundredths, so under epsilon-greedy selection on p_ECM it mostly breaks ties of "
+        "obstacle avoidance, whose 0/1 preferences decide. The choices behind these numbers are "
+        "listed in notebooks/04-skill-mixing.ipynb and in GridConfig.",
+    ]
+    return out
