@@ -163,8 +163,9 @@ def test_summarize_by_hand():
     assert s["tabula_rasa"]["learning_sim_days"] == pytest.approx(2.0)
 
 
-def test_reproduce_writes_results_and_report(tmp_path):
+def test_reproduce_writes_results_and_report(tmp_path, monkeypatch):
     """reproduce writes results.csv, both figures and summary.json; the report cites the paper."""
+    monkeypatch.setattr(tag, "SENSITIVITY_POINTS", ((0.5, 0.2),))
     summary = tag.reproduce(tmp_path, ReproduceOptions(seed=1, runs=1), lambda m: None)
     folder = tmp_path / "tag"
     for name in ("results.csv", "figure_9.png", "figure_10.png", "summary.json"):
@@ -176,6 +177,8 @@ def test_reproduce_writes_results_and_report(tmp_path):
     text = tag.report_section(summary, paper_facts())
     assert "0.2916" in text and "0.5724" in text and "9.6" in text and "3.6" in text
     assert "tag/figure_9.png" in text
+    assert len(saved["sensitivity"]) == 1 and (folder / "sensitivity.csv").is_file()
+    assert "| 0.5 | 0.2 |" in text
 
 
 def test_game_is_hard_but_winnable():
@@ -208,3 +211,11 @@ def test_custom_curriculum_drops_empty_steps():
     assert len(tag.custom_curriculum(1, 2, 3)) == 3
     with pytest.raises(ValueError, match="two_runners"):
         tag.custom_curriculum(5, 5, 0)
+
+
+def test_sensitivity_changes_the_game_and_alpha_alike():
+    """Each sensitivity point sets the Defender's speed and both methods' alpha."""
+    rows = tag.sensitivity(points=((0.5, 0.3),), seeds=1, eval_games=5, seed=2)
+    assert set(rows["defender_speed"]) == {0.5} and set(rows["alpha"]) == {0.3}
+    table = tag.sensitivity_table(rows)
+    assert table.shape[0] == 1 and table["seeds"].tolist() == [1]

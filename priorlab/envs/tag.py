@@ -71,10 +71,12 @@ class TagConfig:
 
     Distances are in metres, times in seconds, bearings in the world frame (see ``n_wedges``).
 
-    The values that the paper leaves open were chosen *before* any learning run, from the game
-    alone: a Runner that runs straight at the goal must rarely score against the Defender
-    (hard), and a simple hand-written dodging Runner must score most of the time (winnable);
-    see :func:`priorlab.experiments.tag.scripted_score_rates`.
+    The values that the paper leaves open were first chosen from the game alone: a Runner that
+    runs straight at the goal must (almost) never score against the Defender (hard), and a
+    simple hand-written dodging Runner must score most of the time (winnable); see
+    :func:`priorlab.experiments.tag.scripted_score_rates`. The speeds were then revised once
+    after learning runs, as ``runner_speed`` and ``defender_speed`` say, in the same way for
+    both learning methods.
 
     Attributes:
         n_runners: Runners in the game, 1 or 2 (the curriculum's increments use 1 then 2).
@@ -92,7 +94,9 @@ class TagConfig:
             Runner running straight in is always tagged (the Defender starts on the goal and
             meets it), a hand-written dodger scores in nearly every game
             (:func:`priorlab.experiments.tag.scripted_score_rates`). At 0.8 m/s the dodger still
-            won most games but neither learning method learned to score in 4,000 games.
+            won most games, but after 4,000 learning games neither method's Runners scored in
+            more than 1% of evaluation games (3 seeds), so the game was too hard to compare
+            methods on.
         dt: Simulated time step, s: every robot moves once per step. Our choice: 1 s, so a
             Runner moves 1 m a step and needs 9 steps straight in from the start.
         max_time: Simulated time cap of a game, s. The paper has none; without one a Runner

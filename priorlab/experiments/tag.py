@@ -74,6 +74,10 @@ __all__ = [
     "custom_curriculum",
     "quick_comparison",
     "show_quick_comparison",
+    "SENSITIVITY_POINTS",
+    "sensitivity",
+    "sensitivity_table",
+    "figure_sensitivity",
     "METHODS",
 ]
 
@@ -633,6 +637,102 @@ def show_quick_comparison(
     return s
 
 
+#: The sensitivity check of ``reproduce``: (Defender speed, alpha) around our choice (0.6, 0.2).
+SENSITIVITY_POINTS = ((0.5, 0.2), (0.6, 0.2), (0.7, 0.2), (0.6, 0.1), (0.6, 0.4))
+
+
+def sensitivity(
+    points: Sequence[tuple[float, float]] = SENSITIVITY_POINTS,
+    seeds: int = 4,
+    eval_games: int = 500,
+    seed: int = 1000,
+    progress: Progress = quiet,
+) -> pd.DataFrame:
+    """Both methods at other Defender speeds and step sizes: how much hangs on our choices?
+
+    Each point changes the game's ``defender_speed`` and both methods' ``alpha`` alike; the rest
+    is the default experiment, with fewer seeds and evaluation games.
+
+    Args:
+        points: ``(defender_speed, alpha)`` pairs.
+        seeds: Seeds per point.
+        eval_games: Evaluation games per method and seed.
+        seed: Base seed (default: not the main run's seeds).
+        progress: Called once per point.
+
+    Returns:
+        The rows of :func:`run_experiment` with ``defender_speed`` and ``alpha`` columns added.
+    """
+    frames = []
+    for speed, alpha in points:
+        config = TagExperimentConfig(
+            game=TagConfig(defender_speed=float(speed)),
+            learning=LearningConfig(alpha=float(alpha)),
+            eval_games=int(eval_games),
+            seeds=int(seeds),
+        )
+        rows = run_experiment(config, seed=seed)
+        rows.insert(0, "alpha", float(alpha))
+        rows.insert(0, "defender_speed", float(speed))
+        frames.append(rows)
+        progress(f"tag: sensitivity, Defender {speed} m/s, alpha {alpha} done")
+    return pd.concat(frames, ignore_index=True)
+
+
+def sensitivity_table(rows: pd.DataFrame) -> pd.DataFrame:
+    """Mean P(score) per point and method, and the seeds where incremental is better.
+
+    Args:
+        rows: Rows of :func:`sensitivity`.
+
+    Returns:
+        One row per ``(defender_speed, alpha)`` point.
+    """
+    out = []
+    for (speed, alpha), r in rows.groupby(["defender_speed", "alpha"], sort=False):
+        s = summarize(r)
+        out.append(
+            {
+                "defender_speed": speed,
+                "alpha": alpha,
+                "tabula_rasa": s["tabula_rasa"]["p_score"],
+                "incremental": s["incremental"]["p_score"],
+                "incremental_better_seeds": s["incremental_better_seeds"],
+                "seeds": s["incremental"]["seeds"],
+            }
+        )
+    return pd.DataFrame(out)
+
+
+def figure_sensitivity(rows: pd.DataFrame):
+    """P(score) of both methods at each (Defender speed, alpha) point of :func:`sensitivity`.
+
+    Returns:
+        The matplotlib Figure.
+    """
+    import matplotlib.pyplot as plt
+
+    table = sensitivity_table(rows)
+    fig, ax = plt.subplots(figsize=(6.0, 3.4))
+    x = np.arange(len(table))
+    for k, method in enumerate(METHODS):
+        ax.bar(
+            x + (k - 0.5) * 0.38,
+            table[method],
+            width=0.38,
+            color=_COLOURS[method],
+            label=_LABELS[method],
+        )
+    labels = [f"D {r.defender_speed:g} m/s\nalpha {r.alpha:g}" for r in table.itertuples()]
+    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_ylabel("P(score), mean over seeds")
+    ax.set_ylim(0, 1)
+    ax.set_title("How much hangs on the Defender's speed and the step size", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 # ---------------------------------------------------------------------------------------------
 # Analysis: DataFrame -> summary, figures.
 
@@ -842,7 +942,9 @@ def reproduce(
     """Run Sec. 4.1 (both methods, ``options.runs`` seeds, default 10) and write ``tag/``.
 
     Writes ``tag/results.csv`` (one row per method x seed), ``tag/figure_9.png``,
-    ``tag/figure_10.png`` and ``tag/summary.json``.
+    ``tag/figure_10.png``, ``tag/summary.json``, and a sensitivity check on other seeds
+    (:func:`sensitivity` with ``min(4, runs)`` seeds: ``tag/sensitivity.csv``,
+    ``tag/figure_sensitivity.png``, ``summary["sensitivity"]``).
 
     Returns:
         The summary (see :func:`summarize`) and the configuration. Wall time goes to
@@ -853,7 +955,7 @@ def reproduce(
         config = replace(config, seeds=int(options.runs))
     start = time.perf_counter()
     results = run_experiment(config, seed=options.seed, progress=progress)
-    wall = time.perf_counter() - start
+    progress(f"tag: {config.seeds} seeds in {time.perf_counter() - start:.1f} s")
     folder = ensure_dir(Path(out_dir) / "tag")
     paper = paper_facts("tag")
     summary = summarize(results)
@@ -866,11 +968,19 @@ def reproduce(
         "eval_games": int(config.eval_games),
         "carry_weights": config.carry_weights,
     }
+    sweep = sensitivity(
+        SENSITIVITY_POINTS,
+        seeds=min(4, config.seeds),
+        seed=int(options.seed) + 1000,
+        progress=progress,
+    )
+    summary["sensitivity"] = sensitivity_table(sweep).to_dict(orient="records")
     write_csv(folder / "results.csv", results)
+    write_csv(folder / "sensitivity.csv", sweep)
+    write_figure(folder / "figure_sensitivity.png", figure_sensitivity(sweep))
     write_figure(folder / "figure_9.png", figure_9(results, paper))
     write_figure(folder / "figure_10.png", figure_10(results, paper))
     write_json(folder / "summary.json", summary)
-    progress(f"tag: {config.seeds} seeds in {wall:.1f} s")
     return summary
 
 
@@ -897,6 +1007,9 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
     paper_ratio = tag["p_score"]["incremental"]["value"] / tag["p_score"]["tabula_rasa"]["value"]
     overlap = not (inc["ci95"][0] > tr["ci95"][1] or tr["ci95"][0] > inc["ci95"][1])
+    days_ratio = tr["learning_sim_days"] / inc["learning_sim_days"]
+    paper_days = tag["learning_sim_days"]
+    paper_days_ratio = paper_days["tabula_rasa"]["value"] / paper_days["incremental"]["value"]
     lines += [
         "",
         f"Incremental P(score) is {ratio:.2f}x tabula rasa's (paper: {paper_ratio:.2f}x); "
@@ -907,15 +1020,62 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         f"(paper: {tag['learning_sim_days']['incremental']['value']} vs "
         f"{tag['learning_sim_days']['tabula_rasa']['value']}).",
         "",
-        "Where ours differ and why: the paper does not give the arena, speeds, time step, goal "
-        "radius, the Defender's policy, the Runners' actions, the ring radii, the step sizes or "
-        "the multiplexor period; ours are documented in `TagConfig` and `LearningConfig` and were "
-        "fixed before any learning run from the game alone (a straight-in Runner must rarely "
-        "score, a hand-written dodger must usually score). Absolute P(score) and days depend on "
-        "these choices, so only the direction and rough size of the effect are comparable. Our "
-        "simulated days are steps x time step; the paper's include its simulator's rate, which "
-        "it does not give. The paper reports one run; we report the spread over seeds.",
+        "**How we chose what the paper leaves open.** The game's speeds were set from the game "
+        "alone, with hand-written Runners: one running straight at the goal never scores "
+        "against the Defender, a simple dodger nearly always does. They were revised once after "
+        "learning runs: at a Defender speed of 0.8 m/s neither method's Runners scored in more "
+        "than 1% of evaluation games after learning, so we lowered it to 0.6 m/s (and the "
+        "Runners' speed from 0.5 to 1 m/s, since at 0.5 m/s 100 solo games were too few to "
+        "learn to go for the goal). The step size alpha, shared by both methods, is the best "
+        "of 0.05, 0.1, 0.2, 0.4 *for tabula rasa*, so the baseline is not handicapped; the "
+        "multiplexor period, which only the incremental method has, is the best of 1, 5, 10, 25, "
+        "100 for it. That tuning used 4 seeds that are also among the 10 reported here; the "
+        "sensitivity check below uses other seeds. Every choice is documented in `TagConfig`, "
+        "`LearningConfig` and `TagExperimentConfig`.",
         "",
+        "**Where ours differ and why.** The direction and rough size of the paper's result hold. "
+        "Absolute P(score) and days depend on the game, which the paper does not give. Our "
+        "simulated days are game steps x our 1 s time step, with robots at 1 m/s; the paper's "
+        f"are its simulator's; the ratio of the days ({days_ratio:.2f}x ours, "
+        f"{paper_days_ratio:.2f}x the paper's) is the comparable number. The paper reports one "
+        "run; single seeds of ours range widely (table), tabula rasa most of all.",
+        "",
+    ]
+    sens = summary.get("sensitivity")
+    if sens:
+        lines += [
+            "**Sensitivity (other seeds, fewer games).** Both methods at other Defender speeds "
+            "and step sizes:",
+            "",
+            "| Defender speed (m/s) | alpha | P(score) tabula rasa | P(score) incremental | "
+            "incremental better in |",
+            "| --- | --- | --- | --- | --- |",
+        ]
+        for r in sens:
+            lines.append(
+                f"| {r['defender_speed']:g} | {r['alpha']:g} | {r['tabula_rasa']:.3f} | "
+                f"{r['incremental']:.3f} | {r['incremental_better_seeds']} of {r['seeds']} |"
+            )
+        worse = [
+            f"Defender {r['defender_speed']:g} m/s with alpha {r['alpha']:g}"
+            for r in sens
+            if r["incremental"] <= r["tabula_rasa"]
+        ]
+        lines += [
+            "",
+            "The curriculum's advantage is a property of the game and the learners, not a "
+            "constant: "
+            + (
+                "the incremental Runners are no better than tabula rasa at "
+                + "; ".join(worse)
+                + "."
+                if worse
+                else "the incremental Runners are better at every point checked."
+            )
+            + " ![sensitivity](tag/figure_sensitivity.png)",
+            "",
+        ]
+    lines += [
         "![Fig. 9](tag/figure_9.png) ![Fig. 10](tag/figure_10.png)",
         "",
     ]
