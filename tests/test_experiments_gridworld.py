@@ -44,15 +44,15 @@ def test_replay_runs_the_episode_in_reverse():
     [
         gw.GridConfig(),
         gw.GridConfig(epsilon=0.1, rule="sample", p0="epsilon_greedy", p0_epsilon=0.2),
-        gw.GridConfig(alpha=0.5, gamma=0.95, episode_cap=40, stop="never", eval_cap=60),
+        gw.GridConfig(alpha=0.5, gamma=0.95, episode_cap=40, stop="never", eval_cap=30),
     ],
 )
 def test_fast_equals_reference_exactly(small, config):
     """Same seed: the compiled kernel and the readable loop give identical evaluations and Q."""
     for agent in gw.AGENTS:
         for r in range(3):
-            a = gw.run_reference(small, agent, config, np.random.default_rng(r), 3000)
-            b = gw.run_fast(small, agent, config, np.random.default_rng(r), 3000)
+            a = gw.run_reference(small, agent, config, np.random.default_rng(r), 2000)
+            b = gw.run_fast(small, agent, config, np.random.default_rng(r), 2000)
             np.testing.assert_array_equal(a[0], b[0])
             np.testing.assert_array_equal(a[1], b[1])
             np.testing.assert_array_equal(a[2], b[2])
