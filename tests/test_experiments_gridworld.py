@@ -45,6 +45,7 @@ def test_replay_runs_the_episode_in_reverse():
         gw.GridConfig(),
         gw.GridConfig(epsilon=0.1, rule="sample", p0="epsilon_greedy", p0_epsilon=0.2),
         gw.GridConfig(alpha=0.5, gamma=0.95, episode_cap=40, stop="never", eval_cap=30),
+        gw.GridConfig(p0="boltzmann", p0_temperature=0.1, rule="sample"),
     ],
 )
 def test_fast_equals_reference_exactly(small, config):

@@ -28,6 +28,7 @@ from numba import njit
 __all__ = [
     "P0_GREEDY",
     "P0_EPSILON_GREEDY",
+    "P0_BOLTZMANN",
     "RULE_SAMPLE",
     "RULE_EPSILON_GREEDY",
     "STOP_NEVER",
@@ -41,6 +42,7 @@ __all__ = [
 #: Codes of the learner's own distribution p_0.
 P0_GREEDY = 0
 P0_EPSILON_GREEDY = 1
+P0_BOLTZMANN = 2
 #: Codes of the ECM's selection rule.
 RULE_SAMPLE = 0
 RULE_EPSILON_GREEDY = 1
@@ -91,7 +93,23 @@ def uniform_argmax(gen: np.random.Generator, values: np.ndarray) -> int:
 
 @njit(cache=True, nogil=True)
 def p0_row(q_row: np.ndarray, kind: int, epsilon: float, out: np.ndarray) -> None:
-    """Write the learner's own distribution ``p_0(.|s)`` into ``out``."""
+    """Write the learner's own distribution ``p_0(.|s)`` into ``out``.
+
+    ``epsilon`` is the epsilon of :data:`P0_EPSILON_GREEDY` or the temperature of
+    :data:`P0_BOLTZMANN` (exactly :func:`priorlab.skills.gridworld.softmax`).
+    """
+    if kind == P0_BOLTZMANN:
+        z_max = q_row[0] / epsilon
+        for i in range(1, q_row.shape[0]):
+            if q_row[i] / epsilon > z_max:
+                z_max = q_row[i] / epsilon
+        total = 0.0
+        for i in range(q_row.shape[0]):
+            out[i] = np.exp(q_row[i] / epsilon - z_max)
+            total += out[i]
+        for i in range(q_row.shape[0]):
+            out[i] = out[i] / total
+        return
     best = q_row[0]
     for i in range(1, q_row.shape[0]):
         if q_row[i] > best:
@@ -254,8 +272,8 @@ def run_agent(
         alpha: Step size of Eq. (1).
         gamma: Discount factor.
         q0: Initial Q value.
-        p0_kind: :data:`P0_GREEDY` or :data:`P0_EPSILON_GREEDY`.
-        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``.
+        p0_kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
+        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``, or the temperature of a Boltzmann one.
         rule: :data:`RULE_SAMPLE` or :data:`RULE_EPSILON_GREEDY`.
         epsilon: Epsilon of the epsilon-greedy selection rule.
         budget: Learning steps (actions taken) in the run.

@@ -73,7 +73,7 @@ __all__ = [
 ]
 
 NAME = "gridworld"
-P0_KINDS = ("greedy", "epsilon_greedy")
+P0_KINDS = ("greedy", "epsilon_greedy", "boltzmann")
 STOP_RULES = ("certified", "never")
 
 
@@ -88,9 +88,11 @@ class GridConfig:
             +1 at G, -1 for a strike, 0 otherwise).
         q0: Initial Q-value. 0: nothing is known (the paper's "random walk" at first).
         p0: The learner's own distribution ``p_0^t(.|s)``: ``"greedy"`` (uniform over the
-            actions of highest Q, so an unexplored state gives a uniform ``p_0``) or
-            ``"epsilon_greedy"`` (with ``p0_epsilon``).
-        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``; unused with ``"greedy"``.
+            actions of highest Q, so an unexplored state gives a uniform ``p_0``),
+            ``"epsilon_greedy"`` (with ``p0_epsilon``) or ``"boltzmann"`` (GH's formula of
+            Sec. 4.2.2 on the learner's own Q, temperature ``p0_temperature``).
+        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``; unused otherwise.
+        p0_temperature: Temperature of a Boltzmann ``p_0``; unused otherwise.
         rule: Selection rule of the ECM (Sec. 4.2.1): ``"epsilon_greedy"`` (the paper's
             epsilon-greedy on ``p_ECM``: the greedy action of ``p_ECM``, ties uniform, except
             with probability ``epsilon`` a uniformly random action) or ``"sample"``.
@@ -113,6 +115,7 @@ class GridConfig:
     q0: float = 0.0
     p0: str = "greedy"
     p0_epsilon: float = 0.0
+    p0_temperature: float = 1.0
     rule: str = "epsilon_greedy"
     epsilon: float = 0.5
     eval_every: int = 250
@@ -145,6 +148,8 @@ class GridConfig:
                 raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
         if self.episode_cap is not None and int(self.episode_cap) < 1:
             raise ValueError(f"episode_cap must be >= 1 or None; got {self.episode_cap}")
+        if not self.p0_temperature > 0:
+            raise ValueError(f"p0_temperature must be > 0; got {self.p0_temperature}")
         if not self.gh_temperature > 0:
             raise ValueError(f"gh_temperature must be > 0; got {self.gh_temperature}")
         if self.workers is not None and int(self.workers) < 1:
@@ -349,7 +354,6 @@ def run_reference(
     )
     ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.epsilon)
     skills = [setup.skills[name] for name in agent.skills]
-    p0_epsilon = config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0
     episode_cap = config.episode_cap or budget
     eval_t: list[int] = []
     eval_steps: list[int] = []
@@ -364,7 +368,7 @@ def run_reference(
         if t >= budget:
             break
         # the ECM mixes the learner's own distribution with the skills' (Sec. 4.2.1)
-        p_sources = np.array([learner.distribution(s, p0_epsilon)] + [k(s) for k in skills])
+        p_sources = np.array([_p0_distribution(learner, s, config)] + [k(s) for k in skills])
         a = ecm.select(rng, p_sources)
         s_next, r, terminated, _, _ = env.step(a)
         learner.update(s, a, r, s_next, terminated)  # Eq. (1), remembered for replay
@@ -379,9 +383,24 @@ def run_reference(
     return np.array(eval_t), np.array(eval_steps), learner.q, t
 
 
+def _p0_distribution(learner: QLearner, s: int, config: GridConfig) -> np.ndarray:
+    """The learner's own distribution ``p_0^t(.|s)`` chosen by ``config.p0``."""
+    if config.p0 == "boltzmann":
+        from priorlab.skills.gridworld import softmax
+
+        return softmax(learner.q[s], config.p0_temperature)
+    return learner.distribution(s, config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0)
+
+
 def _codes(config: GridConfig) -> dict[str, Any]:
+    p0_kind = {
+        "greedy": kernel.P0_GREEDY,
+        "epsilon_greedy": kernel.P0_EPSILON_GREEDY,
+        "boltzmann": kernel.P0_BOLTZMANN,
+    }
     return {
-        "p0_kind": kernel.P0_GREEDY if config.p0 == "greedy" else kernel.P0_EPSILON_GREEDY,
+        "p0_kind": p0_kind[config.p0],
+        "p0_parameter": config.p0_temperature if config.p0 == "boltzmann" else config.p0_epsilon,
         "rule": kernel.RULE_SAMPLE if config.rule == "sample" else kernel.RULE_EPSILON_GREEDY,
         "stop_rule": kernel.STOP_CERTIFIED if config.stops_early else kernel.STOP_NEVER,
     }
@@ -425,7 +444,7 @@ def run_fast(
         float(config.gamma),
         float(config.q0),
         codes["p0_kind"],
-        float(config.p0_epsilon),
+        float(codes["p0_parameter"]),
         codes["rule"],
         float(config.epsilon),
         int(budget),
