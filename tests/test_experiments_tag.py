@@ -219,3 +219,23 @@ def test_sensitivity_changes_the_game_and_alpha_alike():
     assert set(rows["defender_speed"]) == {0.5} and set(rows["alpha"]) == {0.3}
     table = tag.sensitivity_table(rows)
     assert table.shape[0] == 1 and table["seeds"].tolist() == [1]
+
+
+def test_fast_equals_reference_with_two_priors():
+    """With three sources (learner and two prior controllers) the two forms still agree."""
+    learning = LearningConfig(period=2)
+    game = TagConfig(n_runners=1)
+    prior_w = np.random.default_rng(9).normal(size=(2, 1, 8, N_FEATURES))
+    w = np.zeros((1, 8, N_FEATURES))
+    learner = LinearQ(N_FEATURES, 8, learning.alpha, learning.gamma)
+    sources = []
+    for j in range(2):
+        src = LinearQ(N_FEATURES, 8)
+        src.w = prior_w[j, 0].copy()
+        sources.append([src])
+    fast = play_games(np.random.default_rng(4), game, w, prior_w, 15, learning, True)
+    ref = play_games_reference(
+        np.random.default_rng(4), game, [learner], sources, 15, learning, True
+    )
+    assert np.array_equal(fast[1], ref[1]) and fast[2] == ref[2]
+    assert np.array_equal(w[0], learner.w)
