@@ -561,6 +561,7 @@ def run_conditions(
     seed: int = 0,
     progress: Any = quiet,
     world_indices: tuple[int, ...] | None = None,
+    skill_config: gw.GridConfig | None = None,
 ) -> tuple[pd.DataFrame, dict[str, gw.Setup]]:
     """Run every condition on every world (fast form); one tidy row per run x evaluation.
 
@@ -572,6 +573,8 @@ def run_conditions(
         progress: Called with one message per world and condition.
         world_indices: Index of each world in the seed streams (default ``0, 1, ...``; the
             paper's 25x25 world alone is index 1).
+        skill_config: Settings goal homing is learned with (default ``config``); e.g. the
+            default config when ``config`` changes only the agents' selection rule.
 
     Returns:
         ``(results, setups)``: columns ``world, condition, run, t, steps, optimal, certified``.
@@ -582,7 +585,7 @@ def run_conditions(
     frames = []
     setups: dict[str, gw.Setup] = {}
     for spec, index in zip(worlds, indices, strict=True):
-        setup, seeds = prepare_world(spec, config, seed, index)
+        setup, seeds = prepare_world(spec, skill_config or config, seed, index)
         setups[spec.key] = setup
         for cond in conditions:
             progress(f"{spec.key} {cond.name}: {spec.runs} runs, up to {spec.budget:,} steps")
@@ -669,7 +672,8 @@ def convergence_stats(conv: pd.DataFrame, rng: np.random.Generator) -> pd.DataFr
 
     Returns:
         Columns ``world, condition, runs, converged_runs, mean, median, ci_low, ci_high``
-        (over converged runs).
+        (over converged runs) and ``censored_mean`` (a run that did not converge counted at the
+        steps it used: a lower bound on the true mean).
     """
     key = "condition" if "condition" in conv else "agent"
     rows = []
@@ -686,36 +690,42 @@ def convergence_stats(conv: pd.DataFrame, rng: np.random.Generator) -> pd.DataFr
                 "median": float(c.median()) if len(c) else float("nan"),
                 "ci_low": low,
                 "ci_high": high,
+                "censored_mean": float(
+                    g["convergence_step"].fillna(g["steps_taken"].astype(float)).mean()
+                ),
             }
         )
     return pd.DataFrame(rows)
 
 
+def _index_of(spec: gw.WorldSpec) -> int:
+    """The world's index in the seed streams: its place among the paper's worlds (else 0)."""
+    keys = [size for size, _, _ in gw.PAPER_WORLDS]
+    return keys.index(spec.key) if spec.key in keys else 0
+
+
 def weight_sweep(
     spec: gw.WorldSpec,
-    w_oa: tuple[float, ...] = (0.0, 0.25, 0.5, 1.0, 2.0, 4.0),
-    w_gh: tuple[float, ...] = (0.0, 0.25, 0.5, 1.0, 2.0, 4.0),
+    w_oa: tuple[float, ...] = (0.0, 0.5, 1.0, 2.0, 4.0),
+    w_gh: tuple[float, ...] = (0.0, 0.5, 1.0, 2.0, 4.0),
     config: gw.GridConfig | None = None,
     seed: int = 0,
 ) -> pd.DataFrame:
-    """Mean convergence step over a grid of mixture weights ``(w_0 = 1, w_OA, w_GH)``.
+    """Convergence over a grid of fixed mixture weights ``(w_0 = 1, w_OA, w_GH)``.
 
-    Each cell is one fixed-weight agent of the grid-world experiment (its runner, seeds and
-    convergence definition); ``(0, 0)`` is the tabula rasa agent.
+    Each cell is a fixed-weight agent run by the grid-world experiment's fast form with its
+    seeds; ``(0, 0)`` is the tabula rasa agent.
 
     Returns:
-        Columns ``w_oa, w_gh, runs, converged_runs, mean, median``.
+        Columns ``w_oa, w_gh, runs, converged_runs, mean, median, censored_mean``.
     """
-    config = gw.GridConfig() if config is None else config
-    agents = tuple(
-        gw.AgentSpec(f"{a}|{b}", ("OA", "GH"), (1.0, float(a), float(b)))
-        for a in w_oa
-        for b in w_gh
+    conds = tuple(
+        Condition(f"{a:g}|{b:g}", _OAGH, (1.0, float(a), float(b))) for a in w_oa for b in w_gh
     )
-    conv = gw.convergence_table(gw.run_experiment([spec], config, agents, seed=seed)[0])
+    results, _ = run_conditions([spec], conds, config, seed, world_indices=(_index_of(spec),))
     rows = []
-    for agent, g in conv.groupby("agent", sort=False):
-        a, b = (float(v) for v in agent.split("|"))
+    for cond, g in convergence(results).groupby("condition", sort=False):
+        a, b = (float(v) for v in cond.split("|"))
         c = g.loc[g["converged"], "convergence_step"]
         rows.append(
             {
@@ -725,6 +735,9 @@ def weight_sweep(
                 "converged_runs": int(g["converged"].sum()),
                 "mean": float(c.mean()) if len(c) else float("nan"),
                 "median": float(c.median()) if len(c) else float("nan"),
+                "censored_mean": float(
+                    g["convergence_step"].fillna(g["steps_taken"].astype(float)).mean()
+                ),
             }
         )
     return pd.DataFrame(rows)
@@ -732,26 +745,23 @@ def weight_sweep(
 
 def temperature_sweep(
     spec: gw.WorldSpec,
-    temperatures: tuple[float, ...] = (0.02, 0.05, 0.1, 0.3, 1.0),
-    skills: tuple[str, ...] = ("GH",),
+    temperatures: tuple[float, ...] = (0.05, 0.1, 0.3, 1.0),
+    conditions: tuple[Condition, ...] = (PAPER_CONDITIONS[2], PAPER_CONDITIONS[3]),
     config: gw.GridConfig | None = None,
     seed: int = 0,
 ) -> pd.DataFrame:
-    """Convergence step as goal homing's temperature ``T`` varies (weights all 1).
-
-    Each temperature is the grid-world experiment with ``gh_temperature = T``.
+    """Convergence as goal homing's temperature ``T`` varies (``gh_temperature = T``).
 
     Returns:
-        The convergence table (``world, agent, run, converged, convergence_step, ...``) with a
-        ``temperature`` column.
+        The convergence table (``world, condition, run, converged, convergence_step, ...``)
+        with a ``temperature`` column.
     """
     config = gw.GridConfig() if config is None else config
-    agent = gw.AgentSpec("+".join(skills), skills, (1.0,) * (len(skills) + 1))
     frames = []
     for temp in temperatures:
         cfg = replace(config, gh_temperature=float(temp))
-        conv = gw.convergence_table(gw.run_experiment([spec], cfg, (agent,), seed=seed)[0])
-        frames.append(conv.assign(temperature=float(temp)))
+        results, _ = run_conditions([spec], conditions, cfg, seed, world_indices=(_index_of(spec),))
+        frames.append(convergence(results).assign(temperature=float(temp)))
     return pd.concat(frames, ignore_index=True)
 
 
@@ -761,18 +771,22 @@ def rule_comparison(
     config: gw.GridConfig | None = None,
     seed: int = 0,
 ) -> pd.DataFrame:
-    """Convergence table of fixed-weight conditions under both selection rules (Sec. 4.2.1).
+    """Convergence of fixed-weight conditions under both selection rules (Sec. 4.2.1).
+
+    Goal homing is learned with ``config`` (its own rule) in both cases; only the agents'
+    rule changes.
 
     Returns:
         The convergence table with a ``rule`` column (``"sample"``, ``"epsilon_greedy"``).
     """
     config = gw.GridConfig() if config is None else config
-    agents = tuple(gw.AgentSpec(c.name, c.skills, c.weights) for c in conditions)
     frames = []
     for rule in ("sample", "epsilon_greedy"):
         cfg = replace(config, rule=rule)
-        conv = gw.convergence_table(gw.run_experiment([spec], cfg, agents, seed=seed)[0])
-        frames.append(conv.assign(rule=rule))
+        results, _ = run_conditions(
+            [spec], conditions, cfg, seed, world_indices=(_index_of(spec),), skill_config=config
+        )
+        frames.append(convergence(results).assign(rule=rule))
     return pd.concat(frames, ignore_index=True)
 
 
