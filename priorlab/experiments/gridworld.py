@@ -68,6 +68,7 @@ __all__ = [
     "learning_curves",
     "summarise",
     "figure_14",
+    "figure_converged",
     "reproduce",
     "report_section",
 ]
@@ -796,6 +797,36 @@ def figure_14(results: pd.DataFrame, world: str, log: bool = True) -> Any:
     return fig
 
 
+def figure_converged(results: pd.DataFrame, world: str) -> Any:
+    """Fraction of runs converged (by the one definition) against learning steps, per agent.
+
+    Shows what a mean hides: the tabula rasa agent's heavy tail of very slow runs.
+    """
+    import matplotlib.pyplot as plt
+
+    conv = convergence_table(results[results["world"] == world])
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    colours = {"TRA": "tab:red", "SBA": "tab:blue"}
+    for agent, c in conv.groupby("agent", sort=False):
+        steps = np.sort(c["convergence_step"].dropna().to_numpy())
+        frac = np.arange(1, steps.size + 1) / len(c)
+        ax.step(
+            np.r_[steps, c["steps_taken"].max()],
+            np.r_[frac, frac[-1] if frac.size else 0],
+            where="post",
+            label=f"{agent} ({steps.size}/{len(c)} converged)",
+            color=colours.get(agent),
+        )
+    ax.set_xscale("log")
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("learning steps (log scale)")
+    ax.set_ylabel("fraction of runs converged")
+    ax.set_title(f"{world}: when each run converged")
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
 def _worlds_from_options(options: ReproduceOptions) -> tuple[WorldSpec, ...]:
     if options.map_file is None:
         return tuple(
@@ -827,7 +858,10 @@ def reproduce(out_dir: Path, options: ReproduceOptions, progress: Any = quiet) -
     for spec in worlds:
         name = f"figure_14_{spec.key}.png"
         write_figure(folder / name, figure_14(results, spec.key))
-        figures[spec.key] = f"{NAME}/{name}"
+        figures[f"Fig. 14, {spec.key}"] = f"{NAME}/{name}"
+        tail = f"converged_{spec.key}.png"
+        write_figure(folder / tail, figure_converged(results, spec.key))
+        figures[f"{spec.key} runs converged"] = f"{NAME}/{tail}"
     summary = summarise(results, setups)
     summary["figures"] = figures
     summary["config"] = asdict(config)
@@ -889,7 +923,7 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         lines.append(f"| {key} | {text} | {med} | {format_fact(fact) if fact else '-'} |")
     lines.append("")
     for key, path in summary.get("figures", {}).items():
-        lines.append(f"![Fig. 14, {key}]({path})")
+        lines.append(f"![{key}]({path})")
     lines += ["", *_differences(summary, sizes, facts)]
     return "\n".join(lines) + "\n"
 
