@@ -146,8 +146,6 @@ class TagConfig:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive finite number; got {value!r}")
-        if self.defender_speed == 0:
-            raise ValueError("defender_speed must be > 0")
         if self.start_radius > self.out_radius:
             raise ValueError(
                 f"start_radius ({self.start_radius}) must not exceed out_radius "
