@@ -74,6 +74,7 @@ __all__ = [
     "temperature_sweep",
     "rule_comparison",
     "figure_convergence",
+    "figure_sweep",
     "figure_weight_heatmap",
     "summarise",
     "reproduce",
@@ -833,6 +834,37 @@ def figure_convergence(conv: pd.DataFrame, world: str, conditions: list[str] | N
     ax.set_title(f"{world}: convergence steps per run")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def figure_sweep(table: pd.DataFrame, x: str, title: str = "", log_x: bool = True) -> Any:
+    """Censored mean convergence step against a swept setting, one line per world x condition.
+
+    Args:
+        table: A convergence table with a column ``x`` (e.g. from :func:`temperature_sweep`).
+        x: The swept column (``"temperature"``).
+        title: Figure title.
+        log_x: Log scale on the x axis.
+
+    Returns:
+        The matplotlib Figure.
+    """
+    import matplotlib.pyplot as plt
+
+    key = "condition" if "condition" in table else "agent"
+    fig, ax = plt.subplots(figsize=(6.0, 3.8))
+    for (world, cond), g in table.groupby(["world", key], sort=False):
+        g = g.assign(c=g["convergence_step"].fillna(g["steps_taken"].astype(float)))
+        m = g.groupby(x)["c"].mean()
+        ax.plot(m.index, m.to_numpy(), marker="o", label=f"{world} {cond}")
+    if log_x:
+        ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(x)
+    ax.set_ylabel("mean convergence step (censored)")
+    ax.set_title(title or f"convergence vs {x}")
+    ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
 
