@@ -7,11 +7,15 @@ own linear Q-learner after every step. It is the fast twin of
 environment, :class:`~priorlab.learners.linear_q.LinearQ` and
 :class:`~priorlab.ecm.multiplexor.Multiplexor` objects; the two consume the random generator in
 the same order (start bearings, then one draw per Runner per step) and give the same numbers
-bit for bit (tested). Geometry, Q-values, the update, the switching rule and the sampling are the
-library's own functions, compiled, not rewritten.
+bit for bit (tested). Geometry, Q-values, the update, the switching rule, the learner's
+epsilon-greedy distribution and the sampling are the library's own functions, compiled, not
+rewritten.
 """
 
 from __future__ import annotations
+
+import types
+from collections.abc import Callable
 
 import numpy as np
 from numba import njit
@@ -27,14 +31,31 @@ from priorlab.envs.tag import (
     start_positions,
 )
 from priorlab.learners.linear_q import q_values_jit, update_jit
-from priorlab.learners.tabular import greedy_distribution
+from priorlab.learners.tabular import epsilon_greedy_distribution, greedy_distribution
 from priorlab.sampling import index_from_uniform
 
 __all__ = ["play_games"]
 
-_active_source = njit(cache=True)(active_source)
-_greedy = njit(cache=True)(greedy_distribution)
-_index_from_uniform = njit(cache=True)(index_from_uniform)
+
+def _compiled(func: Callable, **helpers: Callable) -> Callable:
+    """Compile a library function, its global helper functions swapped for compiled ones.
+
+    ``numba`` cannot call a plain Python function from compiled code, so a function that calls
+    ``greedy_distribution`` is compiled as a copy whose global name points at the compiled
+    helper: the same source, the same arithmetic. The copy gets its own qualified name, so its
+    on-disk compilation cache cannot be mistaken for that of another compiled copy.
+    """
+    if helpers:
+        name = func.__name__
+        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
+        func.__qualname__ = f"_tag_kernel_{name}"
+    return njit(cache=True)(func)
+
+
+_active_source = _compiled(active_source)
+_greedy = _compiled(greedy_distribution)
+_epsilon_greedy = _compiled(epsilon_greedy_distribution, greedy_distribution=_greedy)
+_index_from_uniform = _compiled(index_from_uniform)
 
 
 @njit(cache=True)
@@ -126,7 +147,7 @@ def play_games(
                 source = _active_source(t, periods, start_source) if learn else 0
                 if source == 0:
                     q_values_jit(w[i], act[i], n_act[i], q)
-                    p = (1.0 - epsilon) * _greedy(q) + epsilon / n_actions
+                    p = _epsilon_greedy(q, epsilon)
                 else:
                     q_values_jit(priors[source - 1, i], act[i], n_act[i], q)
                     p = _greedy(q)
