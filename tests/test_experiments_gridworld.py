@@ -164,3 +164,26 @@ def test_config_and_agents_are_checked():
         gw.AgentSpec("X", ("OA",), (1.0,))
     with pytest.raises(ValueError, match="same size"):
         gw.prepare(SMALL, "#####\n#S.G#\n#####\n", gw.GridConfig(), np.random.default_rng(0))
+
+
+def test_goal_homing_learned_alike_by_both_forms():
+    """GH training gives the same table with the QLearner loop and with the kernel."""
+    homing = gw.GridWorld.from_text(gw.homing_map_text(SMALL))
+    q_fast, n_fast = gw.learn_homing_q(homing, np.random.default_rng(5), gw.GridConfig(), 50_000)
+    q_ref, n_ref = gw.learn_homing_q(
+        homing, np.random.default_rng(5), gw.GridConfig(), 50_000, fast=False
+    )
+    np.testing.assert_array_equal(q_fast, q_ref)
+    assert n_fast == n_ref
+
+
+def test_with_skill_plugs_a_function_into_the_ecm(small):
+    """A plain function becomes a tabulated skill an AgentSpec can mix in."""
+    mine = gw.with_skill(small, "left", FunctionSkill(lambda s: 2, 3, "left"))
+    assert "left" not in small.tables
+    assert mine.tables["left"][small.world.start_state].tolist() == [0.0, 0.0, 1.0]
+    agent = gw.AgentSpec("OA+left", ("OA", "left"), (1.0, 1.0, 1.0))
+    t, steps, _, _ = gw.run_fast(mine, agent, gw.GridConfig(), np.random.default_rng(0), 5_000)
+    assert len(t) == len(steps) > 0
+    with pytest.raises(ValueError, match="skill 'bad'"):
+        gw.with_skill(small, "bad", FunctionSkill(lambda s: [0.5, 0.5, 0.5], 3, "bad"))

@@ -3,7 +3,12 @@
 A map is text, one character a cell: ``#`` obstacle or wall, ``.`` free, ``S`` the start, ``G``
 the goal (both free cells). Rows are read top to bottom, so ``x`` is the column (growing East)
 and ``y`` the row (growing South); North is up. Everything outside the map counts as wall, so
-a map may draw its outer wall (the paper's worlds do) or leave it out.
+a map may draw its outer wall or leave it out.
+
+The paper's worlds draw it inside their size: a 10x10 world has ``10 * 10 * 8 = 800`` states
+(Sec. 4.2.2) and 51 free cells (1,224 reachable state-action pairs = 51 x 8 x 3), so its 49
+blocked cells are the 36 border cells and 13 obstacles; at 25x25, 406 free cells leave the 96
+border cells and 123 obstacles.
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +55,7 @@ __all__ = [
     "paper_world",
     "Setup",
     "prepare",
+    "with_skill",
     "optimal_values",
     "certified",
     "evaluate_greedy",
@@ -459,13 +460,19 @@ def run_fast(
 
 
 def learn_homing_q(
-    homing: GridWorld, rng: np.random.Generator, config: GridConfig, max_steps: int
+    homing: GridWorld,
+    rng: np.random.Generator,
+    config: GridConfig,
+    max_steps: int,
+    fast: bool = True,
 ) -> tuple[np.ndarray, int]:
     """Learn goal homing on the homing world (Fig. 13) with the tabula rasa agent.
 
-    Training stops at the first evaluation point where the greedy policy from S is certified
-    optimal ("trained until the agent converged upon the optimal policy from the start
-    position", Sec. 4.2.2). Uses the fast kernel.
+    The learner is the tabular :class:`~priorlab.learners.tabular.QLearner` with replay (in the
+    compiled form unless ``fast`` is False; both give the same table). Training stops at the
+    first evaluation point where the greedy policy from S is certified optimal ("trained until
+    the agent converged upon the optimal policy from the start position", Sec. 4.2.2); to make
+    that check sound it always uses ``alpha = 1`` and ``q0 <= 0``.
 
     Returns:
         ``(q, steps)``: the Q-table and the learning steps used.
@@ -479,7 +486,7 @@ def learn_homing_q(
     train = GridConfig(
         **{**asdict(config), "stop": "certified", "alpha": 1.0, "q0": min(config.q0, 0.0)}
     )
-    _, _, q, steps = run_fast(setup, AGENTS[0], train, rng, max_steps)
+    _, _, q, steps = (run_fast if fast else run_reference)(setup, AGENTS[0], train, rng, max_steps)
     if not kernel.greedy_is_optimal(
         q, homing.model.next_state, homing.model.terminal, dist, homing.start_state, v_star, True
     ):
@@ -531,22 +538,43 @@ def prepare(
     setup = Setup(world, homing, dist, v_star, int(dist[world.start_state]))
     q, steps = learn_homing_q(homing, rng, config, config.gh_max_steps)
     gh = GoalHoming(q, temperature=config.gh_temperature, metadata={"learning_steps": int(steps)})
-    setup.skills = {"OA": ObstacleAvoidance(world), "GH": gh, **(extra_skills or {})}
-    setup.tables = {}
-    for name, skill in setup.skills.items():
-        table = skill.table() if hasattr(skill, "table") else None
-        if table is None:
-            from priorlab.skills.base import check_distribution
-
-            table = np.array(
-                [
-                    check_distribution(skill(s), 3, f"skill {name!r} at state {s}")
-                    for s in range(world.n_states)
-                ]
-            )
-        setup.tables[name] = np.ascontiguousarray(table, dtype=float)
+    oa = ObstacleAvoidance(world)
+    setup.skills = {"OA": oa, "GH": gh}
+    setup.tables = {"OA": np.ascontiguousarray(oa.table()), "GH": np.ascontiguousarray(gh.table())}
+    for name, skill in (extra_skills or {}).items():
+        setup = with_skill(setup, name, skill)
     setup.gh_steps = int(steps)
     return setup
+
+
+def with_skill(setup: Setup, name: str, skill: Skill) -> Setup:
+    """A copy of ``setup`` with one more skill, tabulated over the world's states.
+
+    Args:
+        setup: A prepared world.
+        name: The skill's name, for an :class:`AgentSpec`.
+        skill: Any skill over the world's state index (e.g. a
+            :class:`~priorlab.skills.base.FunctionSkill`).
+
+    Returns:
+        The new setup (``setup`` itself is unchanged).
+
+    Raises:
+        ValueError: If the skill does not give a distribution over 3 actions in a free state
+            (the goal's states, never acted in, are skipped).
+    """
+    from priorlab.skills.base import check_distribution
+
+    world = setup.world
+    table = np.full((world.n_states, 3), 1.0 / 3.0)
+    for s in range(world.n_states):
+        if world.model.free[s] and world.decode(s)[:2] != world.goal_cell:
+            table[s] = check_distribution(skill(s), 3, f"skill {name!r} at state {s}")
+    return replace(
+        setup,
+        skills={**setup.skills, name: skill},
+        tables={**setup.tables, name: np.ascontiguousarray(table)},
+    )
 
 
 def _run_seeds(
