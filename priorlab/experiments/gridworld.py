@@ -311,22 +311,23 @@ def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, c
 
 def greedy_path(
     q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int = 200
-) -> list[int]:
+) -> tuple[list[int], bool]:
     """The states an evaluation run visits: the greedy policy from S, ties at random, no learning.
 
     Returns:
-        The visited states, S first, ending with the state that entered G (or after ``cap``).
+        ``(states, reached)``: the states in which an action was taken, S first (so
+        ``len(states)`` actions were taken), and whether the last action entered G.
     """
     m = world.model
     s = m.start
-    path = [s]
+    path = []
     for _ in range(cap):
+        path.append(s)
         a = uniform_argmax(rng, q[s])
         if m.terminal[s, a]:
-            break
+            return path, True
         s = int(m.next_state[s, a])
-        path.append(s)
-    return path
+    return path, False
 
 
 def run_reference(

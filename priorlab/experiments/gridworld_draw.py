@@ -98,28 +98,31 @@ def figure_skill(world: GridWorld, skill: Skill, orientation: str | int = "N") -
     return fig
 
 
-def figure_paths(world: GridWorld, paths: dict[str, list[int]]) -> Any:
-    """Greedy paths from S drawn over the map, one colour each, with their lengths."""
+def figure_paths(world: GridWorld, paths: dict[str, tuple[list[int], bool]]) -> Any:
+    """Greedy paths from S drawn over the map, one colour each, with their lengths.
+
+    Args:
+        world: The world.
+        paths: Label -> ``(states, reached)`` as returned by
+            :func:`priorlab.experiments.gridworld.greedy_path`.
+
+    Returns:
+        The Figure.
+    """
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(5, 5 * world.height / world.width + 0.4))
     draw_world(ax, world)
-    for (label, path), colour in zip(
-        paths.items(), ("tab:red", "tab:blue", "tab:green"), strict=False
+    styles = (("tab:red", 5, "-"), ("tab:blue", 3.5, "--"), ("tab:green", 2, "-"))
+    for (label, (states, reached)), (colour, width, dash) in zip(
+        paths.items(), styles, strict=False
     ):
-        cells = np.array([world.decode(s)[:2] for s in path], dtype=float)
-        if len(path) > 1 and world.decode(path[-1])[:2] != world.goal_cell:
-            label += " (did not reach G)"
-        gx, gy = world.goal_cell
-        cells = np.vstack([cells, [gx, gy]])
-        ax.plot(
-            cells[:, 0],
-            cells[:, 1],
-            "-o",
-            ms=3,
-            color=colour,
-            label=f"{label}: {len(path)} actions",
-        )
+        cells = [world.decode(s)[:2] for s in states]
+        if reached:
+            cells.append(world.goal_cell)
+        xy = np.array(cells, dtype=float)
+        text = f"{label}: {len(states)} actions" if reached else f"{label}: G not reached"
+        ax.plot(xy[:, 0], xy[:, 1], dash, lw=width, color=colour, alpha=0.8, label=text)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     return fig
