@@ -29,6 +29,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 """The repository root."""
 
+NOTEBOOKS = Path(os.environ.get("PRIORLAB_BROWSER_NOTEBOOKS", ROOT / "notebooks")).resolve()
+"""The notebooks under test; ``PRIORLAB_BROWSER_NOTEBOOKS`` points elsewhere (to test the test)."""
+
 ARTIFACTS = ROOT / "tests" / "artifacts"
 """Where screenshots go (git-ignored)."""
 
@@ -151,15 +154,15 @@ def _free_port() -> int:
 def _copy_tree(root_dir: Path) -> None:
     """Lay out the server's root: a copy of ``notebooks/``, links to the other top-level entries.
 
-    The notebooks are copied so that running them in the browser never touches the committed
-    files; the rest (``data/``, ...) is linked so that a notebook finds its files where a student
-    would.
+    The notebooks (:data:`NOTEBOOKS`) are copied so that running them in the browser never
+    touches the committed files; the rest (``data/``, ...) is linked so that a notebook finds its
+    files where a student would.
 
     Args:
         root_dir: An empty folder.
     """
     shutil.copytree(
-        ROOT / "notebooks",
+        NOTEBOOKS,
         root_dir / "notebooks",
         ignore=shutil.ignore_patterns(".ipynb_checkpoints", "__pycache__"),
     )

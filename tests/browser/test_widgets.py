@@ -12,13 +12,16 @@ clears all outputs and runs all cells from the menu (as a student would), and th
   output it drives changes: a figure re-drawn (a different image) or printed text updated,
   without an error.
 
-On a failure a screenshot is saved to ``tests/artifacts/`` and its path is in the message. The
-tests run only with ``PRIORLAB_BROWSER_TESTS=1`` (see ``tests/browser/run.sh``).
+On a failure a screenshot is saved to ``tests/artifacts/`` and its path is in the message; after
+each experiment passes, a picture of it is saved there too. The tests run only with
+``PRIORLAB_BROWSER_TESTS=1`` (see ``tests/browser/run.sh``); ``PRIORLAB_BROWSER_NOTEBOOKS=DIR``
+tests the notebooks of another folder instead (used to check that broken notebooks fail).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import re
 import time
 from collections.abc import Iterator
@@ -31,8 +34,10 @@ import pytest
 if TYPE_CHECKING:
     from playwright.sync_api import Locator, Page
 
-ROOT = Path(__file__).resolve().parents[2]
-"""The repository root."""
+NOTEBOOKS = Path(
+    os.environ.get("PRIORLAB_BROWSER_NOTEBOOKS", Path(__file__).resolve().parents[2] / "notebooks")
+).resolve()
+"""The notebooks under test (as in conftest.py; ``PRIORLAB_BROWSER_NOTEBOOKS`` overrides)."""
 
 WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 """The MIME type of a widget output."""
@@ -116,7 +121,8 @@ SNAPSHOT_JS = """(root) => {
     const parts = [];
     for (const node of scope.querySelectorAll(
         '.widget-output, .widget-html-content, .widget-htmlmath-content')) {
-      parts.push('text:' + node.innerText);
+      const text = node.innerText.trim();
+      if (text) parts.push('text:' + text);
     }
     for (const img of scope.querySelectorAll('img')) parts.push('img:' + img.src);
     return parts;
@@ -142,7 +148,7 @@ def widget_notebooks() -> list[Path]:
         Their paths, sorted.
     """
     found = []
-    for path in sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb")):
+    for path in sorted(NOTEBOOKS.glob("[0-9][0-9]-*.ipynb")):
         notebook = json.loads(path.read_text(encoding="utf-8"))
         for cell in notebook.get("cells", []):
             if cell.get("cell_type") != "code":
@@ -239,7 +245,7 @@ def click_menu(page: Page, menu: str, item: str) -> None:
     page.get_by_role("menuitem", name=item, exact=True).click()
 
 
-def open_and_run_all(page: Page, lab_url: str) -> dict[str, Any]:
+def open_and_run_all(page: Page, lab_url: str) -> tuple[dict[str, Any], float, float]:
     """Open the notebook, clear its stored outputs, run all cells, wait until done.
 
     Args:
@@ -247,8 +253,10 @@ def open_and_run_all(page: Page, lab_url: str) -> dict[str, Any]:
         lab_url: JupyterLab URL of the notebook.
 
     Returns:
-        The final :func:`notebook_state`.
+        The final :func:`notebook_state`, the seconds until the notebook was open with its
+        kernel idle, and the seconds "Run All Cells" took.
     """
+    start = time.monotonic()
     page.goto(lab_url)
     page.wait_for_selector(".jp-Notebook .jp-Cell", timeout=OPEN_TIMEOUT * 1000)
     wait_for(
@@ -257,6 +265,7 @@ def open_and_run_all(page: Page, lab_url: str) -> dict[str, Any]:
         OPEN_TIMEOUT,
         "the kernel to start (status idle)",
     )
+    opened = time.monotonic()
     click_menu(page, "Edit", "Clear Outputs of All Cells")
     wait_for(
         page,
@@ -271,7 +280,8 @@ def open_and_run_all(page: Page, lab_url: str) -> dict[str, Any]:
         complete = state["done"] == state["code"] and state["status"] == "idle"
         return state if state["errors"] or complete else None
 
-    return wait_for(page, finished, RUN_ALL_TIMEOUT, "all cells to run")
+    state = wait_for(page, finished, RUN_ALL_TIMEOUT, "all cells to run")
+    return state, opened - start, time.monotonic() - opened
 
 
 SLIDER_VALUE_JS = """(handle) => {
@@ -324,8 +334,7 @@ def check_experiment(page: Page, root: Locator, label: str, artifacts: Path) -> 
         A one-line description of what moved and what changed.
     """
     root.scroll_into_view_if_needed()
-    before = root.evaluate(SNAPSHOT_JS)
-    assert before["content"], f"{label}: the widget shows no output (no figure, no text) to drive"
+    before = root.evaluate(SNAPSHOT_JS)  # may be empty: interact_manual draws on "Run" only
     slider = root.locator(".widget-slider, .widget-hslider, .widget-vslider").first
     name = slider.locator(".widget-label").first.inner_text() if slider.count() else "?"
     handle = root.locator(".noUi-handle").first
@@ -373,10 +382,13 @@ def test_widget_experiments_in_browser(
 ) -> None:
     """Run all cells in JupyterLab; each widget renders, and each slider re-draws its output."""
     stem = notebook.stem
-    with screenshot_on_error(page, artifacts / f"{stem}-failure.png"):
+    failure = artifacts / f"{stem}-failure.png"
+    failure.unlink(missing_ok=True)  # a screenshot in artifacts/ is always from the last run
+    with screenshot_on_error(page, failure):
         start = time.monotonic()
-        state = open_and_run_all(page, lab_server.lab_url(f"notebooks/{notebook.name}"))
-        ran = time.monotonic() - start
+        state, opening, running = open_and_run_all(
+            page, lab_server.lab_url(f"notebooks/{notebook.name}")
+        )
         if state["errors"]:
             first = state["errors"][0]
             scroll_to(page, first["index"])
@@ -409,8 +421,12 @@ def test_widget_experiments_in_browser(
 
         count = page.evaluate(MARK_EXPERIMENTS_JS)
         assert count > 0, f"{stem} uses ipywidgets but shows no slider to move"
-        lines = [f"{stem}: all cells ran in {ran:.1f} s; {state['widgets']} widget outputs"]
+        lines = [
+            f"{stem}: opened with kernel idle in {opening:.1f} s, {state['code']} code cells "
+            f"ran in {running:.1f} s, {state['widgets']} widget outputs, {count} with a slider"
+        ]
         for k in range(count):
             root = page.locator(f'[data-priorlab-experiment="{k}"]')
             lines.append(check_experiment(page, root, f"{stem} widget {k}", artifacts))
+        lines.append(f"{stem}: {time.monotonic() - start:.1f} s in all")
         print("\n".join(lines))
