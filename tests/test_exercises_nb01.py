@@ -19,9 +19,9 @@ def test_wrong_policy_values_are_refused_without_raising(answer):
     assert nb01.check_policy_values(answer) is False
 
 
-@pytest.mark.parametrize("answer", [None, 0.9, 0.3, "x", [0.1, 0.2]])
+@pytest.mark.parametrize("answer", [None, 0.9, 0.3, 0.483, 0.4848, "x", [0.1, 0.2]])
 def test_wrong_thresholds_are_refused_without_raising(answer):
-    """Thresholds far off, or not numbers, are refused."""
+    """Thresholds far off, just below (resting still optimal), or not numbers, are refused."""
     assert nb01.check_gamma_threshold(answer) is False
 
 

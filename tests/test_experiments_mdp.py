@@ -36,6 +36,8 @@ def test_q_learning_error_shrinks_on_the_stochastic_mdp(controller):
     config = QLearningConfig(steps=20_000, every=10_000)
     curve, _ = run_q_learning(mdp, q_star, controller, config, np.random.default_rng(1))
     assert curve["max_abs_error"].iloc[-1] < curve["max_abs_error"].iloc[0] / 30
+    assert curve["greedy_is_optimal"].iloc[-1]
+    assert not curve["greedy_is_optimal"].iloc[0]  # all-zero Q: every action ties
 
 
 def test_runs_are_reproducible_bit_for_bit():
@@ -44,7 +46,7 @@ def test_runs_are_reproducible_bit_for_bit():
     a = run_controllers(config, runs=2, seed=5)
     b = run_controllers(config, runs=2, seed=5)
     assert a.equals(b)
-    assert set(a.columns) == {"controller", "run", "step", "max_abs_error"}
+    assert set(a.columns) == {"controller", "run", "step", "max_abs_error", "greedy_is_optimal"}
 
 
 def test_dp_agreement_and_bad_controller():

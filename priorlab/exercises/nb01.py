@@ -71,7 +71,9 @@ def check_gamma_threshold(answer: Any) -> bool:
     """Exercise 2: the smallest ``gamma`` for which travelling from home is optimal.
 
     Args:
-        answer: A number; within 0.005 of the threshold counts as right.
+        answer: A number; right if travelling is optimal at it and it is less than 0.005 above
+            the threshold (an answer below the threshold, where resting is still optimal, is
+            wrong however close).
 
     Returns:
         Whether the answer is right.
@@ -81,7 +83,7 @@ def check_gamma_threshold(answer: Any) -> bool:
         print("Not yet: give one number between 0 and 1.")
         return False
     truth = gamma_threshold()
-    if abs(value[0] - truth) <= 0.005:
+    if truth <= value[0] <= truth + 0.005:
         print(f"Correct! The optimal policy at home switches at gamma = {truth:.4f}.")
         return True
     direction = "lower" if value[0] > truth else "higher"

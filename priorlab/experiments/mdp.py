@@ -24,7 +24,13 @@ from priorlab.ecm.mixture import Mixture
 from priorlab.envs.finite import FiniteMDPEnv
 from priorlab.experiments.common import ReproduceOptions, quiet, spawn_generators
 from priorlab.learners.tabular import QLearner
-from priorlab.mdp import FiniteMDP, policy_iteration, three_state_mdp, value_iteration
+from priorlab.mdp import (
+    FiniteMDP,
+    greedy_policy,
+    policy_iteration,
+    three_state_mdp,
+    value_iteration,
+)
 
 __all__ = [
     "QLearningConfig",
@@ -35,6 +41,7 @@ __all__ = [
     "solve_dp",
     "summarise",
     "figure_convergence",
+    "show_q_learning",
     "reproduce",
     "report_section",
 ]
@@ -110,7 +117,8 @@ def run_q_learning(
         rng: Random generator (actions and transitions are drawn from it).
 
     Returns:
-        One row per record (``step``, ``max_abs_error``) and the final Q-table.
+        One row per record (``step``, ``max_abs_error``, ``greedy_is_optimal``: every greedy
+        action of ``Q-hat`` is optimal) and the final Q-table.
     """
     ecm = controller_ecm(controller)
     env = FiniteMDPEnv(mdp.with_gamma(config.gamma), max_episode_steps=config.episode_steps)
@@ -126,7 +134,13 @@ def run_q_learning(
     p_sources = np.empty((2, mdp.n_actions))
     p_sources[1] = 1.0 / mdp.n_actions  # the static controller: uniformly random
     s, _ = env.reset()
-    steps, errors = [0], [float(np.max(np.abs(learner.q - q_star)))]
+    pi_star = greedy_policy(q_star).ties
+
+    def greedy_optimal() -> bool:
+        # every greedy action of Q-hat is optimal under Q*
+        return bool(np.all(pi_star[greedy_policy(learner.q, tol=0.0).ties]))
+
+    steps, errors, optimal = [0], [float(np.max(np.abs(learner.q - q_star)))], [greedy_optimal()]
     for t in range(1, config.steps + 1):
         p_sources[0] = learner.distribution(s, config.epsilon)
         a = ecm.select(rng, p_sources, t, check=False)
@@ -139,7 +153,9 @@ def run_q_learning(
         if t % config.every == 0:
             steps.append(t)
             errors.append(float(np.max(np.abs(learner.q - q_star))))
-    return pd.DataFrame({"step": steps, "max_abs_error": errors}), learner.q.copy()
+            optimal.append(greedy_optimal())
+    frame = pd.DataFrame({"step": steps, "max_abs_error": errors, "greedy_is_optimal": optimal})
+    return frame, learner.q.copy()
 
 
 def solve_dp(mdp: FiniteMDP) -> dict[str, Any]:
@@ -169,7 +185,7 @@ def run_controllers(
         mdp: The MDP (default: :func:`~priorlab.mdp.three_state_mdp`).
 
     Returns:
-        Columns ``controller``, ``run``, ``step``, ``max_abs_error``.
+        Columns ``controller``, ``run``, ``step``, ``max_abs_error``, ``greedy_is_optimal``.
     """
     mdp = (mdp or three_state_mdp()).with_gamma(config.gamma)
     q_star = value_iteration(mdp).q
@@ -178,7 +194,8 @@ def run_controllers(
         for run, rng in enumerate(spawn_generators(seed, runs)):
             frame, _ = run_q_learning(mdp, q_star, controller, config, rng)
             frames.append(frame.assign(controller=controller, run=run))
-    return pd.concat(frames, ignore_index=True)[["controller", "run", "step", "max_abs_error"]]
+    columns = ["controller", "run", "step", "max_abs_error", "greedy_is_optimal"]
+    return pd.concat(frames, ignore_index=True)[columns]
 
 
 def summarise(curves: pd.DataFrame) -> pd.DataFrame:
@@ -188,14 +205,32 @@ def summarise(curves: pd.DataFrame) -> pd.DataFrame:
 
 
 def figure_convergence(curves: pd.DataFrame, title: str | None = None):
-    """Q-learning converging to ``Q*`` under both controllers (log scale), with 5-95% bands."""
+    """Q-learning approaching ``Q*`` under both controllers, on log-log axes.
+
+    Lines are the mean of ``max |Q - Q*|`` over runs; shaded bands span the 5-95% range of the
+    runs (drawn only when there is more than one run). The first record (step 0) is left out
+    so that the step axis can be logarithmic.
+
+    Args:
+        curves: The output of :func:`run_controllers`.
+        title: Figure title (a default is used if ``None``).
+
+    Returns:
+        The matplotlib Figure.
+    """
     import matplotlib.pyplot as plt
 
     stats = summarise(curves).reset_index()
+    stats = stats[stats["step"] > 0]
+    runs = curves["run"].nunique()
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     for controller, part in stats.groupby("controller", sort=False):
-        ax.plot(part["step"], part["mean"], label=f"{controller} controller")
-        ax.fill_between(part["step"], part["low"], part["high"], alpha=0.2)
+        ax.plot(part["step"], part["mean"], label=f"{controller} controller (mean of {runs})")
+        if runs > 1:
+            ax.fill_between(
+                part["step"], part["low"], part["high"], alpha=0.2, label="5-95% of runs"
+            )
+    ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("learning steps")
     ax.set_ylabel("max |Q - Q*|")
@@ -203,6 +238,34 @@ def figure_convergence(curves: pd.DataFrame, title: str | None = None):
     ax.legend()
     fig.tight_layout()
     return fig
+
+
+def show_q_learning(
+    gamma: float, alpha: float, alpha_decay: float, steps: int = 5_000, seed: int = 0
+) -> pd.DataFrame:
+    """Re-learn one run per controller and draw it: the body of notebook 01's widget.
+
+    Args:
+        gamma: Discount factor.
+        alpha: Step size of the first update of each pair.
+        alpha_decay: Step-size decay exponent (0 = the paper's constant step).
+        steps: Learning steps per run.
+        seed: Seed of the run.
+
+    Returns:
+        The curves (also drawn with :func:`figure_convergence` and shown).
+    """
+    import matplotlib.pyplot as plt
+
+    config = QLearningConfig(
+        gamma=gamma, alpha=alpha, alpha_decay=alpha_decay, steps=steps, every=100
+    )
+    curves = run_controllers(config, runs=1, seed=seed)
+    final = curves[curves["step"] == steps].set_index("controller")["max_abs_error"]
+    figure_convergence(curves, title=f"gamma={gamma:.2f}, alpha={alpha:.2f}/n^{alpha_decay:.1f}")
+    plt.show()
+    print("final max|Q - Q*|:", {k: round(float(v), 3) for k, v in final.items()})
+    return curves
 
 
 def reproduce(out_dir: Path, options: ReproduceOptions, progress=quiet) -> dict[str, Any]:
@@ -247,6 +310,7 @@ def reproduce(out_dir: Path, options: ReproduceOptions, progress=quiet) -> dict[
                 "steps": config.steps,
                 "final_max_abs_error_mean": float(part["max_abs_error"].mean()),
                 "final_max_abs_error_max": float(part["max_abs_error"].max()),
+                "final_greedy_is_optimal_runs": int(part["greedy_is_optimal"].sum()),
             }
             for controller, part in final.groupby("controller", sort=False)
         },
