@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from priorlab.learners.linear_q import LinearQ, active_bins, q_values_jit, td_target, update_jit
+from priorlab.learners.linear_q import LinearQ, active_bins, q_values_jit, update_jit
+from priorlab.learners.tabular import q_learning_target as td_target
 from priorlab.learners.tabular import q_learning_update
 
 

@@ -28,26 +28,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from priorlab.learners.tabular import epsilon_greedy_distribution
+from priorlab.learners.tabular import epsilon_greedy_distribution, q_learning_target
 from priorlab.sampling import categorical
 
 __all__ = [
     "LinearQ",
     "active_bins",
-    "td_target",
     "q_values_jit",
     "update_jit",
 ]
 
 
-def td_target(r: float, q_next_max: float, terminal: bool, gamma: float) -> float:
-    """The target of Eq. (1): ``r + gamma max_a' Q(s', a')``, or ``r`` on a terminal transition."""
-    if terminal:
-        return r
-    return r + gamma * q_next_max
-
-
-_td_target_jit = njit(cache=True)(td_target)
+_td_target_jit = njit(cache=True)(q_learning_target)
 
 
 def active_bins(codes: np.ndarray, bins_per_object: int = 64) -> np.ndarray:
@@ -148,7 +140,8 @@ class LinearQ:
             raise ValueError(f"action must lie in 0..{self.n_actions - 1}; got {a}")
         q_next_max = self.q_values(active_next).max()
         delta = (
-            td_target(float(r), q_next_max, bool(terminal), self.gamma) - self.q_values(active)[a]
+            q_learning_target(float(r), q_next_max, bool(terminal), self.gamma)
+            - self.q_values(active)[a]
         )
         self.w[a, active] += self.alpha * delta
         return float(delta)

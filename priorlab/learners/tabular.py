@@ -13,11 +13,32 @@ import numpy as np
 from priorlab.sampling import categorical
 
 __all__ = [
+    "q_learning_target",
     "q_learning_update",
     "greedy_distribution",
     "epsilon_greedy_distribution",
     "QLearner",
 ]
+
+
+def q_learning_target(r: float, q_next_max: float, terminal: bool, gamma: float) -> float:
+    """The target of Eq. (1): ``rho + gamma max_a' Q(s~, a')``, or ``rho`` on a terminal step.
+
+    Shared by every Q-learner in priorlab (tabular here, linear in
+    :mod:`priorlab.learners.linear_q`, and their compiled forms).
+
+    Args:
+        r: Reward received (the paper's ``rho``).
+        q_next_max: ``max_a' Q(s~, a')`` of the resulting state.
+        terminal: Whether the episode ended on this transition (then there is no future).
+        gamma: Discount factor.
+
+    Returns:
+        The target.
+    """
+    if terminal:
+        return r
+    return r + gamma * q_next_max
 
 
 def q_learning_update(
@@ -48,7 +69,7 @@ def q_learning_update(
     Returns:
         The new value ``Q(s, a)``.
     """
-    target = r if terminal else r + gamma * q[s_next].max()
+    target = q_learning_target(r, q[s_next].max(), terminal, gamma)
     q[s, a] = (1.0 - alpha) * q[s, a] + alpha * target
     return q[s, a]
 
