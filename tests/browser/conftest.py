@@ -5,7 +5,8 @@ sets it); the main test command skips them with that reason. When they are asked
 Chromium or Playwright is an error that says what to install, not a silent skip.
 
 Nothing is written to the repository or the home folder: the server serves a temporary copy of
-``notebooks/`` and gets temporary Jupyter, IPython and matplotlib configuration folders.
+``notebooks/``, and the server, its kernels and the browser get a temporary home folder and
+temporary Jupyter, IPython and matplotlib configuration folders.
 """
 
 import json
@@ -227,8 +228,35 @@ def _stop(process: subprocess.Popen) -> None:
         process.wait(timeout=5)
 
 
+def sandbox_environment(home: Path) -> dict[str, str]:
+    """This process's environment with the home folder (and XDG folders) moved to ``home``.
+
+    JupyterLab (``npm prefix`` logs of jupyter_lsp, ``~/.jupyter/migrated``), IPython, matplotlib
+    and Chromium (crash reports, dconf) would otherwise write below the real home folder.
+
+    Args:
+        home: A temporary folder.
+
+    Returns:
+        The environment for a child process.
+    """
+    return dict(
+        os.environ,
+        HOME=str(home),
+        XDG_CONFIG_HOME=str(home / ".config"),
+        XDG_CACHE_HOME=str(home / ".cache"),
+        XDG_DATA_HOME=str(home / ".local" / "share"),
+    )
+
+
 @pytest.fixture(scope="session")
-def lab_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LabServer]:
+def home(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A temporary home folder for the server, its kernels and the browser."""
+    return tmp_path_factory.mktemp("home")
+
+
+@pytest.fixture(scope="session")
+def lab_server(tmp_path_factory: pytest.TempPathFactory, home: Path) -> Iterator[LabServer]:
     """A JupyterLab server on 127.0.0.1 with a random token, serving a copy of the notebooks.
 
     Started with the interpreter running the tests (so its ``python3`` kernel is this
@@ -245,7 +273,7 @@ def lab_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LabServer]:
     _write_user_settings(settings_dir)
     port, token = _free_port(), secrets.token_hex(24)
     env = dict(
-        os.environ,
+        sandbox_environment(home),
         JUPYTER_CONFIG_DIR=str(base / "config"),
         JUPYTER_DATA_DIR=str(base / "data"),
         JUPYTER_RUNTIME_DIR=str(base / "runtime"),
@@ -293,7 +321,7 @@ def lab_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LabServer]:
 
 
 @pytest.fixture(scope="session")
-def browser_context() -> Iterator[Any]:
+def browser_context(home: Path) -> Iterator[Any]:
     """One headless Chromium (Debian's) driven by Playwright, and one browser context.
 
     The context is shared so that JupyterLab's scripts are cached after the first notebook.
@@ -314,7 +342,10 @@ def browser_context() -> Iterator[Any]:
         )
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(
-            executable_path=str(CHROMIUM), headless=True, args=list(CHROMIUM_ARGS)
+            executable_path=str(CHROMIUM),
+            headless=True,
+            args=list(CHROMIUM_ARGS),
+            env=sandbox_environment(home),
         )
         context = browser.new_context(viewport={"width": 1400, "height": 1000})
         try:

@@ -31,7 +31,7 @@ if [ ! -x /usr/bin/chromium ]; then
   fi
 fi
 
-"$venv/bin/python" -m pip install -q -c constraints.txt "playwright==$PLAYWRIGHT_VERSION"
+"$venv/bin/python" -m pip install -q --no-cache-dir -c constraints.txt "playwright==$PLAYWRIGHT_VERSION"
 
 # -p no:nbval and an empty addopts: the notebooks themselves are nbval's job in the main
 # command; pyproject's addopts name nbval options, so they are replaced here.
