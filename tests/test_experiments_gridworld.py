@@ -187,3 +187,20 @@ def test_with_skill_plugs_a_function_into_the_ecm(small):
     assert len(t) == len(steps) > 0
     with pytest.raises(ValueError, match="skill 'bad'"):
         gw.with_skill(small, "bad", FunctionSkill(lambda s: [0.5, 0.5, 0.5], 3, "bad"))
+
+
+def test_learner_choices_do_not_depend_on_gamma(small):
+    """With alpha = 1 and q0 = 0 only the order of gamma**k matters: TRA runs alike, any gamma."""
+    runs = [
+        gw.run_fast(
+            small,
+            gw.AGENTS[0],
+            gw.GridConfig(gamma=g, stop="never"),
+            np.random.default_rng(4),
+            20_000,
+        )
+        for g in (0.5, 0.9, 0.99)
+    ]
+    for t, steps, _, _ in runs[1:]:
+        np.testing.assert_array_equal(t, runs[0][0])
+        np.testing.assert_array_equal(steps, runs[0][1])

@@ -87,7 +87,10 @@ class GridConfig:
         alpha: Step size of Eq. (1). 1 (our choice): the world is deterministic, so the newest
             target is exact; it also makes early stopping provably safe (module docstring).
         gamma: Discount factor; below 1 so that shorter paths are worth more (rewards are only
-            +1 at G, -1 for a strike, 0 otherwise).
+            +1 at G, -1 for a strike, 0 otherwise). With ``alpha = 1`` and ``q0 = 0`` every
+            learned value is ``gamma ** k`` or a strike's ``-1 + gamma ** k``, whose order does
+            not depend on ``gamma``: the learner's choices are the same for any ``gamma`` in
+            ``(0, 1)``; only goal homing's Boltzmann probabilities change with it.
         q0: Initial Q-value. 0: nothing is known (the paper's "random walk" at first).
         p0: The learner's own distribution ``p_0^t(.|s)``: ``"greedy"`` (uniform over the
             actions of highest Q, so an unexplored state gives a uniform ``p_0``),
