@@ -431,7 +431,10 @@ class GridWorld(gymnasium.Env):
 
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
         """Take ``action`` (0 FWD, 1 CW, 2 CCW); return Gymnasium's 5-tuple."""
-        if not self.action_space.contains(action):
+        ok = isinstance(action, int | np.integer) and not isinstance(action, bool)
+        if not ok and isinstance(action, np.ndarray) and action.shape == ():
+            ok = np.issubdtype(action.dtype, np.integer)
+        if not ok or not 0 <= int(action) < 3:
             raise ValueError(f"action must be 0 (FWD), 1 (CW) or 2 (CCW); got {action!r}")
         s, a = self._state, int(action)
         self._state = int(self.model.next_state[s, a])
