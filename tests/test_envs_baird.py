@@ -16,9 +16,11 @@ from priorlab.envs.baird import (
     baird_mdp,
 )
 from priorlab.envs.counterexamples import (
+    tsitsiklis_van_roy_features,
     tsitsiklis_van_roy_gamma_threshold,
     tsitsiklis_van_roy_growth_factor,
     tsitsiklis_van_roy_mdp,
+    two_state_features,
     two_state_gamma_threshold,
     two_state_growth_factor,
 )
@@ -86,6 +88,27 @@ def test_two_state_growth_factor_closed_form():
         two_state_growth_factor(0.0, 0.9)
     with pytest.raises(ValueError, match="gamma"):
         two_state_growth_factor(0.1, 1.2)
+
+
+def test_two_state_with_another_feature():
+    """Second state valued k w: factor 1 + alpha (k gamma - 1), threshold 1 / k (1/3 at k = 3)."""
+    assert two_state_features(3.0).ravel().tolist() == [1.0, 3.0]
+    assert two_state_growth_factor(0.1, 0.9, k=3.0) == pytest.approx(1.17)
+    assert two_state_gamma_threshold(3.0) == pytest.approx(1 / 3)
+    assert two_state_growth_factor(0.2, two_state_gamma_threshold(3.0), k=3.0) == pytest.approx(1)
+    for bad in (0.0, -1.0, float("inf")):
+        with pytest.raises(ValueError, match="k"):
+            two_state_growth_factor(0.1, 0.9, k=bad)
+
+
+def test_tsitsiklis_van_roy_with_another_feature():
+    """Values w, 3w: factor (12 - 9 eps) gamma / 10 (by hand), threshold 10 / (12 - 9 eps)."""
+    assert tsitsiklis_van_roy_features(3.0).ravel().tolist() == [1.0, 3.0, 0.0]
+    assert tsitsiklis_van_roy_growth_factor(0.1, 0.9, k=3.0) == pytest.approx(11.1 * 0.9 / 10)
+    assert tsitsiklis_van_roy_gamma_threshold(0.1, k=3.0) == pytest.approx(10 / 11.1)
+    assert tsitsiklis_van_roy_gamma_threshold(0.1, k=2.0) == pytest.approx(5 / 5.6)
+    with pytest.raises(ValueError, match="k"):
+        tsitsiklis_van_roy_gamma_threshold(0.1, k=0.0)
 
 
 def test_tsitsiklis_van_roy_chain_and_closed_form():

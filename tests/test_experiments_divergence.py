@@ -72,6 +72,13 @@ def test_rates_and_discrete_threshold(problem):
         dv.expected_growth_rate(problem, 0.5, alpha=0.0)
 
 
+def test_growth_rate_at_beta_one_is_exactly_zero(problem):
+    """On-policy the largest eigenvalue is 0 (unvisited upper states): 0.0, not -0.0 or 1e-17."""
+    for alpha in (None, 0.01):
+        rate = dv.expected_growth_rate(problem, 1.0, alpha)
+        assert rate == 0.0 and str(rate) == "0.0"
+
+
 def test_measured_gamma_thresholds_match_closed_forms():
     """The learner code's growth crosses 1 at gamma = 1/2 and 5 / (6 - 4 eps)."""
     assert dv.measured_gamma_threshold("two_state", alpha=0.2) == pytest.approx(0.5, abs=1e-9)
@@ -79,6 +86,12 @@ def test_measured_gamma_thresholds_match_closed_forms():
         5 / 5.6, abs=1e-9
     )
     assert np.isnan(dv.measured_gamma_threshold("tsitsiklis_van_roy", epsilon=0.5))
+    assert dv.measured_gamma_threshold("two_state", alpha=0.1, k=3.0) == pytest.approx(
+        1 / 3, abs=1e-9
+    )
+    assert dv.measured_gamma_threshold("tsitsiklis_van_roy", epsilon=0.1, k=3.0) == pytest.approx(
+        10 / 11.1, abs=1e-9
+    )
     with pytest.raises(ValueError, match="example"):
         dv.measured_gamma_threshold("three_state")
 
@@ -146,6 +159,8 @@ def test_config_checks_at_the_door():
         dv.DivergenceConfig(sweep_steps=1050, record_every=100)
     with pytest.raises(ValueError, match="gamma"):
         dv.DivergenceConfig(gamma=1.0)
+    with pytest.raises(ValueError, match="on_policy_steps"):
+        dv.DivergenceConfig(on_policy_steps=0)
 
 
 def test_reproduce_writes_summary_figures_and_report(tmp_path):
@@ -170,3 +185,70 @@ def test_reproduce_writes_summary_figures_and_report(tmp_path):
         assert (folder / name).stat().st_size > 0
     text = dv.report_section(on_disk, paper_facts())
     assert "divergence/beta_sweep.png" in text and "does not show" in text
+
+
+def test_on_policy_run_reaches_the_fixed_point_within_on_policy_steps(problem):
+    """10,000 on-policy steps are five time constants 1 / (alpha (1 - gamma) ||x7||^2) = 2,000."""
+    config = dv.DivergenceConfig()
+    x7 = problem.features[6]
+    assert config.on_policy_steps * config.alpha * (1 - config.gamma) * (x7 @ x7) == pytest.approx(
+        5
+    )
+    weights = dv.run_baird(np.random.default_rng(0), 1.0, n_steps=config.on_policy_steps)
+    last = weights[
+        (weights.step == config.on_policy_steps) & (weights.method == "semi-gradient DP")
+    ]
+    w_star = dv.on_policy_fixed_point(problem)
+    np.testing.assert_allclose(last.sort_values("component").w, w_star, atol=0.02 * 2.4)
+
+
+def test_trajectory_figure_merges_equal_upper_weights_and_labels_every_panel():
+    """DP's w1..w6 coincide: one line, said in the legend; TD's differ: six lines; two legends."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    weights = dv.run_baird(np.random.default_rng(0), 0.0, n_steps=200)
+    fig = dv.figure_trajectories(weights)
+    td, dp = fig.axes
+    assert td.get_legend() is not None and dp.get_legend() is not None
+    assert len(td.get_lines()) == 8 + 1  # eight weights and the zero line
+    labels = [t.get_text() for t in dp.get_legend().get_texts()]
+    assert labels == ["w₁ … w₆ (all equal)", "w₇", "w₈"]
+    plt.close(fig)
+
+
+def test_beta_sweep_threshold_labels_stay_inside_the_axes():
+    """The threshold labels sit in axes coordinates, inside [0, 1] vertically."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    config = dv.DivergenceConfig(betas=(0.0, 0.9, 1.0), runs=1, sweep_steps=200)
+    sweep = dv.run_beta_sweep(config)
+    fig = dv.figure_beta_sweep(sweep, dv.expected_growth_table(config), 0.9, 0.839)
+    texts = [t for t in fig.axes[0].texts if "exact" in t.get_text() or "measured" in t.get_text()]
+    assert len(texts) == 2
+    assert all(0.0 < t.get_position()[1] < 1.0 for t in texts)
+    plt.close(fig)
+
+
+def test_show_weight_trajectories_draws_and_judges(capsys):
+    """The widget's body returns the figure and a verdict that follows the expected rate."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, verdict = dv.show_weight_trajectories(0.0, 0.01, 0.99, steps=100)
+    assert len(fig.axes) == 2 and "grows without bound" in verdict
+    assert verdict in capsys.readouterr().out
+    _, verdict = dv.show_weight_trajectories(1.0, 0.01, 0.99, steps=100)
+    assert "stays bounded" in verdict and "+0.00e+00" in verdict
+    _, verdict = dv.show_weight_trajectories(0.0, 0.01, 0.85, steps=100)
+    assert "stays bounded" in verdict  # gamma <= 45/51: even off-policy is stable
+    with pytest.raises(ValueError, match="beta"):
+        dv.show_weight_trajectories(1.5, 0.01, 0.99)
+    plt.close("all")

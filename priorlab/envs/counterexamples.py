@@ -17,6 +17,11 @@ one-step DP targets at every step (states weighted equally),
 ``w_{k+1} = argmin_w (w - 2 gamma w_k)^2 + (2 w - 2 (1 - epsilon) gamma w_k)^2
 = (6 - 4 epsilon) gamma w_k / 5``, diverges when ``gamma > 5 / (6 - 4 epsilon)``.
 
+**Other features.** S&B's second feature is 2. Every function here takes it as ``k`` (the
+second state is valued ``k w``; default 2), so that the same derivation can be redone by hand
+for another ``k`` (notebook 02's exercises use ``k = 3``): the TD(0) factor is
+``1 + alpha (k gamma - 1)``, the least-squares factor ``k (1 + k (1 - epsilon)) gamma / (1 + k^2)``.
+
 Each closed form here lives in this module only; :mod:`priorlab.learners.linear` computes the
 same updates from the arrays and the tests check one against the other.
 """
@@ -45,6 +50,13 @@ def _check_gamma(gamma: float) -> float:
     return gamma
 
 
+def _check_k(k: float) -> float:
+    k = float(k)
+    if not k > 0.0 or not np.isfinite(k):
+        raise ValueError(f"k (the second state's feature) must be a finite number > 0; got {k}")
+    return k
+
+
 def _check_epsilon(epsilon: float) -> float:
     epsilon = float(epsilon)
     if not 0.0 < epsilon <= 1.0:
@@ -52,33 +64,53 @@ def _check_epsilon(epsilon: float) -> float:
     return epsilon
 
 
-def two_state_features() -> np.ndarray:
-    """Features of the "w -> 2w" example: ``x = 1`` and ``x = 2``, shape ``(2, 1)``."""
-    return np.array([[1.0], [2.0]])
+def two_state_features(k: float = 2.0) -> np.ndarray:
+    """Features of the "w -> 2w" example: ``x = 1`` and ``x = k``, shape ``(2, 1)``.
+
+    Args:
+        k: The second state's feature (it is valued ``k w``); S&B's 2.
+
+    Raises:
+        ValueError: If ``k`` is not a finite number ``> 0``.
+    """
+    return np.array([[1.0], [_check_k(k)]])
 
 
-def two_state_growth_factor(alpha: float, gamma: float) -> float:
-    """Closed form of one TD(0) update on the w -> 2w transition: ``1 + alpha (2 gamma - 1)``.
+def two_state_growth_factor(alpha: float, gamma: float, k: float = 2.0) -> float:
+    """Closed form of one TD(0) update on the w -> k w transition: ``1 + alpha (k gamma - 1)``.
+
+    S&B's ``k = 2`` gives ``1 + alpha (2 gamma - 1)``.
 
     Args:
         alpha: Step size, ``> 0``.
         gamma: Discount factor in ``[0, 1]``.
+        k: The second state's feature; S&B's 2.
 
     Returns:
         The factor ``w_{t+1} / w_t``.
 
     Raises:
-        ValueError: If ``alpha <= 0`` or ``gamma`` is outside ``[0, 1]``.
+        ValueError: If ``alpha <= 0``, ``gamma`` is outside ``[0, 1]`` or ``k <= 0``.
     """
     alpha = float(alpha)
     if not alpha > 0.0 or not np.isfinite(alpha):
         raise ValueError(f"alpha must be > 0; got {alpha}")
-    return 1.0 + alpha * (2.0 * _check_gamma(gamma) - 1.0)
+    return 1.0 + alpha * (_check_k(k) * _check_gamma(gamma) - 1.0)
 
 
-def two_state_gamma_threshold() -> float:
-    """The ``gamma`` above which repeated w -> 2w updates diverge: ``1/2`` (for every alpha)."""
-    return 0.5
+def two_state_gamma_threshold(k: float = 2.0) -> float:
+    """The ``gamma`` above which repeated w -> k w updates diverge: ``1 / k``, for every alpha.
+
+    Args:
+        k: The second state's feature; S&B's 2 (threshold 1/2).
+
+    Returns:
+        ``1 / k`` (at least 1 for ``k <= 1``: then no ``gamma < 1`` diverges).
+
+    Raises:
+        ValueError: If ``k`` is not a finite number ``> 0``.
+    """
+    return 1.0 / _check_k(k)
 
 
 def tsitsiklis_van_roy_mdp(epsilon: float, gamma: float = 0.99) -> FiniteMDP:
@@ -113,37 +145,55 @@ def tsitsiklis_van_roy_mdp(epsilon: float, gamma: float = 0.99) -> FiniteMDP:
     )
 
 
-def tsitsiklis_van_roy_features() -> np.ndarray:
-    """Features ``x = 1, 2, 0`` (the terminal state is valued 0), shape ``(3, 1)``."""
-    return np.array([[1.0], [2.0], [0.0]])
+def tsitsiklis_van_roy_features(k: float = 2.0) -> np.ndarray:
+    """Features ``x = 1, k, 0`` (the terminal state is valued 0), shape ``(3, 1)``.
+
+    Args:
+        k: The second state's feature; S&B's 2.
+
+    Raises:
+        ValueError: If ``k`` is not a finite number ``> 0``.
+    """
+    return np.array([[1.0], [_check_k(k)], [0.0]])
 
 
-def tsitsiklis_van_roy_growth_factor(epsilon: float, gamma: float) -> float:
-    """Closed form of one least-squares DP step: ``w_{k+1} / w_k = (6 - 4 epsilon) gamma / 5``.
+def tsitsiklis_van_roy_growth_factor(epsilon: float, gamma: float, k: float = 2.0) -> float:
+    """Closed form of one least-squares DP step, ``w_{k+1} / w_k``.
+
+    Setting the derivative of ``(w - k gamma w_k)^2 + (k w - k (1 - epsilon) gamma w_k)^2`` to
+    zero gives ``k (1 + k (1 - epsilon)) gamma / (1 + k^2)``; S&B's ``k = 2`` gives
+    ``(6 - 4 epsilon) gamma / 5``.
 
     Args:
         epsilon: Termination probability, in ``(0, 1]``.
         gamma: Discount factor in ``[0, 1]``.
+        k: The second state's feature; S&B's 2.
 
     Returns:
         The growth factor.
 
     Raises:
-        ValueError: If ``epsilon`` or ``gamma`` is out of range.
+        ValueError: If ``epsilon``, ``gamma`` or ``k`` is out of range.
     """
-    return (6.0 - 4.0 * _check_epsilon(epsilon)) * _check_gamma(gamma) / 5.0
+    epsilon, gamma, k = _check_epsilon(epsilon), _check_gamma(gamma), _check_k(k)
+    return k * (1.0 + k * (1.0 - epsilon)) * gamma / (1.0 + k * k)
 
 
-def tsitsiklis_van_roy_gamma_threshold(epsilon: float) -> float:
-    """The ``gamma`` above which least-squares DP diverges: ``5 / (6 - 4 epsilon)``.
+def tsitsiklis_van_roy_gamma_threshold(epsilon: float, k: float = 2.0) -> float:
+    """The ``gamma`` above which least-squares DP diverges: where the growth factor is 1.
+
+    ``(1 + k^2) / (k (1 + k (1 - epsilon)))``; S&B's ``k = 2`` gives ``5 / (6 - 4 epsilon)``.
 
     Args:
         epsilon: Termination probability, in ``(0, 1]``.
+        k: The second state's feature; S&B's 2.
 
     Returns:
-        The threshold (above 1 for ``epsilon > 1/4``: then no ``gamma <= 1`` diverges).
+        The threshold (at ``k = 2`` above 1 for ``epsilon > 1/4``: then no ``gamma <= 1``
+        diverges).
 
     Raises:
-        ValueError: If ``epsilon`` is out of range.
+        ValueError: If ``epsilon`` or ``k`` is out of range.
     """
-    return 5.0 / (6.0 - 4.0 * _check_epsilon(epsilon))
+    epsilon, k = _check_epsilon(epsilon), _check_k(k)
+    return (1.0 + k * k) / (k * (1.0 + k * (1.0 - epsilon)))

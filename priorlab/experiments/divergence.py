@@ -83,6 +83,8 @@ __all__ = [
     "measured_gamma_threshold",
     "run_baird",
     "final_weight_norms",
+    "trajectory_verdict",
+    "show_weight_trajectories",
     "run_beta_sweep",
     "expected_growth_table",
     "summarise_sweep",
@@ -105,6 +107,12 @@ NAME = "divergence"
 #: Subscript digits for figure labels (plain text renders much faster than mathtext).
 _SUB = "₀₁₂₃₄₅₆₇₈₉"
 
+#: Growth rates closer to 0 than this are round-off of an exact 0 and reported as 0.0.
+_ZERO_RATE = 1e-12
+
+#: Components of Baird's six upper weights ``w_1..w_6`` (S&B numbering).
+_UPPER = range(1, 7)
+
 
 def _default_betas() -> tuple[float, ...]:
     coarse = np.round(np.arange(0.0, 1.0001, 0.05), 4)
@@ -120,6 +128,9 @@ class DivergenceConfig:
         gamma: Discount factor of Baird's problem; S&B's 0.99.
         alpha: Step size of TD(0) and DP on Baird's problem; S&B's 0.01.
         figure_steps: Updates (TD steps, DP sweeps) in the Fig. 11.2 reproduction; S&B's 1000.
+        on_policy_steps: Updates of the same learners on-policy (``beta = 1``): 10,000, five
+            time constants ``1 / (alpha (1 - gamma) ||x(7)||^2) = 2,000`` of the approach to
+            the fixed point, so that the figure shows the weights arrive.
         sweep_steps: TD steps per run in the ``beta`` sweep; long enough (10,000) that the
             slow growth just below the threshold shows.
         record_every: Keep ``w`` every this many steps in the sweep.
@@ -137,6 +148,7 @@ class DivergenceConfig:
     gamma: float = BAIRD_GAMMA
     alpha: float = BAIRD_ALPHA
     figure_steps: int = 1000
+    on_policy_steps: int = 10_000
     sweep_steps: int = 10_000
     record_every: int = 100
     betas: tuple[float, ...] = field(default_factory=_default_betas)
@@ -152,8 +164,11 @@ class DivergenceConfig:
             raise ValueError(f"gamma must lie in (0, 1); got {self.gamma}")
         if not self.alpha > 0.0:
             raise ValueError(f"alpha must be > 0; got {self.alpha}")
-        if min(self.figure_steps, self.sweep_steps, self.runs, self.record_every) < 1:
-            raise ValueError("figure_steps, sweep_steps, runs and record_every must be >= 1")
+        sizes = (self.figure_steps, self.on_policy_steps, self.sweep_steps, self.runs)
+        if min(*sizes, self.record_every) < 1:
+            raise ValueError(
+                "figure_steps, on_policy_steps, sweep_steps, runs and record_every must be >= 1"
+            )
         if self.sweep_steps % self.record_every:
             raise ValueError("sweep_steps must be a multiple of record_every")
         if not self.betas or any(not 0.0 <= b <= 1.0 for b in self.betas):
@@ -250,11 +265,13 @@ def expected_growth_rate(
         problem: Baird's problem.
         beta: ECM weight on the learner, in ``[0, 1]``.
         alpha: ``None`` for the continuous-time rate ``max Re(lambda)`` (bounded iff
-            ``<= 0``); a step size for the discrete rate ``log max |1 + alpha lambda|`` per
-            update (bounded iff ``<= 0``).
+            ``<= 0``; here the eigenvalues with real part 0 are semisimple and the rewards 0);
+            a step size for the discrete rate ``log max |1 + alpha lambda|`` per update
+            (bounded iff ``<= 0``).
 
     Returns:
-        The rate (float).
+        The rate (float); within ``1e-12`` of 0 it is returned as exactly ``0.0``, the exact
+        zero eigenvalue at ``beta = 1`` (round-off would give ``+-1e-17``).
 
     Raises:
         ValueError: If ``beta`` is outside ``[0, 1]`` or ``alpha <= 0``.
@@ -266,10 +283,14 @@ def expected_growth_rate(
     M = (d[:, None] * (problem.gamma * P_pi - np.eye(n))) @ phi @ phi.T
     lam = np.linalg.eigvals(M)
     if alpha is None:
-        return float(lam.real.max())
-    if not float(alpha) > 0.0:
-        raise ValueError(f"alpha must be > 0; got {alpha}")
-    return float(np.log(np.abs(1.0 + float(alpha) * lam).max()))
+        rate = float(lam.real.max())
+    else:
+        if not float(alpha) > 0.0:
+            raise ValueError(f"alpha must be > 0; got {alpha}")
+        rate = float(np.log(np.abs(1.0 + float(alpha) * lam).max()))
+    # At beta = 1 the largest eigenvalue is exactly 0 (the unvisited upper states); round-off
+    # makes it +-1e-17. Report it as 0.0 (not -0.0), so that "rate <= 0" reads it as bounded.
+    return 0.0 if abs(rate) < _ZERO_RATE else rate
 
 
 def beta_threshold_from_eigenvalues(
@@ -332,14 +353,22 @@ def beta_threshold_closed_form(gamma: float) -> float:
 # --- The two small examples ---------------------------------------------------------------
 
 
-def two_state_measured_growth(alpha: float, gamma: float) -> float:
-    """One semi-gradient TD(0) update of the w -> 2w transition from ``w = 1``, by the learner.
+def two_state_measured_growth(alpha: float, gamma: float, k: float = 2.0) -> float:
+    """One semi-gradient TD(0) update of the w -> k w transition from ``w = 1``, by the learner.
+
+    Args:
+        alpha: Step size, ``> 0``.
+        gamma: Discount factor in ``[0, 1]``.
+        k: The second state's feature; S&B's 2 (the "w -> 2w" example).
+
+    Returns:
+        ``w`` after the update, i.e. the growth factor.
 
     Raises:
-        ValueError: If ``alpha <= 0`` or ``gamma`` is outside ``[0, 1]``.
+        ValueError: If ``alpha <= 0``, ``gamma`` is outside ``[0, 1]`` or ``k <= 0``.
     """
-    two_state_growth_factor(alpha, gamma)  # checks the arguments at the door
-    x = two_state_features()
+    two_state_growth_factor(alpha, gamma, k)  # checks the arguments at the door
+    x = two_state_features(k)
     return float(semi_gradient_td_update(np.ones(1), x[0], 0.0, x[1], gamma, alpha)[0])
 
 
@@ -375,14 +404,13 @@ def run_two_state(config: DivergenceConfig) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["kind", "gamma", "alpha", "step", "w", "closed_form"])
 
 
-def _tvr_measured_growth(epsilon: float, gamma: float) -> float:
+def _tvr_measured_growth(epsilon: float, gamma: float, k: float = 2.0) -> float:
     """One least-squares DP step on Tsitsiklis & Van Roy's chain from ``w = 1``."""
     mdp = tsitsiklis_van_roy_mdp(epsilon, max(gamma, 1e-12))
     P_pi, r_pi = policy_chain(mdp, np.zeros(3, dtype=int))
     d = np.full(3, 1.0 / 3.0)
-    return float(
-        least_squares_dp_step(np.ones(1), tsitsiklis_van_roy_features(), d, P_pi, r_pi, gamma)[0]
-    )
+    x = tsitsiklis_van_roy_features(k)
+    return float(least_squares_dp_step(np.ones(1), x, d, P_pi, r_pi, gamma)[0])
 
 
 def run_tsitsiklis_van_roy(config: DivergenceConfig) -> pd.DataFrame:
@@ -402,7 +430,9 @@ def run_tsitsiklis_van_roy(config: DivergenceConfig) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["epsilon", "gamma", "growth", "closed_form"])
 
 
-def measured_gamma_threshold(example: str, alpha: float = 0.1, epsilon: float = 0.1) -> float:
+def measured_gamma_threshold(
+    example: str, alpha: float = 0.1, epsilon: float = 0.1, k: float = 2.0
+) -> float:
     """The ``gamma`` where one update's growth factor, computed by the learner code, crosses 1.
 
     Bisection on ``gamma`` in ``[0, 1]`` of the measured factor (the learner's own update, not
@@ -413,21 +443,22 @@ def measured_gamma_threshold(example: str, alpha: float = 0.1, epsilon: float = 
             (least-squares DP).
         alpha: Step size of the two-state example.
         epsilon: Termination probability of Tsitsiklis & Van Roy's chain.
+        k: The second state's feature in both examples; S&B's 2.
 
     Returns:
         The threshold, or ``nan`` if no ``gamma <= 1`` diverges.
 
     Raises:
-        ValueError: If ``example`` is unknown.
+        ValueError: If ``example`` is unknown or an argument is out of range.
     """
     if example == "two_state":
 
         def growth(g: float) -> float:
-            return two_state_measured_growth(alpha, g)
+            return two_state_measured_growth(alpha, g, k)
     elif example == "tsitsiklis_van_roy":
 
         def growth(g: float) -> float:
-            return _tvr_measured_growth(epsilon, g)
+            return _tvr_measured_growth(epsilon, g, k)
     else:
         raise ValueError(f"example must be 'two_state' or 'tsitsiklis_van_roy'; got {example!r}")
     if growth(1.0) <= 1.0:
@@ -445,12 +476,16 @@ def measured_gamma_threshold(example: str, alpha: float = 0.1, epsilon: float = 
 # --- Baird's counterexample ---------------------------------------------------------------
 
 
-def _tidy_weights(trajectory: np.ndarray, method: str, beta: float) -> pd.DataFrame:
+def _tidy_weights(
+    trajectory: np.ndarray, method: str, beta: float, alpha: float, gamma: float
+) -> pd.DataFrame:
     steps, n = trajectory.shape
     return pd.DataFrame(
         {
             "method": method,
             "beta": beta,
+            "alpha": alpha,
+            "gamma": gamma,
             "step": np.repeat(np.arange(steps), n),
             "component": np.tile(np.arange(1, n + 1), steps),
             "w": trajectory.ravel(),
@@ -480,7 +515,8 @@ def run_baird(
         n_steps: TD steps and DP sweeps.
 
     Returns:
-        Tidy rows ``method, beta, step, component, w`` (``component`` 1..8 as in S&B);
+        Tidy rows ``method, beta, alpha, gamma, step, component, w`` (``component`` 1..8 as
+        in S&B);
         ``method`` is ``"semi-gradient TD(0)"`` or ``"semi-gradient DP"``.
 
     Raises:
@@ -504,8 +540,8 @@ def run_baird(
     )
     return pd.concat(
         [
-            _tidy_weights(td, "semi-gradient TD(0)", beta),
-            _tidy_weights(dp, "semi-gradient DP", beta),
+            _tidy_weights(td, "semi-gradient TD(0)", beta, alpha, gamma),
+            _tidy_weights(dp, "semi-gradient DP", beta, alpha, gamma),
         ],
         ignore_index=True,
     )
@@ -522,6 +558,62 @@ def final_weight_norms(weights: pd.DataFrame) -> dict[str, float]:
         str(method): float(np.linalg.norm(rows.sort_values("component")["w"].to_numpy()))
         for method, rows in last.groupby("method")
     }
+
+
+def trajectory_verdict(weights: pd.DataFrame) -> str:
+    """What a :func:`run_baird` table shows, in one line: final norms and the expected rate.
+
+    Args:
+        weights: Rows of :func:`run_baird` (one ``beta``, ``alpha`` and ``gamma``).
+
+    Returns:
+        The final ``||w||`` of each method beside ``||w0||``, and the discrete growth rate
+        :func:`expected_growth_rate` of the expected update at ``alpha`` with its verdict
+        (bounded iff ``<= 0``).
+    """
+    beta, alpha, gamma = (float(weights[c].iloc[0]) for c in ("beta", "alpha", "gamma"))
+    problem = baird_counterexample(gamma)
+    rate = expected_growth_rate(problem, beta, alpha)
+    norms = ", ".join(f"{m} {v:.3g}" for m, v in final_weight_norms(weights).items())
+    verdict = "stays bounded" if rate <= 0.0 else "grows without bound"
+    return (
+        f"final ||w||: {norms} (||w0|| = {np.linalg.norm(problem.w0):.3g}). "
+        f"Expected update: log max|1 + alpha lambda| = {rate:+.2e} per step, so it {verdict}."
+    )
+
+
+def show_weight_trajectories(
+    beta: float, alpha: float, gamma: float, steps: int = 1000, seed: int = 0
+) -> tuple[Figure, str]:
+    """Re-run both learners on Baird's problem, draw and judge them: notebook 02's widget.
+
+    :func:`run_baird` from ``np.random.default_rng(seed)``, drawn with
+    :func:`figure_trajectories` (and shown), and :func:`trajectory_verdict` printed. About
+    0.1 s per 1,000 steps plus the drawing.
+
+    Args:
+        beta: ECM weight on the learner, in ``[0, 1]``.
+        alpha: Step size, ``> 0``.
+        gamma: Discount factor in ``(0, 1)``.
+        steps: TD steps and DP sweeps.
+        seed: Seed of the sampled TD(0) run.
+
+    Returns:
+        The Figure and the verdict text.
+
+    Raises:
+        ValueError: If an argument is out of range.
+    """
+    import matplotlib.pyplot as plt
+
+    weights = run_baird(np.random.default_rng(seed), beta, alpha, gamma, steps)
+    fig = figure_trajectories(
+        weights, f"beta = {beta:.2f}, alpha = {alpha:.3g}, gamma = {gamma:.3f}"
+    )
+    plt.show()
+    verdict = trajectory_verdict(weights)
+    print(verdict)
+    return fig, verdict
 
 
 def run_beta_sweep(config: DivergenceConfig, seed: int = 0) -> pd.DataFrame:
@@ -800,6 +892,11 @@ def figure_two_state(two_state: pd.DataFrame, tvr: pd.DataFrame) -> Figure:
 def figure_trajectories(weights: pd.DataFrame, title: str | None = None) -> Figure:
     """The components ``w_1..w_8`` against steps, one panel per method (S&B Fig. 11.2 style).
 
+    Where the six upper weights ``w_1..w_6`` are equal all the way, up to round-off (the
+    expected update treats the upper states alike; on-policy they are never updated), they are
+    drawn as one line, labelled so. Each component keeps its colour across panels, and each
+    panel has a legend.
+
     Args:
         weights: Rows of :func:`run_baird` (one ``beta``).
         title: Figure title (default: the ``beta``).
@@ -812,14 +909,22 @@ def figure_trajectories(weights: pd.DataFrame, title: str | None = None) -> Figu
     methods = list(dict.fromkeys(weights["method"]))
     fig, axes = plt.subplots(1, len(methods), figsize=(5.2 * len(methods), 3.8), squeeze=False)
     for ax, method in zip(axes[0], methods, strict=True):
-        rows = weights[weights["method"] == method]
-        for comp, c in rows.groupby("component"):
-            ax.plot(c["step"], c["w"], lw=1.2, label=f"w{_SUB[comp]}")
+        table = weights[weights["method"] == method].pivot(
+            index="step", columns="component", values="w"
+        )
+        upper = table[list(_UPPER)].to_numpy()
+        if np.allclose(upper, upper[:, :1], rtol=1e-9, atol=1e-12):  # equal up to round-off
+            ax.plot(table.index, upper[:, 0], lw=1.2, color="C0", label="w₁ … w₆ (all equal)")
+            shown = [c for c in table.columns if c not in _UPPER]
+        else:
+            shown = list(table.columns)
+        for comp in shown:
+            ax.plot(table.index, table[comp], lw=1.2, color=f"C{comp - 1}", label=f"w{_SUB[comp]}")
         ax.set_title(method)
         ax.set_xlabel("steps" if "TD" in method else "sweeps")
         ax.axhline(0.0, color="grey", lw=0.5)
+        ax.legend(fontsize=8, ncol=2)
     axes[0][0].set_ylabel("weight")
-    axes[0][-1].legend(fontsize=8, ncol=2)
     beta = weights["beta"].iloc[0]
     fig.suptitle(title or f"Baird's counterexample, ECM weight on the learner beta = {beta:g}")
     fig.tight_layout()
@@ -884,16 +989,27 @@ def figure_beta_sweep(
         a.axvline(exact_threshold, color="k", lw=0.8)
         if np.isfinite(measured_threshold):
             a.axvline(measured_threshold, color="tab:red", lw=0.8, ls="--")
+    # Labels in axes coordinates (y), right-aligned against the threshold lines: inside the
+    # axes whatever the data limits.
     ax.text(
-        exact_threshold, ax.get_ylim()[1], f" exact {exact_threshold:.3f}", va="top", fontsize=8
+        exact_threshold,
+        0.55,
+        f"exact {exact_threshold:.3f} ",
+        ha="right",
+        va="center",
+        fontsize=8,
+        transform=ax.get_xaxis_transform(),
     )
     if np.isfinite(measured_threshold):
         ax.text(
             measured_threshold,
-            w0_norm * 30,
+            0.45,
             f" measured {measured_threshold:.2f}",
+            ha="left",
+            va="center",
             color="tab:red",
             fontsize=8,
+            transform=ax.get_xaxis_transform(),
         )
     ax.set_ylabel(f"‖w‖ after {last:,} steps")
     ax.set_title("ECM behaviour Mixture([beta, 1 - beta]) over (target, static controller)")
@@ -962,7 +1078,7 @@ def reproduce(
 
     rng_fig, rng_on = spawn_generators(options.seed, 2)
     fig_off = run_baird(rng_fig, 0.0, config.alpha, config.gamma, config.figure_steps)
-    fig_on = run_baird(rng_on, 1.0, config.alpha, config.gamma, config.figure_steps)
+    fig_on = run_baird(rng_on, 1.0, config.alpha, config.gamma, config.on_policy_steps)
     progress("divergence: Fig. 11.2 runs done")
 
     sweep = run_beta_sweep(config, options.seed)
@@ -999,7 +1115,8 @@ def reproduce(
         "figure_steps": config.figure_steps,
         "baird_td_norm_fig_11_2": norms_off["semi-gradient TD(0)"],
         "baird_dp_norm_fig_11_2": norms_off["semi-gradient DP"],
-        "baird_onpolicy_td_norm_fig_steps": norms_on["semi-gradient TD(0)"],
+        "on_policy_steps": config.on_policy_steps,
+        "baird_onpolicy_td_norm": norms_on["semi-gradient TD(0)"],
         "baird_onpolicy_fixed_point": on_policy_fixed_point(problem).tolist(),
         "baird_onpolicy_fixed_point_error": on_policy_fixed_point_error(
             problem, config.alpha, 10 * config.sweep_steps
