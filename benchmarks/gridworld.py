@@ -10,7 +10,9 @@ It prints learning steps per second of
   ECM, no evaluations: the cheapest loop a student would write),
 
 and the ratios. All three learn on the 10x10 world with the SBA's or the TRA's settings and
-run the whole step budget (no early stopping).
+run the whole step budget (no early stopping). The reference and fast figures include the
+evaluation runs (every 250 learning steps, up to 1,000 greedy steps each), which dominate the
+reference loop's time while the policy cannot yet reach G.
 """
 
 from __future__ import annotations

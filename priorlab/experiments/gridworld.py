@@ -661,18 +661,16 @@ def run_experiment(
     return pd.concat(frames, ignore_index=True), setups
 
 
-def convergence_step(
-    t: np.ndarray, steps: np.ndarray, optimal: int, certified_run: bool = False
-) -> int | None:
+def convergence_step(t: np.ndarray, steps: np.ndarray, optimal: int) -> int | None:
     """The convergence step of one run: the first evaluation from which every later one is optimal.
+
+    A run stopped at the certificate ends on an optimal evaluation, and every later one would
+    be optimal too (module docstring), so its recorded series decides like a full one.
 
     Args:
         t: Learning steps of the evaluations, increasing.
         steps: Steps to G at those evaluations.
         optimal: The optimal path length.
-        certified_run: Whether the run stopped at the certificate (then its last evaluation is
-            optimal and so are all later ones); for a run that used its whole budget the
-            series itself decides.
 
     Returns:
         The learning step of that point, or ``None`` if the last evaluation is not optimal
