@@ -193,10 +193,12 @@ class GoalHoming(Skill):
     ) -> GoalHoming:
         """Learn GH on ``homing_world`` until the greedy policy is optimal from S.
 
-        The learner is the tabula rasa agent of the experiment (same alpha, gamma, q0, p_0,
-        selection rule and replay; see :class:`priorlab.experiments.gridworld.GridConfig`),
-        checked at every evaluation point; it stops at the first point where every greedy path
-        from S (every way of breaking ties) is a shortest path.
+        The learner is the tabula rasa agent of the experiment: the tabular Q-learner with the
+        paper's replay, choosing actions by the config's ``p_0`` and selection rule (see
+        :class:`priorlab.experiments.gridworld.GridConfig`; training always uses ``alpha = 1``
+        and ``q0 <= 0``, which make the stopping check sound). It stops at the first evaluation
+        point where every greedy path from S (every way of breaking ties) is a shortest path
+        with exact values (:func:`priorlab.experiments.gridworld.learn_homing_q`).
 
         Args:
             homing_world: The homing world (Fig. 13).
