@@ -273,7 +273,7 @@ def reproduce(out_dir: Path, options: ReproduceOptions, progress=quiet) -> dict[
     from priorlab.io import write_csv, write_figure, write_json
 
     config = QLearningConfig()
-    runs = options.runs or 10
+    runs = options.runs or 5
     mdp = three_state_mdp(config.gamma)
     dp = solve_dp(mdp)
     vi, pi = dp["value_iteration"], dp["policy_iteration"]
