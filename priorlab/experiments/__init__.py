@@ -16,12 +16,14 @@ from __future__ import annotations
 import importlib
 from types import ModuleType
 
-#: Experiment name -> module, in the order ``priorlab reproduce`` runs them.
+#: Experiment name -> module, in the order ``priorlab reproduce`` runs them (the paper's order,
+#: which is also the notebooks' order: 01 mdp, 02 divergence, 03 tag, 04 gridworld, 05-06
+#: ablations).
 EXPERIMENTS: dict[str, str] = {
     "mdp": "priorlab.experiments.mdp",
-    "gridworld": "priorlab.experiments.gridworld",
-    "tag": "priorlab.experiments.tag",
     "divergence": "priorlab.experiments.divergence",
+    "tag": "priorlab.experiments.tag",
+    "gridworld": "priorlab.experiments.gridworld",
     "ablations": "priorlab.experiments.ablations",
 }
 
