@@ -907,7 +907,7 @@ def figure_trajectories(weights: pd.DataFrame, title: str | None = None) -> Figu
     import matplotlib.pyplot as plt
 
     methods = list(dict.fromkeys(weights["method"]))
-    fig, axes = plt.subplots(1, len(methods), figsize=(5.2 * len(methods), 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(methods), figsize=(5.2 * len(methods), 4.0), squeeze=False)
     for ax, method in zip(axes[0], methods, strict=True):
         table = weights[weights["method"] == method].pivot(
             index="step", columns="component", values="w"
@@ -923,11 +923,13 @@ def figure_trajectories(weights: pd.DataFrame, title: str | None = None) -> Figu
         ax.set_title(method)
         ax.set_xlabel("steps" if "TD" in method else "sweeps")
         ax.axhline(0.0, color="grey", lw=0.5)
-        ax.legend(fontsize=8, ncol=2)
+        # Below the panel: with eight curves no corner inside is free.
+        ax.legend(fontsize=8, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     axes[0][0].set_ylabel("weight")
     beta = weights["beta"].iloc[0]
     fig.suptitle(title or f"Baird's counterexample, ECM weight on the learner beta = {beta:g}")
-    fig.tight_layout()
+    # A fixed layout, not tight_layout: that would cost a second full draw on every widget re-run.
+    fig.subplots_adjust(left=0.075, right=0.985, top=0.85, bottom=0.26, wspace=0.2)
     return fig
 
 
