@@ -15,15 +15,21 @@ so a new ECM rule is a new code in :func:`mix_sources` / :func:`select_action` p
 * :func:`mix_sources` -- ``p_ECM = w^T p / sum w`` (Sec. 4.2.1), as
   :meth:`priorlab.ecm.ECM.distribution`;
 * :func:`select_action` -- the selection rules of :class:`priorlab.ecm.Mixture`;
-* :func:`q_update` -- Eq. (1), as :func:`priorlab.learners.tabular.q_learning_update`;
+* :func:`q_update` -- Eq. (1) as :func:`priorlab.learners.tabular.q_learning_update`, its
+  target the library's own ``q_learning_target`` compiled (not rewritten);
 * :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking;
 * :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate.
 """
 
 from __future__ import annotations
 
+import types
+from collections.abc import Callable
+
 import numpy as np
 from numba import njit
+
+from priorlab.learners.tabular import q_learning_target
 
 __all__ = [
     "P0_GREEDY",
@@ -150,20 +156,40 @@ def select_action(gen: np.random.Generator, p_ecm: np.ndarray, rule: int, epsilo
     return uniform_argmax(gen, p_ecm)
 
 
+def _compiled(func: Callable, **helpers: Callable) -> Callable:
+    """Compile a library function, its global helpers swapped for their compiled forms.
+
+    Compiled code cannot call plain Python functions, so a function that calls a helper is
+    compiled as a copy of its code whose global name points at the compiled helper: the same
+    source and arithmetic, one place for the formula. The copy gets a qualified name of its own
+    so that its on-disk cache is not mistaken for another copy's.
+    """
+    if helpers:
+        name = func.__name__
+        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
+        func.__qualname__ = f"_gridworld_kernel_{name}"
+    return njit(cache=True, nogil=True)(func)
+
+
+#: The target of Eq. (1), the library's own :func:`priorlab.learners.tabular.q_learning_target`.
+_target = _compiled(q_learning_target)
+
+
 @njit(cache=True, nogil=True)
 def q_update(
     q: np.ndarray, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float, gamma: float
 ) -> None:
-    """Eq. (1), exactly :func:`priorlab.learners.tabular.q_learning_update`."""
-    if terminal:
-        target = r
-    else:
-        m = q[s_next, 0]
-        for i in range(1, q.shape[1]):
-            if q[s_next, i] > m:
-                m = q[s_next, i]
-        target = r + gamma * m
-    q[s, a] = (1.0 - alpha) * q[s, a] + alpha * target
+    """Eq. (1) in place, as :func:`priorlab.learners.tabular.q_learning_update` does it.
+
+    The target is the library's compiled ``q_learning_target``; ``max_a' Q(s', a')`` is taken
+    by a loop because numba's ``q[s_next].max()`` costs ten times more than the whole update
+    (compiling ``q_learning_update`` itself halved the kernel's speed). Tested equal.
+    """
+    m = q[s_next, 0]
+    for i in range(1, q.shape[1]):
+        if q[s_next, i] > m:
+            m = q[s_next, i]
+    q[s, a] = (1.0 - alpha) * q[s, a] + alpha * _target(r, m, terminal, gamma)
 
 
 @njit(cache=True, nogil=True)
