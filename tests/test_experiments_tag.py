@@ -161,24 +161,50 @@ def test_summarize_by_hand():
     assert s["incremental"]["ci95"] == list(wilson_interval(18, 30))
     assert s["incremental_better_seeds"] == 2 and s["incremental"]["seeds"] == 3
     assert s["tabula_rasa"]["learning_sim_days"] == pytest.approx(2.0)
+    # over seeds: differences 0.3, -0.1, 0.6 -> mean 4/15, sd sqrt(37/300), t_{0.975, 2} = 4.3027
+    d = s["difference"]
+    half = 4.302653 * (37 / 300) ** 0.5 / 3**0.5
+    assert d["mean"] == pytest.approx(4 / 15)
+    assert d["ci95_seeds"] == pytest.approx([4 / 15 - half, 4 / 15 + half], abs=1e-5)
+    assert d["t"] == pytest.approx((4 / 15) / ((37 / 300) ** 0.5 / 3**0.5))
+    assert d["sign_test_p"] == pytest.approx(4 / 8) and d["dof"] == 2
+    assert d["permutation_p"] == pytest.approx(2 / 8)  # +0.3 -0.1 +0.6 and +0.3 +0.1 +0.6
+    low, high = s["tabula_rasa"]["p_score_ci95_seeds"]
+    # tabula rasa 0.3, 0.5, 0.2: sd sqrt(0.21 / 9), half width t * sd / sqrt(3)
+    assert (low + high) / 2 == pytest.approx(1 / 3)
+    assert high - low == pytest.approx(2 * 4.302653 * (0.21 / 9) ** 0.5 / 3**0.5, abs=1e-5)
 
 
 def test_reproduce_writes_results_and_report(tmp_path, monkeypatch):
     """reproduce writes results.csv, both figures and summary.json; the report cites the paper."""
-    monkeypatch.setattr(tag, "SENSITIVITY_POINTS", ((0.5, 0.2),))
-    summary = tag.reproduce(tmp_path, ReproduceOptions(seed=1, runs=1), lambda m: None)
+    monkeypatch.setattr(tag, "TagExperimentConfig", _small_config)
+    summary = tag.reproduce(tmp_path, ReproduceOptions(seed=1, runs=2), lambda m: None)
     folder = tmp_path / "tag"
     for name in ("results.csv", "figure_9.png", "figure_10.png", "summary.json"):
         assert (folder / name).is_file()
     saved = json.loads((folder / "summary.json").read_text())
     for method in ("tabula_rasa", "incremental"):
         assert set(saved[method]) >= {"p_score", "ci95", "seeds", "learning_sim_days"}
-    assert saved["incremental_better_seeds"] in (0, 1)
+    assert saved["incremental_better_seeds"] in (0, 1, 2)
+    assert saved["base_seed"] == tag.EVALUATION_BASE_SEED + 1 != tag.TUNING_BASE_SEED
+    assert set(saved["difference"]) >= {"mean", "ci95_seeds", "sign_test_p", "permutation_p"}
+    assert "sensitivity" not in saved  # a separate run (main), not part of reproduce
     text = tag.report_section(summary, paper_facts())
     assert "0.2916" in text and "0.5724" in text and "9.6" in text and "3.6" in text
-    assert "tag/figure_9.png" in text
-    assert len(saved["sensitivity"]) == 1 and (folder / "sensitivity.csv").is_file()
-    assert "| 0.5 | 0.2 |" in text
+    assert "tag/figure_9.png" in text and "interval over seeds" in text
+
+
+def test_sensitivity_is_a_separate_command(tmp_path, monkeypatch, capsys):
+    """python -m priorlab.experiments.tag --sensitivity OUT writes the grid's files."""
+    monkeypatch.setattr(tag, "SENSITIVITY_POINTS", ((0.5, 0.2),))
+    real = tag.sensitivity
+    monkeypatch.setattr(
+        tag, "sensitivity", lambda points, seeds, seed, progress: real(points, 1, 5, seed)
+    )
+    assert tag.main(["--sensitivity", str(tmp_path), "--seeds", "1"]) == 0
+    for name in ("sensitivity.csv", "table.csv", "figure_sensitivity.png"):
+        assert (tmp_path / "tag_sensitivity" / name).is_file()
+    assert "defender_speed" in capsys.readouterr().out
 
 
 def test_game_is_hard_but_winnable():

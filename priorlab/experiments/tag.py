@@ -13,7 +13,15 @@ The paper's experiment, as data and functions:
   Runner, own rewards), step sizes, exploration and number of games (:class:`LearningConfig`);
 * after learning, 2,500 evaluation games with the greedy learned controllers give P(score), a
   Bernoulli parameter with a 95% Wilson interval (Fig. 9); the simulated time of the learning
-  games is Fig. 10's "simulation days".
+  games is Fig. 10's "simulation days";
+* the statistics that tell a result from luck are over *seeds* (each seed is a whole learning
+  run, and single seeds' P(score) ranges widely): a Student-t interval of the mean over seeds
+  per method, the paired difference with its interval, a sign test and a permutation test
+  (:mod:`priorlab.experiments.seed_stats`). The Wilson interval of the pooled games, which the
+  issue asks for, only says how well the evaluation games pin down the seeds' average.
+
+Seeds: the open parameters were tuned on base seed :data:`TUNING_BASE_SEED`; the reported runs
+use base seed :data:`EVALUATION_BASE_SEED`, disjoint from them.
 
 :func:`run_experiment` returns a tidy DataFrame (one row per method x seed);
 :func:`summarize`, :func:`figure_9` and :func:`figure_10` read it.
@@ -46,6 +54,7 @@ from priorlab.envs.tag import (
     wedge_of,
 )
 from priorlab.experiments.common import Progress, ReproduceOptions, quiet
+from priorlab.experiments.seed_stats import paired_permutation_test, sign_test, t_interval
 from priorlab.io import ensure_dir, write_csv, write_figure, write_json
 from priorlab.learners.linear_q import LinearQ, active_bins
 from priorlab.paper import paper_facts
@@ -79,6 +88,9 @@ __all__ = [
     "sensitivity_table",
     "figure_sensitivity",
     "METHODS",
+    "TUNING_BASE_SEED",
+    "EVALUATION_BASE_SEED",
+    "main",
 ]
 
 #: The two methods compared in Figs. 9 and 10.
@@ -88,6 +100,12 @@ N_FEATURES = N_OBJECTS * BINS_PER_OBJECT
 #: z of a two-sided 95% interval.
 Z95 = 1.959963984540054
 _SECONDS_PER_DAY = 86400.0
+#: Base seed of the runs on which the Defender's and Runners' speeds, alpha and the multiplexor
+#: period were chosen (``SeedSequence(0).spawn(4)``: 4 seeds).
+TUNING_BASE_SEED = 0
+#: Base seed of the reported experiment (``SeedSequence(100).spawn(seeds)``): seeds disjoint
+#: from the tuning runs. ``priorlab reproduce tag --seed s`` uses base seed ``100 + s``.
+EVALUATION_BASE_SEED = 100
 
 
 @dataclass(frozen=True)
@@ -110,7 +128,10 @@ class Increment:
         if not isinstance(self.defender, bool):
             raise ValueError(f"defender must be True or False; got {self.defender!r}")
         if isinstance(self.games, bool) or not isinstance(self.games, int) or self.games < 1:
-            raise ValueError(f"games must be an integer >= 1; got {self.games!r}")
+            raise ValueError(
+                f"games must be an integer >= 1 (to drop an increment, leave it out of the "
+                f"curriculum, as custom_curriculum does for 0); got {self.games!r}"
+            )
 
 
 def paper_curriculum(scale: float = 1.0) -> tuple[Increment, ...]:
@@ -139,21 +160,24 @@ def tabula_rasa_curriculum(scale: float = 1.0) -> tuple[Increment, ...]:
 class LearningConfig:
     """What both methods share: the learners, their step sizes and exploration, the ECM period.
 
-    Chosen before any learning run and used unchanged for both methods.
+    Used unchanged for both methods. Unlike the paper's decisions, ``alpha`` and ``period``
+    were chosen after learning runs, on seeds that are not the reported ones (see below).
 
     Attributes:
         alpha: Step size of each active bin's weight (Eq. (1) as a semi-gradient step). Our
-            choice: 0.2, the best of 0.05, 0.1, 0.2, 0.4 for the *tabula rasa* Runners (4
-            seeds), so the baseline is not handicapped; ``Q(s, a)`` moves by up to 0.6 of the
-            TD error (3 active bins).
+            choice: 0.2, tuned after seeing results: the best of 0.05, 0.1, 0.2, 0.4 for the
+            *tabula rasa* Runners on the 4 tuning seeds (:data:`TUNING_BASE_SEED`), so the
+            baseline is not handicapped; ``Q(s, a)`` moves by up to 0.6 of the TD error (3
+            active bins).
         gamma: Discount per 1-s step. Our choice: 0.95 (a score 9 steps away is worth 0.63).
         epsilon: Exploration rate of the learner's epsilon-greedy ``p_0`` while it is in control.
             Our choice: 0.1. Evaluation is greedy (epsilon = 0).
         w0: Initial weights (0: every action looks the same until learned).
         period: Multiplexor period (Sec. 3.2), in learning steps: the prior controller acts for
             ``period`` steps, then the learner for ``period`` steps, and so on (prior first). The
-            paper does not give it. Our choice: 25 steps, the best of 1, 5, 10, 25, 100 for the
-            incremental Runners (4 seeds); it has no effect on tabula rasa (no prior).
+            paper does not give it. Our choice: 25 steps, tuned after seeing results: the best of
+            1, 5, 10, 25, 100 for the incremental Runners on the 4 tuning seeds; it has no
+            effect on tabula rasa (no prior), so this tuning favours the incremental method.
     """
 
     alpha: float = 0.2
@@ -516,7 +540,7 @@ def _run_seed(config: TagExperimentConfig, seed: int, seq: np.random.SeedSequenc
 
 def run_experiment(
     config: TagExperimentConfig | None = None,
-    seed: int = 0,
+    seed: int = EVALUATION_BASE_SEED,
     progress: Progress = quiet,
     workers: int = 2,
 ) -> pd.DataFrame:
@@ -524,7 +548,8 @@ def run_experiment(
 
     Args:
         config: The experiment (default: the paper's curriculum, our game).
-        seed: Base seed; seed ``i`` uses ``SeedSequence(seed).spawn(seeds)[i]``.
+        seed: Base seed; seed ``i`` uses ``SeedSequence(seed).spawn(seeds)[i]``. Default
+            :data:`EVALUATION_BASE_SEED`, not the tuning seeds.
         progress: Called once per finished seed.
         workers: Threads.
 
@@ -632,8 +657,15 @@ def show_quick_comparison(
     s = quick_comparison(custom_curriculum(solo, vs_defender, two_runners), period=period)
     for m in METHODS:
         low, high = s[m]["ci95"]
-        print(f"{_LABELS[m]:12s} P(score) = {s[m]['p_score']:.3f}  95% CI [{low:.3f}, {high:.3f}]")
-    print(f"({time.perf_counter() - start:.1f} s)")
+        print(
+            f"{_LABELS[m]:12s} P(score) = {s[m]['p_score']:.3f}  "
+            f"(Wilson CI of the pooled games [{low:.3f}, {high:.3f}])"
+        )
+    d = s["difference"]
+    print(
+        f"better in {d['better_seeds']} of {d['seeds']} seeds; with {d['seeds']} seeds only a "
+        f"large difference is more than luck ({time.perf_counter() - start:.1f} s)"
+    )
     return s
 
 
@@ -741,9 +773,14 @@ def summarize(results: pd.DataFrame) -> dict[str, Any]:
     """The summary of :func:`run_experiment`'s rows (what ``summary.json`` holds).
 
     For each method: ``p_score`` (mean over seeds), ``ci95`` (Wilson interval of the pooled
-    evaluation games), ``seeds``, ``learning_sim_days`` (mean over seeds), their spread
-    (``p_score_sd``, ``p_score_min``, ``p_score_max``, ``learning_sim_days_sd``); and
-    ``incremental_better_seeds``: seeds where the incremental P(score) is above tabula rasa's.
+    evaluation games, as the issue specifies: how well the games pin down the seeds' average,
+    *not* how much a new learning run would differ), ``p_score_ci95_seeds`` (Student-t 95%
+    interval of the mean over seeds: the honest one), ``seeds``, ``learning_sim_days`` (mean
+    over seeds) and its t interval, and the spread (``p_score_sd``, ``p_score_min``,
+    ``p_score_max``, ``learning_sim_days_sd``). Then ``incremental_better_seeds`` (seeds where
+    the incremental P(score) is above tabula rasa's) and ``difference``: the paired difference
+    incremental - tabula rasa over seeds (``mean``, ``ci95_seeds``, ``t``, ``dof``,
+    ``sign_test_p`` and ``permutation_p``, both one-sided), ``None`` entries with one seed.
     """
     out: dict[str, Any] = {}
     for method in METHODS:
@@ -752,25 +789,51 @@ def summarize(results: pd.DataFrame) -> dict[str, Any]:
             raise ValueError(f"results have no rows for method {method!r}")
         k, n = int(r["eval_scored"].sum()), int(r["eval_games"].sum())
         low, high = wilson_interval(k, n)
+        several = len(r) > 1
         out[method] = {
             "p_score": float(r["p_score"].mean()),
             "ci95": [low, high],
+            "p_score_ci95_seeds": list(t_interval(r["p_score"])[1:]) if several else None,
             "seeds": int(len(r)),
             "learning_sim_days": float(r["learning_sim_days"].mean()),
-            "p_score_sd": float(r["p_score"].std(ddof=1)) if len(r) > 1 else 0.0,
+            "learning_sim_days_ci95_seeds": list(t_interval(r["learning_sim_days"])[1:])
+            if several
+            else None,
+            "p_score_sd": float(r["p_score"].std(ddof=1)) if several else 0.0,
             "p_score_min": float(r["p_score"].min()),
             "p_score_max": float(r["p_score"].max()),
-            "learning_sim_days_sd": float(r["learning_sim_days"].std(ddof=1))
-            if len(r) > 1
-            else 0.0,
+            "learning_sim_days_sd": float(r["learning_sim_days"].std(ddof=1)) if several else 0.0,
             "eval_games_pooled": n,
             "eval_tagged": int(r["eval_tagged"].sum()),
             "eval_out": int(r["eval_out"].sum()),
             "eval_draws": int(r["eval_draws"].sum()),
         }
     pivot = results.pivot(index="seed", columns="method", values="p_score")
-    out["incremental_better_seeds"] = int((pivot["incremental"] > pivot["tabula_rasa"]).sum())
+    diff = (pivot["incremental"] - pivot["tabula_rasa"]).to_numpy()
+    out["incremental_better_seeds"] = int(np.sum(diff > 0))
+    out["difference"] = _paired_difference(diff)
     return out
+
+
+def _paired_difference(diff: np.ndarray) -> dict[str, Any]:
+    """Statistics of per-seed differences incremental - tabula rasa (see :func:`summarize`)."""
+    n = int(diff.size)
+    stats: dict[str, Any] = {
+        "mean": float(diff.mean()),
+        "ci95_seeds": None,
+        "t": None,
+        "dof": n - 1,
+        "sign_test_p": float(sign_test(diff)),
+        # exact for up to 20 seeds; above that 100,000 random sign flips from a fixed stream
+        "permutation_p": float(paired_permutation_test(diff, rng=np.random.default_rng(0))),
+        "better_seeds": int(np.sum(diff > 0)),
+        "seeds": n,
+    }
+    if n > 1:
+        sd = float(diff.std(ddof=1))
+        stats["ci95_seeds"] = list(t_interval(diff)[1:])
+        stats["t"] = float(diff.mean() / (sd / math.sqrt(n))) if sd > 0 else None
+    return stats
 
 
 _LABELS = {"tabula_rasa": "tabula rasa", "incremental": "incremental"}
@@ -778,11 +841,14 @@ _COLOURS = {"tabula_rasa": "tab:gray", "incremental": "tab:blue"}
 
 
 def figure_9(results: pd.DataFrame, paper: dict[str, Any] | None = None):
-    """Fig. 9: P(score) of each method, 95% Wilson interval of the pooled games, seeds as dots.
+    """Fig. 9: P(score) of each method: mean over seeds with its 95% t interval, seeds as dots.
+
+    Each seed's two methods are joined by a thin line (the comparison is paired). The paper's
+    numbers are one run with no interval given; they are drawn as red marks.
 
     Args:
         results: Rows of :func:`run_experiment`.
-        paper: ``paper_facts("tag")`` (default: read it); its values are drawn as red marks.
+        paper: ``paper_facts("tag")`` (default: read it).
 
     Returns:
         The matplotlib Figure.
@@ -791,41 +857,77 @@ def figure_9(results: pd.DataFrame, paper: dict[str, Any] | None = None):
 
     paper = paper if paper is not None else paper_facts("tag")
     summary = summarize(results)
-    fig, ax = plt.subplots(figsize=(4.6, 3.6))
+    pivot = results.pivot(index="seed", columns="method", values="p_score")
+    fig, ax = plt.subplots(figsize=(5.2, 3.9))
+    jitter = np.linspace(-0.12, 0.12, len(pivot))
+    for j, (_, row) in enumerate(pivot.iterrows()):
+        ax.plot(
+            [0 + jitter[j], 1 + jitter[j]],
+            [row["tabula_rasa"], row["incremental"]],
+            color="0.6",
+            lw=0.6,
+            zorder=1,
+        )
     for x, method in enumerate(METHODS):
         s = summary[method]
-        low, high = s["ci95"]
-        pooled = (
-            results.loc[results["method"] == method, "eval_scored"].sum() / s["eval_games_pooled"]
+        mean = s["p_score"]
+        ax.bar(x, mean, color=_COLOURS[method], alpha=0.6, width=0.6, zorder=0)
+        ax.plot(
+            x + jitter,
+            pivot[method],
+            "o",
+            color="k",
+            ms=3,
+            zorder=2,
+            label="one seed (lines pair seeds)" if x else None,
         )
-        ax.bar(x, pooled, color=_COLOURS[method], alpha=0.8, width=0.6)
-        ax.errorbar(x, pooled, yerr=[[pooled - low], [high - pooled]], color="k", capsize=6)
-        seeds = results.loc[results["method"] == method, "p_score"].to_numpy()
-        jitter = np.linspace(-0.15, 0.15, len(seeds))
-        ax.plot(x + jitter, seeds, "o", color="k", ms=3, alpha=0.6, label="one seed" if x else None)
+        if s["p_score_ci95_seeds"] is not None:
+            low, high = s["p_score_ci95_seeds"]
+            ax.errorbar(
+                x - 0.2,
+                mean,
+                yerr=[[mean - low], [high - mean]],
+                color="k",
+                capsize=5,
+                lw=1.5,
+                zorder=3,
+                label="mean, 95% t interval over seeds" if x else None,
+            )
         ax.plot(
             x + 0.38,
             paper["p_score"][method]["value"],
             "<",
             color="tab:red",
             ms=9,
-            label="paper" if x else None,
+            label="paper (one run, no interval given)" if x else None,
         )
+    d = summary["difference"]
+    note = f"incremental - tabula rasa: {d['mean']:+.3f}"
+    if d["ci95_seeds"] is not None:
+        note += f" [{d['ci95_seeds'][0]:+.3f}, {d['ci95_seeds'][1]:+.3f}]"
+    note += f"\nbetter in {d['better_seeds']} of {d['seeds']} seeds, sign test p = "
+    note += f"{d['sign_test_p']:.3f}"
+    ax.text(0.98, 0.97, note, transform=ax.transAxes, ha="right", va="top", fontsize=7)
     ax.set_xticks(range(len(METHODS)), [_LABELS[m] for m in METHODS])
-    ax.set_ylabel("P(score)")
+    ax.set_ylabel("P(score), greedy evaluation games")
     ax.set_ylim(0, 1)
-    ax.set_title("Fig. 9: probability of scoring (95% Wilson CI)")
-    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(f"Fig. 9: probability of scoring ({len(pivot)} seeds)", fontsize=10)
+    ax.legend(loc="upper left", fontsize=7, bbox_to_anchor=(0.0, 0.86))
     fig.tight_layout()
     return fig
 
 
 def figure_10(results: pd.DataFrame, paper: dict[str, Any] | None = None):
-    """Fig. 10: simulated days of the 4,000 learning games per method, seeds as dots.
+    """Fig. 10: simulated learning time of the 4,000 games, and the ratio beside the paper's.
+
+    Left: our simulated days per method (seeds as dots). Our days are game steps x our time
+    step; the paper's are its simulator's, whose speeds and rate it does not give, so the days
+    themselves are not comparable. Right: the ratio tabula rasa / incremental, per seed and on
+    average, beside the paper's ratio, the comparable number.
 
     Args:
         results: Rows of :func:`run_experiment`.
-        paper: ``paper_facts("tag")`` (default: read it); its values are drawn as red marks.
+        paper: ``paper_facts("tag")`` (default: read it).
 
     Returns:
         The matplotlib Figure.
@@ -833,24 +935,40 @@ def figure_10(results: pd.DataFrame, paper: dict[str, Any] | None = None):
     import matplotlib.pyplot as plt
 
     paper = paper if paper is not None else paper_facts("tag")
-    fig, ax = plt.subplots(figsize=(4.6, 3.6))
+    days = results.pivot(index="seed", columns="method", values="learning_sim_days")
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(7.0, 3.5), width_ratios=(2, 1.2))
+    jitter = np.linspace(-0.15, 0.15, len(days))
     for x, method in enumerate(METHODS):
-        days = results.loc[results["method"] == method, "learning_sim_days"].to_numpy()
-        ax.bar(x, days.mean(), color=_COLOURS[method], alpha=0.8, width=0.6)
-        jitter = np.linspace(-0.15, 0.15, len(days))
-        ax.plot(x + jitter, days, "o", color="k", ms=3, alpha=0.6, label="one seed" if x else None)
-        ax.plot(
-            x + 0.38,
-            paper["learning_sim_days"][method]["value"],
-            "<",
-            color="tab:red",
-            ms=9,
-            label="paper" if x else None,
-        )
+        ax.bar(x, days[method].mean(), color=_COLOURS[method], alpha=0.7, width=0.6)
+        ax.plot(x + jitter, days[method], "o", color="k", ms=3, label="one seed" if x else None)
     ax.set_xticks(range(len(METHODS)), [_LABELS[m] for m in METHODS])
-    ax.set_ylabel("simulated days of learning")
-    ax.set_title("Fig. 10: simulated learning time")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_ylabel("simulated days of learning (ours)")
+    ax.set_title("Our simulated learning time", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+    ax.text(
+        0.98,
+        0.80,
+        "the paper's days are in its\nsimulator's units: not comparable",
+        transform=ax.transAxes,
+        ha="right",
+        fontsize=7,
+        color="0.3",
+    )
+    ratio = days["tabula_rasa"] / days["incremental"]
+    paper_days = paper["learning_sim_days"]
+    paper_ratio = paper_days["tabula_rasa"]["value"] / paper_days["incremental"]["value"]
+    bx.plot(np.zeros(len(ratio)) + jitter, ratio, "o", color="k", ms=3, label="ours, one seed")
+    bx.plot(
+        [-0.25, 0.25], [ratio.mean()] * 2, color="tab:blue", lw=2, label=f"ours {ratio.mean():.2f}"
+    )
+    bx.plot(0.4, paper_ratio, "<", color="tab:red", ms=9, label=f"paper {paper_ratio:.2f}")
+    bx.set_xlim(-0.5, 0.6)
+    bx.set_ylim(0, max(float(ratio.max()), paper_ratio) * 1.3)
+    bx.set_xticks([])
+    bx.set_ylabel("days tabula rasa / days incremental")
+    bx.set_title("The comparable number", fontsize=9)
+    bx.legend(loc="lower center", fontsize=7)
+    fig.suptitle("Fig. 10: simulated learning time of the 4,000 games", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -942,9 +1060,11 @@ def reproduce(
     """Run Sec. 4.1 (both methods, ``options.runs`` seeds, default 10) and write ``tag/``.
 
     Writes ``tag/results.csv`` (one row per method x seed), ``tag/figure_9.png``,
-    ``tag/figure_10.png``, ``tag/summary.json``, and a sensitivity check on other seeds
-    (:func:`sensitivity` with ``min(4, runs)`` seeds: ``tag/sensitivity.csv``,
-    ``tag/figure_sensitivity.png``, ``summary["sensitivity"]``).
+    ``tag/figure_10.png`` and ``tag/summary.json``. The base seed is
+    ``EVALUATION_BASE_SEED + options.seed`` (default 100), so the default run's seeds are not
+    the ones the open parameters were tuned on. The sensitivity grid (other Defender speeds
+    and step sizes) is a separate run: ``python -m priorlab.experiments.tag --sensitivity OUT``
+    (:func:`main`), so that ``priorlab reproduce tag`` stays short.
 
     Returns:
         The summary (see :func:`summarize`) and the configuration. Wall time goes to
@@ -953,13 +1073,15 @@ def reproduce(
     config = TagExperimentConfig()
     if options.runs is not None:
         config = replace(config, seeds=int(options.runs))
+    base_seed = EVALUATION_BASE_SEED + int(options.seed)
     start = time.perf_counter()
-    results = run_experiment(config, seed=options.seed, progress=progress)
+    results = run_experiment(config, seed=base_seed, progress=progress)
     progress(f"tag: {config.seeds} seeds in {time.perf_counter() - start:.1f} s")
     folder = ensure_dir(Path(out_dir) / "tag")
     paper = paper_facts("tag")
     summary = summarize(results)
-    summary["base_seed"] = int(options.seed)
+    summary["base_seed"] = base_seed
+    summary["tuning_base_seed"] = TUNING_BASE_SEED
     summary["config"] = {
         "game": config.game.as_dict(),
         "learning": asdict(config.learning),
@@ -968,20 +1090,73 @@ def reproduce(
         "eval_games": int(config.eval_games),
         "carry_weights": config.carry_weights,
     }
-    sweep = sensitivity(
-        SENSITIVITY_POINTS,
-        seeds=min(4, config.seeds),
-        seed=int(options.seed) + 1000,
-        progress=progress,
-    )
-    summary["sensitivity"] = sensitivity_table(sweep).to_dict(orient="records")
     write_csv(folder / "results.csv", results)
-    write_csv(folder / "sensitivity.csv", sweep)
-    write_figure(folder / "figure_sensitivity.png", figure_sensitivity(sweep))
     write_figure(folder / "figure_9.png", figure_9(results, paper))
     write_figure(folder / "figure_10.png", figure_10(results, paper))
     write_json(folder / "summary.json", summary)
     return summary
+
+
+def reproduce_sensitivity(
+    out_dir: Path, seeds: int = 4, seed: int = 1000, progress: Progress = quiet
+) -> pd.DataFrame:
+    """The sensitivity grid (:data:`SENSITIVITY_POINTS`), written to ``tag_sensitivity/``.
+
+    Writes ``sensitivity.csv``, ``table.csv`` and ``figure_sensitivity.png``. About 10 s per
+    point with 4 seeds on an idle 2-core machine.
+
+    Args:
+        out_dir: Output folder (``tag_sensitivity/`` is made in it).
+        seeds: Seeds per point.
+        seed: Base seed (default: neither the tuning nor the reported seeds).
+        progress: Called once per point.
+
+    Returns:
+        The rows of :func:`sensitivity`.
+    """
+    sweep = sensitivity(SENSITIVITY_POINTS, seeds=seeds, seed=seed, progress=progress)
+    folder = ensure_dir(Path(out_dir) / "tag_sensitivity")
+    write_csv(folder / "sensitivity.csv", sweep)
+    write_csv(folder / "table.csv", sensitivity_table(sweep))
+    write_figure(folder / "figure_sensitivity.png", figure_sensitivity(sweep))
+    return sweep
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m priorlab.experiments.tag --sensitivity OUT [--seeds N]``: the grid alone.
+
+    Returns:
+        The exit status (0).
+    """
+    import argparse
+
+    from priorlab.experiments.common import StderrProgress
+
+    parser = argparse.ArgumentParser(prog="python -m priorlab.experiments.tag")
+    parser.add_argument("--sensitivity", type=Path, required=True, metavar="OUT")
+    parser.add_argument("--seeds", type=int, default=4)
+    args = parser.parse_args(argv)
+    if args.seeds < 1:
+        parser.error(f"--seeds must be >= 1; got {args.seeds}")
+    table = sensitivity_table(
+        reproduce_sensitivity(args.sensitivity, seeds=args.seeds, progress=StderrProgress())
+    )
+    print(table.round(3).to_string(index=False))
+    return 0
+
+
+def _interval(v: list[float] | None, digits: int = 3) -> str:
+    return "n/a" if v is None else f"[{v[0]:.{digits}f}, {v[1]:.{digits}f}]"
+
+
+def _p_value(p: float | None) -> str:
+    return "n/a" if p is None else f"{p:.4f}"
+
+
+def _overlap(a: list[float] | None, b: list[float] | None) -> bool | None:
+    if a is None or b is None:
+        return None
+    return not (a[0] > b[1] or b[0] > a[1])
 
 
 def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
@@ -990,14 +1165,16 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     lines = [
         "## Sec. 4.1: incremental learning with the multiplexor (robot tag, Figs. 9-10)",
         "",
-        "| method | P(score), ours (mean over seeds) | 95% Wilson CI (pooled) | seed range | "
-        "P(score), paper | sim. days, ours | sim. days, paper |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| method | P(score), ours (mean over seeds) | 95% t interval over seeds | "
+        "95% Wilson CI (pooled games) | seed range | P(score), paper | sim. days, ours | "
+        "sim. days, paper |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for method in METHODS:
         s = summary[method]
         lines.append(
-            f"| {_LABELS[method]} | {s['p_score']:.4f} | [{s['ci95'][0]:.4f}, {s['ci95'][1]:.4f}] "
+            f"| {_LABELS[method]} | {s['p_score']:.4f} | {_interval(s.get('p_score_ci95_seeds'))} "
+            f"| {_interval(s['ci95'], 4)} "
             f"| {s.get('p_score_min', float('nan')):.3f}-{s.get('p_score_max', float('nan')):.3f} "
             f"| {tag['p_score'][method]['value']} | {s['learning_sim_days']:.2f} "
             f"| {tag['learning_sim_days'][method]['value']} |"
@@ -1006,77 +1183,96 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     seeds = inc["seeds"]
     ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
     paper_ratio = tag["p_score"]["incremental"]["value"] / tag["p_score"]["tabula_rasa"]["value"]
-    overlap = not (inc["ci95"][0] > tr["ci95"][1] or tr["ci95"][0] > inc["ci95"][1])
     days_ratio = tr["learning_sim_days"] / inc["learning_sim_days"]
     paper_days = tag["learning_sim_days"]
     paper_days_ratio = paper_days["tabula_rasa"]["value"] / paper_days["incremental"]["value"]
+    d = summary.get("difference", {})
+    seeds_overlap = _overlap(inc.get("p_score_ci95_seeds"), tr.get("p_score_ci95_seeds"))
+    pooled_overlap = _overlap(inc["ci95"], tr["ci95"])
+    diff_ci = d.get("ci95_seeds")
+    if diff_ci is None:
+        verdict = "With one seed there is no statement over seeds to make."
+    elif diff_ci[0] > 0:
+        verdict = (
+            "The paired difference's 95% interval excludes zero: over these seeds the "
+            "incremental Runners are better, though by how much is uncertain"
+            + (" and the two methods' own intervals over seeds overlap." if seeds_overlap else ".")
+        )
+    else:
+        verdict = (
+            "The paired difference's 95% interval includes zero: these seeds do not show "
+            "that the incremental Runners are better; the direction is suggestive only."
+        )
     lines += [
         "",
-        f"Incremental P(score) is {ratio:.2f}x tabula rasa's (paper: {paper_ratio:.2f}x); "
-        f"the pooled 95% intervals {'overlap' if overlap else 'do not overlap'}; "
-        f"the incremental Runners score more often in {summary['incremental_better_seeds']} "
-        f"of {seeds} seeds. Learning took "
-        f"{inc['learning_sim_days']:.2f} vs {tr['learning_sim_days']:.2f} simulated days "
-        f"(paper: {tag['learning_sim_days']['incremental']['value']} vs "
-        f"{tag['learning_sim_days']['tabula_rasa']['value']}).",
+        f"Base seed {summary.get('base_seed', 'n/a')} ({seeds} seeds); the open parameters were "
+        f"tuned on other seeds (base {summary.get('tuning_base_seed', TUNING_BASE_SEED)}).",
         "",
-        "**How we chose what the paper leaves open.** The game's speeds were set from the game "
-        "alone, with hand-written Runners: one running straight at the goal never scores "
-        "against the Defender, a simple dodger nearly always does. They were revised once after "
-        "learning runs: at a Defender speed of 0.8 m/s neither method's Runners scored in more "
-        "than 1% of evaluation games after learning, so we lowered it to 0.6 m/s (and the "
-        "Runners' speed from 0.5 to 1 m/s, since at 0.5 m/s 100 solo games were too few to "
-        "learn to go for the goal). The step size alpha, shared by both methods, is the best "
-        "of 0.05, 0.1, 0.2, 0.4 *for tabula rasa*, so the baseline is not handicapped; the "
-        "multiplexor period, which only the incremental method has, is the best of 1, 5, 10, 25, "
-        "100 for it. That tuning used 4 seeds that are also among the 10 reported here; the "
-        "sensitivity check below uses other seeds. Every choice is documented in `TagConfig`, "
-        "`LearningConfig` and `TagExperimentConfig`.",
+        f"Incremental P(score) is {ratio:.2f}x tabula rasa's (paper: {paper_ratio:.2f}x). "
+        f"**Paired difference** incremental - tabula rasa over seeds: {d.get('mean', 0.0):+.3f}, "
+        f"95% t interval {_interval(diff_ci)} (t = "
+        + (f"{d['t']:.2f}" if d.get("t") is not None else "n/a")
+        + f", {d.get('dof', 0)} dof); incremental better in "
+        f"{summary['incremental_better_seeds']} of {seeds} seeds (one-sided sign test "
+        f"p = {d.get('sign_test_p', float('nan')):.3f}, sign-flip permutation test "
+        f"p = {_p_value(d.get('permutation_p'))}). "
+        f"{verdict}",
         "",
-        "**Where ours differ and why.** The direction and rough size of the paper's result hold. "
-        "Absolute P(score) and days depend on the game, which the paper does not give. Our "
-        "simulated days are game steps x our 1 s time step, with robots at 1 m/s; the paper's "
-        f"are its simulator's; the ratio of the days ({days_ratio:.2f}x ours, "
-        f"{paper_days_ratio:.2f}x the paper's) is the comparable number. The paper reports one "
-        "run; single seeds of ours range widely (table), tabula rasa most of all.",
+        "**Two kinds of interval.** The Wilson interval pools all evaluation games of all seeds "
+        "into one Bernoulli trial; it is narrow "
+        f"({'overlapping' if pooled_overlap else 'not overlapping'} here) because it only "
+        "measures how well the games pin down the average of *these* learned policies. A new "
+        "learning run gives a different policy: single seeds range widely (table), so the "
+        "interval over seeds, "
+        + (
+            "which overlap here,"
+            if seeds_overlap
+            else ("which do not overlap here," if seeds_overlap is not None else "")
+        )
+        + " is the one that says whether the result would hold again.",
         "",
-    ]
-    sens = summary.get("sensitivity")
-    if sens:
-        lines += [
-            "**Sensitivity (other seeds, fewer games).** Both methods at other Defender speeds "
-            "and step sizes:",
-            "",
-            "| Defender speed (m/s) | alpha | P(score) tabula rasa | P(score) incremental | "
-            "incremental better in |",
-            "| --- | --- | --- | --- | --- |",
-        ]
-        for r in sens:
-            lines.append(
-                f"| {r['defender_speed']:g} | {r['alpha']:g} | {r['tabula_rasa']:.3f} | "
-                f"{r['incremental']:.3f} | {r['incremental_better_seeds']} of {r['seeds']} |"
-            )
-        worse = [
-            f"Defender {r['defender_speed']:g} m/s with alpha {r['alpha']:g}"
-            for r in sens
-            if r["incremental"] <= r["tabula_rasa"]
-        ]
-        lines += [
-            "",
-            "The curriculum's advantage is a property of the game and the learners, not a "
-            "constant: "
-            + (
-                "the incremental Runners are no better than tabula rasa at "
-                + "; ".join(worse)
-                + "."
-                if worse
-                else "the incremental Runners are better at every point checked."
-            )
-            + " ![sensitivity](tag/figure_sensitivity.png)",
-            "",
-        ]
-    lines += [
+        f"Learning took {inc['learning_sim_days']:.2f} vs {tr['learning_sim_days']:.2f} "
+        f"simulated days (paper: {paper_days['incremental']['value']} vs "
+        f"{paper_days['tabula_rasa']['value']}). Our days are game steps x our 1 s time step; the "
+        "paper's are its simulator's, so only the ratio is comparable: "
+        f"{days_ratio:.2f}x ours, {paper_days_ratio:.2f}x the paper's.",
+        "",
+        "**How we chose what the paper leaves open, honestly.** The paper stresses that its "
+        "decisions were made before results; ours were not all. The game's speeds started "
+        "from the game alone (hand-written Runners: one running straight at the goal never "
+        "scores against the Defender, a simple dodger nearly always does), but were then "
+        "revised after learning runs: at a Defender speed of 0.8 m/s neither method's Runners "
+        "scored in more than 1% of evaluation games, so we lowered it to 0.6 m/s, and we "
+        "raised the Runners' speed from 0.5 to 1 m/s because at 0.5 m/s 100 solo games were "
+        "too few to learn to go for the goal. The shared step size alpha is the best of 0.05, "
+        "0.1, 0.2, 0.4 *for tabula rasa*; the multiplexor period, which only the incremental "
+        "method has, is the best of 1, 5, 10, 25, 100 *for it* -- a tuning that favours the "
+        "incremental method. All of this tuning used 4 seeds from base seed "
+        f"{TUNING_BASE_SEED}; the numbers above are from other seeds (base "
+        f"{summary.get('base_seed', EVALUATION_BASE_SEED)}). The sensitivity grid (other "
+        "Defender speeds and step sizes; `python -m priorlab.experiments.tag --sensitivity "
+        "OUT`) shows the advantage is a property of the game and the learners: at a slower "
+        "Defender tabula rasa learns the game by itself and the curriculum adds little or "
+        "nothing; with alpha 0.4 the incremental Runners do worse.",
+        "",
+        "**Where ours differ and why.** The direction of the paper's result holds; its size "
+        "is smaller and far less certain than a single run suggests. Absolute P(score) and "
+        "days depend on the game, which the paper does not give. The paper reports one run. "
+        "A design confound: each increment starts a fresh learner, so the curriculum also "
+        "differs from tabula rasa in restarting learning; restarting alone costs a lot (two "
+        "increments of 2,000 games, both two Runners vs the Defender: P(score) 0.107 against "
+        "0.313 for tabula rasa; 10 seeds of base 100, 500 evaluation games each). And which "
+        "increments are used matters for *performance*, not only for learning time: skipping "
+        "the one-Runner-vs-Defender increment drops P(score) to 0.069, while skipping the solo "
+        "increment raises it to 0.619 (same runs). The paper's Sec. 6 expects this "
+        "sensitivity but says 'the primary difference in results is in the learning time, "
+        "not in the performance of the system itself'; in our game it is the performance.",
+        "",
         "![Fig. 9](tag/figure_9.png) ![Fig. 10](tag/figure_10.png)",
         "",
     ]
     return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

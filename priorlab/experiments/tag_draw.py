@@ -19,12 +19,26 @@ __all__ = ["draw_arena", "draw_sensor", "record_games", "animate_games"]
 _RUNNER_COLOURS = ("tab:blue", "tab:green")
 
 
-def _arena(ax, config: TagConfig) -> None:
+def _arena(ax, config: TagConfig, scale_bar: float = 5.0) -> None:
+    """The boundary, the goal and a scale bar of ``scale_bar`` metres (bottom left)."""
     from matplotlib.patches import Circle
 
     r = config.out_radius
-    ax.add_patch(Circle((0, 0), r, fill=False, ls="--", color="0.5", lw=1))
-    ax.add_patch(Circle((0, 0), config.goal_radius, color="gold", alpha=0.8))
+    ax.add_patch(
+        Circle((0, 0), r, fill=False, ls="--", color="0.5", lw=1, label=f"{r:g} m boundary")
+    )
+    ax.add_patch(
+        Circle(
+            (0, 0),
+            config.goal_radius,
+            color="gold",
+            alpha=0.8,
+            label=f"goal (radius {config.goal_radius:g} m)",
+        )
+    )
+    y = -r - 0.4
+    ax.plot([-r, -r + scale_bar], [y, y], color="k", lw=2)
+    ax.text(-r + scale_bar / 2, y + 0.3, f"{scale_bar:g} m", ha="center", va="bottom", fontsize=7)
     ax.set_xlim(-r - 1, r + 1)
     ax.set_ylim(-r - 1, r + 1)
     ax.set_aspect("equal")
@@ -38,8 +52,12 @@ def draw_arena(
     defender: np.ndarray | None,
     ax=None,
     trails: np.ndarray | None = None,
+    title: str | None = None,
+    legend: bool = False,
 ):
     """Draw the game (Fig. 7): the 10 m boundary, the goal, the Runners and the Defender.
+
+    A 5 m scale bar sits at the bottom left.
 
     Args:
         config: The game.
@@ -47,6 +65,8 @@ def draw_arena(
         defender: Defender position ``(2,)`` or ``None``.
         ax: Axes to draw in (default: a new figure).
         trails: Optional past positions ``(steps, n_objects, 2)`` drawn as lines.
+        title: Axes title, if any.
+        legend: Add a legend naming every element (the goal, the boundary, the tag disc).
 
     Returns:
         The Figure.
@@ -55,7 +75,7 @@ def draw_arena(
     from matplotlib.patches import Circle
 
     if ax is None:
-        fig, ax = plt.subplots(figsize=(3.6, 3.6))
+        fig, ax = plt.subplots(figsize=(5.4, 3.6) if legend else (3.6, 3.6))
     else:
         fig = ax.figure
     _arena(ax, config)
@@ -67,8 +87,21 @@ def draw_arena(
     for i, (x, y) in enumerate(runners):
         ax.plot(x, y, "o", color=_RUNNER_COLOURS[i], ms=7, label=f"Runner {i + 1}")
     if defender is not None:
-        ax.add_patch(Circle(tuple(defender), config.tag_radius, color="tab:red", alpha=0.25))
+        ax.add_patch(
+            Circle(
+                tuple(defender),
+                config.tag_radius,
+                color="tab:red",
+                alpha=0.25,
+                label=f"tag disc (radius {config.tag_radius:g} m)",
+            )
+        )
         ax.plot(*defender, "s", color="tab:red", ms=7, label="Defender")
+    if title is not None:
+        ax.set_title(title, fontsize=9)
+    if legend:
+        ax.legend(loc="upper left", fontsize=6, bbox_to_anchor=(1.0, 1.0))
+        fig.tight_layout()
     return fig
 
 
@@ -80,7 +113,8 @@ def draw_sensor(
 ):
     """Draw the Runner's sensor (Fig. 8): 8 distance rings and 8 bearing wedges around it.
 
-    Each object is marked and labelled with its bin (ring, wedge) as the sensor reports it.
+    Each object is marked, and the legend gives its bin (ring, wedge) as the sensor reports it;
+    the axes are in metres.
 
     Args:
         config: The game (ring edges, wedges).
@@ -95,7 +129,7 @@ def draw_sensor(
     from matplotlib.patches import Circle
 
     if ax is None:
-        fig, ax = plt.subplots(figsize=(4.4, 4.4))
+        fig, ax = plt.subplots(figsize=(6.6, 4.4))
     else:
         fig = ax.figure
     x0, y0 = float(runner[0]), float(runner[1])
@@ -118,23 +152,31 @@ def draw_sensor(
             fontsize=7,
             color="0.4",
         )
-    ax.plot(x0, y0, "o", color="tab:blue", ms=8)
+    ax.plot(x0, y0, "o", color="tab:blue", ms=8, label="the sensing Runner")
     colours = {"goal": "goldenrod", "defender": "tab:red", "other_runner": "tab:green"}
+    markers = {"goal": "*", "defender": "s", "other_runner": "o"}
     for name, (x, y) in objects.items():
         code = object_code(x - x0, y - y0, edges, config.n_wedges)
         ring, wedge = divmod(int(code), config.n_wedges)
-        ax.plot(x, y, "*", color=colours.get(name, "k"), ms=12)
-        ax.annotate(
-            f"{name}\nring {ring}, wedge {wedge}",
-            (x, y),
-            textcoords="offset points",
-            xytext=(6, 6),
-            fontsize=7,
+        ax.plot(
+            x,
+            y,
+            markers.get(name, "*"),
+            color=colours.get(name, "k"),
+            ms=10,
+            mec="k",
+            mew=0.5,
+            ls="none",
+            label=f"{name.replace('_', ' ')}: ring {ring}, wedge {wedge}",
         )
     ax.set_xlim(x0 - reach - 1.5, x0 + reach + 1.5)
     ax.set_ylim(y0 - reach - 1.5, y0 + reach + 1.5)
     ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7)
     ax.set_title("Fig. 8: 8 rings x 8 wedges per object", fontsize=9)
+    fig.tight_layout()
     return fig
 
 

@@ -1,0 +1,74 @@
+"""Tests of the statistics over seeds: t quantiles and intervals, sign and permutation tests."""
+
+import math
+
+import numpy as np
+import pytest
+
+from priorlab.experiments.seed_stats import (
+    paired_permutation_test,
+    sign_test,
+    t_cdf,
+    t_interval,
+    t_quantile,
+)
+
+
+@pytest.mark.parametrize(
+    ("dof", "value"),
+    [(1, 12.7062), (2, 4.3027), (9, 2.2622), (19, 2.0930), (100, 1.9840)],
+)
+def test_t_quantile_matches_the_table(dof, value):
+    """Two-sided 95% values of Student's t from a printed table."""
+    assert t_quantile(0.975, dof) == pytest.approx(value, abs=1e-4)
+    assert t_quantile(0.025, dof) == pytest.approx(-value, abs=1e-4)
+
+
+def test_t_cdf_by_hand():
+    """t with 1 dof is Cauchy: CDF(1) = 3/4; t with 2 dof: CDF(t) = 1/2 + t / (2 sqrt(2 + t^2))."""
+    assert t_cdf(1.0, 1) == pytest.approx(0.75, abs=1e-12)
+    assert t_cdf(0.0, 5) == pytest.approx(0.5, abs=1e-12)
+    assert t_cdf(1.5, 2) == pytest.approx(0.5 + 1.5 / (2 * math.sqrt(2 + 2.25)), abs=1e-12)
+
+
+def test_t_interval_by_hand():
+    """1, 2, 3, 4: mean 2.5, sd sqrt(5/3), half width 3.1824 * sd / 2 = 2.0543."""
+    mean, low, high = t_interval([1.0, 2.0, 3.0, 4.0])
+    half = 3.182446 * math.sqrt(5 / 3) / 2
+    assert mean == 2.5
+    assert low == pytest.approx(2.5 - half, abs=1e-5) and high == pytest.approx(
+        2.5 + half, abs=1e-5
+    )
+
+
+def test_t_interval_refuses_too_few_values():
+    """One value has no spread; a bad level is refused."""
+    with pytest.raises(ValueError, match="at least 2"):
+        t_interval([0.3])
+    with pytest.raises(ValueError, match="level"):
+        t_interval([0.3, 0.4], level=1.0)
+
+
+def test_sign_test_by_hand():
+    """8 of 10 positive: (45 + 10 + 1) / 1024; ties dropped; all zero gives 1."""
+    assert sign_test([1.0] * 8 + [-1.0] * 2) == pytest.approx(56 / 1024)
+    assert sign_test([0.2, 0.0, -0.1]) == pytest.approx(3 / 4)  # 1 of 2 non-zero
+    assert sign_test([0.0, 0.0]) == 1.0
+    assert sign_test([1.0] * 10) == pytest.approx(1 / 1024)
+
+
+def test_permutation_test_by_hand():
+    """1, 2, 3: of the 8 sign flips only (+, +, +) reaches the sum 6, so p = 1/8."""
+    assert paired_permutation_test([1.0, 2.0, 3.0]) == pytest.approx(1 / 8)
+    # 3, -1: flips give sums 2, 4, -4, -2; two reach the observed 2.
+    assert paired_permutation_test([3.0, -1.0]) == pytest.approx(2 / 4)
+
+
+def test_permutation_test_needs_an_rng_above_the_exact_size():
+    """21 differences: random flips from the passed rng, the same for the same seed."""
+    d = np.linspace(-0.2, 1.0, 21)
+    with pytest.raises(ValueError, match="rng"):
+        paired_permutation_test(d)
+    a = paired_permutation_test(d, np.random.default_rng(1), n_resamples=2000)
+    b = paired_permutation_test(d, np.random.default_rng(1), n_resamples=2000)
+    assert a == b and 0.0 < a < 0.01
