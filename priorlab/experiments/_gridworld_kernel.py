@@ -29,6 +29,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
+from priorlab import sampling
 from priorlab.learners.tabular import q_learning_target
 
 __all__ = [
@@ -58,18 +59,27 @@ STOP_OPTIMAL = 1
 STOP_CERTIFIED = 2
 
 
-@njit(cache=True, nogil=True)
-def index_from_uniform(p: np.ndarray, u: float) -> int:
-    """Inverse-CDF index, exactly :func:`priorlab.sampling.index_from_uniform`."""
-    c = 0.0
-    last = 0
-    for i in range(p.shape[0]):
-        if p[i] > 0.0:
-            last = i
-            c += p[i]
-            if u < c:
-                return i
-    return last
+def _compiled(func: Callable, **helpers: Callable) -> Callable:
+    """Compile a library function, its global helpers swapped for their compiled forms.
+
+    Compiled code cannot call plain Python functions, so a function that calls a helper is
+    compiled as a copy of its code whose global name points at the compiled helper: the same
+    source and arithmetic, one place for the formula. The copy gets a qualified name of its own
+    so that its on-disk cache is not mistaken for another copy's.
+    """
+    if helpers:
+        name = func.__name__
+        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
+        func.__qualname__ = f"_gridworld_kernel_{name}"
+    return njit(cache=True, nogil=True)(func)
+
+
+#: Inverse-CDF sampling with one draw: the library's own
+#: :func:`priorlab.sampling.index_from_uniform`, compiled.
+index_from_uniform = _compiled(sampling.index_from_uniform)
+
+#: The target of Eq. (1), the library's own :func:`priorlab.learners.tabular.q_learning_target`.
+_target = _compiled(q_learning_target)
 
 
 @njit(cache=True, nogil=True)
@@ -154,25 +164,6 @@ def select_action(gen: np.random.Generator, p_ecm: np.ndarray, rule: int, epsilo
     if gen.random() < epsilon:
         return int(gen.random() * p_ecm.shape[0])
     return uniform_argmax(gen, p_ecm)
-
-
-def _compiled(func: Callable, **helpers: Callable) -> Callable:
-    """Compile a library function, its global helpers swapped for their compiled forms.
-
-    Compiled code cannot call plain Python functions, so a function that calls a helper is
-    compiled as a copy of its code whose global name points at the compiled helper: the same
-    source and arithmetic, one place for the formula. The copy gets a qualified name of its own
-    so that its on-disk cache is not mistaken for another copy's.
-    """
-    if helpers:
-        name = func.__name__
-        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
-        func.__qualname__ = f"_gridworld_kernel_{name}"
-    return njit(cache=True, nogil=True)(func)
-
-
-#: The target of Eq. (1), the library's own :func:`priorlab.learners.tabular.q_learning_target`.
-_target = _compiled(q_learning_target)
 
 
 @njit(cache=True, nogil=True)
