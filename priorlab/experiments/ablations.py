@@ -76,6 +76,9 @@ __all__ = [
     "figure_convergence",
     "figure_sweep",
     "figure_weight_heatmap",
+    "cliff_walking_comparison",
+    "figure_cliff",
+    "CLIFF_AGENTS",
     "summarise",
     "reproduce",
     "report_section",
@@ -885,9 +888,11 @@ def figure_weight_heatmap(sweep: pd.DataFrame, title: str = "") -> Any:
     ax.set_yticks(range(table.shape[0]), [f"{v:g}" for v in table.index])
     ax.set_xlabel("w_GH")
     ax.set_ylabel("w_OA")
+    values = table.to_numpy()
+    middle = float(np.exp(np.nanmean(np.log(values)))) if np.any(values > 0) else 0.0
     for i in range(table.shape[0]):
         for j in range(table.shape[1]):
-            v = table.to_numpy()[i, j]
+            v = values[i, j]
             ax.text(
                 j,
                 i,
@@ -895,10 +900,95 @@ def figure_weight_heatmap(sweep: pd.DataFrame, title: str = "") -> Any:
                 ha="center",
                 va="center",
                 fontsize=7,
-                color="w",
+                color="w" if v > middle else "k",
             )
     fig.colorbar(im, ax=ax, label="mean convergence step")
     ax.set_title(title or "mean convergence step (w_0 = 1)")
+    fig.tight_layout()
+    return fig
+
+
+#: The agents of :func:`cliff_walking_comparison`.
+CLIFF_AGENTS = ("learner alone", "fixed 1:1", "adaptive")
+
+
+def cliff_walking_comparison(
+    skill_fn: Any,
+    episodes: int = 120,
+    seeds: int = 6,
+    alpha: float = 0.5,
+    gamma: float = 0.95,
+    epsilon: float = 0.0,
+    max_episode_steps: int = 200,
+) -> pd.DataFrame:
+    """The ECM on Gymnasium's CliffWalking-v1 with a skill given as a plain function.
+
+    Three agents, each a :class:`~priorlab.learners.tabular.QLearner` with replay: the learner
+    alone (``Mixture([1])``), the learner mixed 1:1 with the skill (``Mixture([1, 1])``, the
+    paper's fixed weights), and the same with :class:`~priorlab.ecm.adaptive.AdaptiveMixture`
+    (:class:`~priorlab.ecm.adaptive.AdaptiveECMAgent`). Seed ``k`` of every agent uses
+    ``default_rng(k)``; episodes are truncated at ``max_episode_steps``.
+
+    Args:
+        skill_fn: Observation -> action (a deterministic controller), wrapped in
+            :class:`~priorlab.skills.base.FunctionSkill`.
+        episodes: Episodes per run.
+        seeds: Runs per agent.
+        alpha: Step size of Eq. (1).
+        gamma: Discount factor.
+        epsilon: Exploration rate of the learner's own epsilon-greedy ``p_0`` (default 0: with
+            ``q0 = 0`` and rewards that are all negative, the greedy learner already explores,
+            optimistically).
+        max_episode_steps: Truncation of an episode.
+
+    Returns:
+        Columns ``agent, seed, episode, return, length``.
+    """
+    import gymnasium
+
+    from priorlab.agent import ECMAgent, run_episodes
+    from priorlab.ecm.adaptive import AdaptiveECMAgent
+    from priorlab.skills.base import FunctionSkill
+
+    if int(episodes) < 1 or int(seeds) < 1:
+        raise ValueError(f"episodes and seeds must be >= 1; got {episodes}, {seeds}")
+    frames = []
+    for name in CLIFF_AGENTS:
+        for seed in range(int(seeds)):
+            env = gymnasium.make("CliffWalking-v1", max_episode_steps=max_episode_steps)
+            n_s, n_a = env.observation_space.n, env.action_space.n
+            learner = QLearner(n_s, n_a, alpha=alpha, gamma=gamma, replay=True)
+            skill = [FunctionSkill(skill_fn, n_a, "skill")]
+            if name == "learner alone":
+                agent = ECMAgent(learner, Mixture([1.0]), [], epsilon=epsilon)
+            elif name == "fixed 1:1":
+                agent = ECMAgent(learner, Mixture([1.0, 1.0]), skill, epsilon=epsilon)
+            else:
+                ecm = AdaptiveMixture([1.0, 1.0], n_states=n_s)
+                agent = AdaptiveECMAgent(learner, ecm, skill, epsilon=epsilon)
+            frame = run_episodes(env, agent, int(episodes), np.random.default_rng(seed))
+            frames.append(frame.assign(agent=name, seed=seed))
+    out = pd.concat(frames, ignore_index=True)
+    return out[["agent", "seed", "episode", "return", "length"]]
+
+
+def figure_cliff(frame: pd.DataFrame, window: int = 5) -> Any:
+    """Return per episode (mean over seeds, moving average over ``window``), per agent.
+
+    Returns:
+        The matplotlib Figure.
+    """
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.0, 3.8))
+    for name, g in frame.groupby("agent", sort=False):
+        mean = g.groupby("episode")["return"].mean()
+        ax.plot(mean.index, mean.rolling(window, min_periods=1).mean(), label=name)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(f"return (mean over seeds, {window}-episode average)")
+    ax.set_ylim(-220, 0)
+    ax.set_title("CliffWalking-v1: a plain-function skill mixed by the ECM")
+    ax.legend()
     fig.tight_layout()
     return fig
 
