@@ -52,6 +52,7 @@ _EXPORTS = {
     "ECM": "priorlab.ecm",
     "Mixture": "priorlab.ecm",
     "Multiplexor": "priorlab.ecm",
+    "AdaptiveMixture": "priorlab.ecm",
     # the agent of Fig. 6 on any discrete Gymnasium env
     "ECMAgent": "priorlab.agent",
     "run_episodes": "priorlab.agent",

@@ -8,6 +8,11 @@ _EXPORTS = {
     "Mixture": ".mixture",
     "check_weights": ".mixture",
     "Multiplexor": ".multiplexor",
+    "AdaptiveMixture": ".adaptive",
+    "AdaptiveECMAgent": ".adaptive",
+    "PolicyReuse": ".rivals",
+    "RollIn": ".rivals",
+    "ProductMixture": ".rivals",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -12,6 +12,9 @@ _EXPORTS = {
     "ObstacleAvoidance": ".gridworld",
     "GoalHoming": ".gridworld",
     "load_skill": ".gridworld",
+    "WallSeeking": ".bad",
+    "goal_avoiding": ".bad",
+    "misplaced_goal_homing": ".bad",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
