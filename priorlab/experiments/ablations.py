@@ -1101,8 +1101,32 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     lines.append("")
     for key, path in summary.get("figures", {}).items():
         lines.append(f"![convergence steps, {key}]({path})")
-    lines += ["", _reading(summary, sizes), ""]
+    lines += ["", _reading(summary, sizes), "", _beside_the_paper(summary, paper, sizes), ""]
     return "\n".join(lines)
+
+
+def _beside_the_paper(summary: dict[str, Any], paper: dict[str, Any], sizes: list[str]) -> str:
+    """The paper's only comparable numbers (the pair's speed-up), beside ours."""
+    from priorlab.paper import format_fact
+
+    facts = paper.get("gridworld", paper).get("sizes", {}) if isinstance(paper, dict) else {}
+    bits = []
+    for size in sizes:
+        fact = facts.get(size, {}).get("ratio")
+        tra, both = _mean(summary, size, "TRA"), _mean(summary, size, "OA+GH")
+        if fact and tra and both:
+            bits.append(f"{size}: paper {format_fact(fact)}, ours >= {tra / both:.1f}")
+    budgets = summary.get("budgets", {})
+    budget_text = ", ".join(f"{k}: {v:,} steps" for k, v in budgets.items())
+    return (
+        "The paper reports only the pair's speed-up over TRA ("
+        + ("; ".join(bits) if bits else "see the grid-world section")
+        + "), and no single-skill, bad-advice, adaptive or rival numbers: everything else in "
+        "this table is new. Our budgets here are the ablations' own, smaller than the "
+        f"grid-world experiment's ({budget_text or 'see summary.json'}), so TRA is censored more "
+        "often and its ratios are looser lower bounds; our pair is slower in absolute steps "
+        "than the paper's (see the grid-world section for why)."
+    )
 
 
 def _mean(summary: dict[str, Any], size: str, name: str) -> float | None:
