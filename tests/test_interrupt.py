@@ -31,13 +31,17 @@ def test_sigint_leaves_only_complete_files(tmp_path):
     # A first complete run, so that the interrupted ones overwrite existing files.
     subprocess.run([*command, "--runs", "1"], check=True, capture_output=True)
     codes = []
-    for delay in (0.8, 2.5, 4.0):
+    for delay in (0.1, 1.5, 3.0):
         proc = subprocess.Popen(
             [*command, "--runs", "3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
         )
+        # Wait until the work has started (imports can be slow on a loaded machine), then
+        # interrupt it at a few moments into the run.
+        first = proc.stderr.readline()
+        assert "mdp: starting" in first, first
         time.sleep(delay)
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=60)
+        _, err = proc.communicate(timeout=120)
         codes.append(proc.returncode)
         assert proc.returncode in (0, 130), err
         if proc.returncode == 130:
