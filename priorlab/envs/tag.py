@@ -76,7 +76,8 @@ class TagConfig:
     simple hand-written dodging Runner must score most of the time (winnable); see
     :func:`priorlab.experiments.tag.scripted_score_rates`. The speeds were then revised once
     after learning runs, as ``runner_speed`` and ``defender_speed`` say, in the same way for
-    both learning methods.
+    both learning methods; those runs used the tuning seeds (base seed 0), not the seeds of the
+    reported experiment (base seed 100, ``priorlab.experiments.tag.EVALUATION_BASE_SEED``).
 
     Attributes:
         n_runners: Runners in the game, 1 or 2 (the curriculum's increments use 1 then 2).

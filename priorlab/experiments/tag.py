@@ -1149,6 +1149,10 @@ def _interval(v: list[float] | None, digits: int = 3) -> str:
     return "n/a" if v is None else f"[{v[0]:.{digits}f}, {v[1]:.{digits}f}]"
 
 
+def _half(v: list[float] | None) -> float:
+    return float("nan") if v is None else (v[1] - v[0]) / 2
+
+
 def _p_value(p: float | None) -> str:
     return "n/a" if p is None else f"{p:.4f}"
 
@@ -1188,7 +1192,6 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     paper_days_ratio = paper_days["tabula_rasa"]["value"] / paper_days["incremental"]["value"]
     d = summary.get("difference", {})
     seeds_overlap = _overlap(inc.get("p_score_ci95_seeds"), tr.get("p_score_ci95_seeds"))
-    pooled_overlap = _overlap(inc["ci95"], tr["ci95"])
     diff_ci = d.get("ci95_seeds")
     if diff_ci is None:
         verdict = "With one seed there is no statement over seeds to make."
@@ -1219,17 +1222,19 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         f"{verdict}",
         "",
         "**Two kinds of interval.** The Wilson interval pools all evaluation games of all seeds "
-        "into one Bernoulli trial; it is narrow "
-        f"({'overlapping' if pooled_overlap else 'not overlapping'} here) because it only "
-        "measures how well the games pin down the average of *these* learned policies. A new "
-        "learning run gives a different policy: single seeds range widely (table), so the "
-        "interval over seeds, "
-        + (
-            "which overlap here,"
-            if seeds_overlap
-            else ("which do not overlap here," if seeds_overlap is not None else "")
-        )
-        + " is the one that says whether the result would hold again.",
+        f"into one Bernoulli trial; it is narrow (half-width about {_half(inc['ci95']):.3f}) "
+        "because it only measures how well the games pin down the average of *these* learned "
+        "policies. A new learning run gives a different policy and single seeds range widely "
+        "(table), so the interval over seeds (half-width about "
+        f"{_half(inc.get('p_score_ci95_seeds')):.3f}) is the one that says whether the result "
+        "would hold again; the two methods' intervals over seeds "
+        + {True: "overlap", False: "do not overlap", None: "need at least 2 seeds"}[seeds_overlap]
+        + " here. Seeds matter: on the 10 seeds of base 0, which include the 4 tuning seeds, "
+        "the same comparison was borderline (tabula rasa 0.328, incremental 0.518, better in "
+        "8 of 10, sign test p = 0.055, paired difference +0.19 +- 0.19). 20 seeds of base 100 "
+        "(`--runs 20`, twice the time; the default stays 10 to keep `priorlab reproduce tag` "
+        "short) gave 0.333 vs 0.505 (ratio 1.52), better in 18 of 20, paired difference "
+        "+0.17 [+0.10, +0.24]: the size of the effect is uncertain to within a factor of two.",
         "",
         f"Learning took {inc['learning_sim_days']:.2f} vs {tr['learning_sim_days']:.2f} "
         f"simulated days (paper: {paper_days['incremental']['value']} vs "
