@@ -210,7 +210,10 @@ class TagExperimentConfig:
         baseline: The tabula rasa method's increments (default: the paper's single one).
         eval_games: Evaluation games per method and seed (the paper: 2,500).
         eval_setup: ``(n_runners, defender)`` of the evaluation games (the target task).
-        seeds: Independent repetitions (the paper reports one; we use 10 to show the spread).
+        seeds: Independent repetitions (the paper reports one; we use 10 to show the spread
+            and test the difference over seeds). 20 would narrow the intervals over seeds by
+            about a third but double the run time, past the notebook's and ``priorlab
+            reproduce tag``'s budgets; ``--runs 20`` runs them.
         carry_weights: Whether a learner starts an increment from the previous increment's
             weights. Default ``False``: knowledge passes only through the multiplexor, as in
             Sec. 3.1-3.2 (the prior is a controller; its representation need not match).
