@@ -175,6 +175,28 @@ def test_summarize_by_hand():
     assert high - low == pytest.approx(2 * 4.302653 * (0.21 / 9) ** 0.5 / 3**0.5, abs=1e-5)
 
 
+def test_report_says_when_the_seeds_do_not_show_a_difference():
+    """A paired interval that includes zero is reported as such, with both kinds of interval."""
+    rows = [
+        {
+            "method": method,
+            "seed": seed,
+            "p_score": k / 10,
+            "eval_scored": k,
+            "eval_games": 10,
+            "eval_tagged": 0,
+            "eval_out": 0,
+            "eval_draws": 10 - k,
+            "learning_sim_days": 1.0,
+        }
+        for seed, pair in enumerate([(3, 6), (5, 4), (2, 8)])
+        for method, k in zip(("tabula_rasa", "incremental"), pair, strict=True)
+    ]
+    text = tag.report_section(summarize(pd.DataFrame(rows)), paper_facts())
+    assert "includes zero" in text and "do not show" in text
+    assert "95% t interval over seeds" in text and "Wilson" in text
+
+
 def test_reproduce_writes_results_and_report(tmp_path, monkeypatch):
     """reproduce writes results.csv, both figures and summary.json; the report cites the paper."""
     monkeypatch.setattr(tag, "TagExperimentConfig", _small_config)
