@@ -94,16 +94,17 @@ class LabServer:
     root_dir: Path
     log: Path
 
-    def lab_url(self, path: str) -> str:
+    def lab_url(self, path: str, workspace: str) -> str:
         """The JupyterLab URL that opens ``path`` (relative to the root), with a fresh layout.
 
         Args:
             path: A file below the server's root, e.g. ``notebooks/01-mdp-basics.ipynb``.
+            workspace: A JupyterLab workspace name, one per tab open at the same time.
 
         Returns:
             The URL, with the token.
         """
-        return f"{self.url}/lab/tree/{path}?reset&token={self.token}"
+        return f"{self.url}/lab/workspaces/{workspace}/tree/{path}?reset&token={self.token}"
 
     def api(self, method: str, endpoint: str) -> Any:
         """Call the server's REST API.
@@ -353,21 +354,6 @@ def browser_context(home: Path) -> Iterator[Any]:
         finally:
             context.close()
             browser.close()
-
-
-@pytest.fixture
-def page(browser_context: Any, lab_server: LabServer) -> Iterator[Any]:
-    """A new browser tab; afterwards every kernel the tab started is shut down.
-
-    Yields:
-        The Playwright ``Page``.
-    """
-    tab = browser_context.new_page()
-    try:
-        yield tab
-    finally:
-        tab.close()
-        lab_server.shutdown_sessions()
 
 
 @pytest.fixture(scope="session")

@@ -37,5 +37,5 @@ fi
 # command; pyproject's addopts name nbval options, so they are replaced here.
 start=$SECONDS
 PRIORLAB_BROWSER_TESTS=1 "$venv/bin/python" -m pytest tests/browser \
-  -p no:nbval -p no:cacheprovider -o addopts="" -s -v "$@"
+  -p no:nbval -p no:cacheprovider -o addopts="" -s -v --tb=short "$@"
 echo "browser test: finished in $((SECONDS - start)) s"

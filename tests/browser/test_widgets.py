@@ -26,6 +26,7 @@ import re
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -53,6 +54,9 @@ RENDER_TIMEOUT = 30.0
 
 REDRAW_TIMEOUT = 60.0
 """Seconds for a widget's output to change after its slider moved."""
+
+PARALLEL = max(1, int(os.environ.get("PRIORLAB_BROWSER_PARALLEL", "2")))
+"""How many notebooks run at once (a kernel keeps about one core busy; the machine has 2)."""
 
 PLAIN_TEXT_WIDGET = re.compile(r"^\s*[A-Za-z]\w*\((children|value|description|layout)=")
 """The text/plain form of a widget, e.g. ``VBox(children=(...))``: shown when it did not render."""
@@ -245,43 +249,143 @@ def click_menu(page: Page, menu: str, item: str) -> None:
     page.get_by_role("menuitem", name=item, exact=True).click()
 
 
-def open_and_run_all(page: Page, lab_url: str) -> tuple[dict[str, Any], float, float]:
-    """Open the notebook, clear its stored outputs, run all cells, wait until done.
+@dataclass
+class NotebookRun:
+    """One notebook opened in its own browser tab, its outputs cleared and all its cells run.
+
+    Attributes:
+        notebook: The notebook file.
+        page: Its browser tab.
+        failure: Where its failure screenshot goes.
+        phase: ``"new"``, ``"starting"`` (JupyterLab loading, kernel starting), ``"running"``
+            (after "Run All Cells"), then ``"done"`` or ``"failed"``.
+        started: ``time.monotonic()`` when the tab opened the notebook.
+        opened: When the notebook was shown with its kernel idle.
+        finished: When all cells had run (or the run failed).
+        state: The last :func:`notebook_state`.
+        error: What went wrong, if the phase is ``"failed"``.
+    """
+
+    notebook: Path
+    page: Page
+    failure: Path
+    phase: str = "new"
+    started: float = 0.0
+    opened: float = 0.0
+    finished: float = 0.0
+    state: dict[str, Any] = field(default_factory=dict)
+    error: str = ""
+
+    def start(self, lab_url: str) -> None:
+        """Open the notebook in the tab.
+
+        Args:
+            lab_url: JupyterLab URL of the notebook.
+        """
+        self.started = time.monotonic()
+        self.phase = "starting"
+        self.page.goto(lab_url)
+
+    def poll(self) -> None:
+        """Advance one step: once the kernel is idle, clear the outputs and run all cells.
+
+        A cell that ends in an error, a timeout or a browser error ends the run as
+        ``"failed"`` with a screenshot.
+        """
+        now = time.monotonic()
+        try:
+            state = notebook_state(self.page) or {}
+            if self.phase == "starting":
+                if state.get("status") == "idle":
+                    self.opened = now
+                    click_menu(self.page, "Edit", "Clear Outputs of All Cells")
+                    wait_for(
+                        self.page,
+                        lambda: notebook_state(self.page)["done"] == 0,
+                        10,
+                        "the stored outputs to be cleared",
+                    )
+                    click_menu(self.page, "Run", "Run All Cells")
+                    self.phase = "running"
+                elif now - self.started > OPEN_TIMEOUT:
+                    raise TimeoutError(
+                        f"waited {OPEN_TIMEOUT:.0f} s for the notebook to open and its kernel "
+                        f"to start (kernel status: {state.get('status')})"
+                    )
+            elif self.phase == "running":
+                self.state = state
+                if state["errors"]:
+                    first = state["errors"][0]
+                    scroll_to(self.page, first["index"])
+                    raise RuntimeError(
+                        f"cell {first['index']} raised {first['ename']}: {first['evalue']}"
+                    )
+                if state["done"] == state["code"] and state["status"] == "idle":
+                    self.finished, self.phase = now, "done"
+                elif now - self.opened > RUN_ALL_TIMEOUT:
+                    raise TimeoutError(
+                        f"waited {RUN_ALL_TIMEOUT:.0f} s for all cells to run "
+                        f"({state['done']} of {state['code']} code cells ran)"
+                    )
+        except Exception as error:
+            self.finished, self.phase = now, "failed"
+            self.error = f"{self.notebook.stem}: {error}"
+            try:
+                self.page.screenshot(path=str(self.failure))
+                self.error += f"\nscreenshot: {self.failure}"
+            except Exception as screenshot_error:  # the page may be gone; keep the first error
+                self.error += f"\nno screenshot ({screenshot_error})"
+
+
+def run_notebooks(
+    context: Any, lab_server: Any, notebooks: list[Path], artifacts: Path
+) -> dict[str, NotebookRun]:
+    """Run the notebooks in browser tabs, :data:`PARALLEL` at a time.
 
     Args:
-        page: The browser tab.
-        lab_url: JupyterLab URL of the notebook.
+        context: The Playwright ``BrowserContext``.
+        lab_server: The JupyterLab server (``LabServer`` of conftest.py).
+        notebooks: The notebooks to run.
+        artifacts: Folder for failure screenshots.
 
     Returns:
-        The final :func:`notebook_state`, the seconds until the notebook was open with its
-        kernel idle, and the seconds "Run All Cells" took.
+        The finished runs (``"done"`` or ``"failed"``) by notebook stem; their tabs stay open.
     """
-    start = time.monotonic()
-    page.goto(lab_url)
-    page.wait_for_selector(".jp-Notebook .jp-Cell", timeout=OPEN_TIMEOUT * 1000)
-    wait_for(
-        page,
-        lambda: (notebook_state(page) or {}).get("status") == "idle",
-        OPEN_TIMEOUT,
-        "the kernel to start (status idle)",
-    )
-    opened = time.monotonic()
-    click_menu(page, "Edit", "Clear Outputs of All Cells")
-    wait_for(
-        page,
-        lambda: notebook_state(page)["done"] == 0,
-        10,
-        "the stored outputs to be cleared",
-    )
-    click_menu(page, "Run", "Run All Cells")
+    waiting, active, finished = list(notebooks), [], {}
+    while waiting or active:
+        while waiting and len(active) < PARALLEL:
+            notebook = waiting.pop(0)
+            failure = artifacts / f"{notebook.stem}-failure.png"
+            failure.unlink(missing_ok=True)  # a screenshot in artifacts/ is from the last run
+            run = NotebookRun(notebook, context.new_page(), failure)
+            run.start(lab_server.lab_url(f"notebooks/{notebook.name}", workspace=notebook.stem))
+            active.append(run)
+        for run in list(active):
+            run.poll()
+            if run.phase in ("done", "failed"):
+                active.remove(run)
+                finished[run.notebook.stem] = run
+        if active:
+            active[0].page.wait_for_timeout(250)
+    return finished
 
-    def finished() -> dict[str, Any] | None:
-        state = notebook_state(page)
-        complete = state["done"] == state["code"] and state["status"] == "idle"
-        return state if state["errors"] or complete else None
 
-    state = wait_for(page, finished, RUN_ALL_TIMEOUT, "all cells to run")
-    return state, opened - start, time.monotonic() - opened
+@pytest.fixture(scope="module")
+def notebook_runs(
+    browser_context: Any, lab_server: Any, artifacts: Path
+) -> Iterator[dict[str, NotebookRun]]:
+    """All widget notebooks, run in JupyterLab (:data:`PARALLEL` at a time).
+
+    Yields:
+        The runs by notebook stem; afterwards their tabs close and their kernels shut down.
+    """
+    runs = run_notebooks(browser_context, lab_server, widget_notebooks(), artifacts)
+    try:
+        yield runs
+    finally:
+        for run in runs.values():
+            run.page.close()
+        lab_server.shutdown_sessions()
 
 
 SLIDER_VALUE_JS = """(handle) => {
@@ -378,21 +482,16 @@ def check_experiment(page: Page, root: Locator, label: str, artifacts: Path) -> 
 
 @pytest.mark.parametrize("notebook", widget_notebooks(), ids=lambda path: path.stem)
 def test_widget_experiments_in_browser(
-    notebook: Path, page: Page, lab_server: Any, artifacts: Path
+    notebook: Path, notebook_runs: dict[str, NotebookRun], artifacts: Path
 ) -> None:
-    """Run all cells in JupyterLab; each widget renders, and each slider re-draws its output."""
+    """All cells run in JupyterLab; each widget renders, and each slider re-draws its output."""
     stem = notebook.stem
-    failure = artifacts / f"{stem}-failure.png"
-    failure.unlink(missing_ok=True)  # a screenshot in artifacts/ is always from the last run
-    with screenshot_on_error(page, failure):
-        start = time.monotonic()
-        state, opening, running = open_and_run_all(
-            page, lab_server.lab_url(f"notebooks/{notebook.name}")
-        )
-        if state["errors"]:
-            first = state["errors"][0]
-            scroll_to(page, first["index"])
-            pytest.fail(f"{stem}: cell {first['index']} raised {first['ename']}: {first['evalue']}")
+    run = notebook_runs[stem]
+    if run.phase == "failed":
+        pytest.fail(run.error)
+    page, state = run.page, run.state
+    page.bring_to_front()
+    with screenshot_on_error(page, run.failure):
 
         def rendered() -> dict[str, Any] | None:
             report = page.evaluate(RENDER_PROBLEMS_JS, PLAIN_TEXT_WIDGET.pattern)
@@ -422,11 +521,12 @@ def test_widget_experiments_in_browser(
         count = page.evaluate(MARK_EXPERIMENTS_JS)
         assert count > 0, f"{stem} uses ipywidgets but shows no slider to move"
         lines = [
-            f"{stem}: opened with kernel idle in {opening:.1f} s, {state['code']} code cells "
-            f"ran in {running:.1f} s, {state['widgets']} widget outputs, {count} with a slider"
+            f"{stem}: opened with kernel idle in {run.opened - run.started:.1f} s, "
+            f"{state['code']} code cells ran in {run.finished - run.opened:.1f} s "
+            f"({PARALLEL} notebooks at a time), {state['widgets']} widget outputs, "
+            f"{count} with a slider"
         ]
         for k in range(count):
             root = page.locator(f'[data-priorlab-experiment="{k}"]')
             lines.append(check_experiment(page, root, f"{stem} widget {k}", artifacts))
-        lines.append(f"{stem}: {time.monotonic() - start:.1f} s in all")
         print("\n".join(lines))
