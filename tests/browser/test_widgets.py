@@ -1,7 +1,8 @@
 """Every widget experiment works in a real JupyterLab, in a real browser (issue 7).
 
-For each notebook that uses ipywidgets the test opens it in JupyterLab in headless Chromium,
-clears all outputs and runs all cells from the menu (as a student would), and then checks:
+For each notebook that uses ipywidgets the test opens it in JupyterLab in headless Chromium (in
+its own tab, two notebooks at a time), clears all outputs and runs all cells from the menu (as a
+student would), and then checks:
 
 * no cell ends with an error;
 * every widget output renders as a widget, not as plain text (``VBox(children=...)``, which is
@@ -24,7 +25,7 @@ import json
 import os
 import re
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -212,7 +213,7 @@ def notebook_state(page: Page) -> dict[str, Any] | None:
     return page.evaluate(NOTEBOOK_STATE_JS)
 
 
-def wait_for(page: Page, predicate: Any, timeout: float, what: str) -> Any:
+def wait_for(page: Page, predicate: Callable[[], Any], timeout: float, what: str) -> Any:
     """Poll ``predicate()`` until it returns something truthy.
 
     Args:
