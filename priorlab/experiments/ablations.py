@@ -574,7 +574,7 @@ def run_conditions(
         conditions: The conditions.
         config: Shared settings (default ``GridConfig()``, the grid-world experiment's).
         seed: Base seed (the grid-world experiment's streams; see :func:`prepare_world`).
-        progress: Called with one message per world and condition.
+        progress: Called with one message per world.
         world_indices: Index of each world in the seed streams (default ``0, 1, ...``; the
             paper's 25x25 world alone is index 1).
         skill_config: Settings goal homing is learned with (default ``config``); e.g. the
@@ -591,13 +591,29 @@ def run_conditions(
     for spec, index in zip(worlds, indices, strict=True):
         setup, seeds = prepare_world(spec, skill_config or config, seed, index)
         setups[spec.key] = setup
-        for cond in conditions:
-            progress(f"{spec.key} {cond.name}: {spec.runs} runs, up to {spec.budget:,} steps")
-
-            one = partial(_one_run, setup, cond, config, spec, seeds)
-            with ThreadPoolExecutor(workers) as pool:
-                frames.extend(pool.map(one, range(spec.runs)))
+        progress(
+            f"{spec.key}: {len(conditions)} conditions x {spec.runs} runs, "
+            f"up to {spec.budget:,} steps each"
+        )
+        jobs = [(cond, r) for cond in conditions for r in range(spec.runs)]
+        one = partial(_one_job, setup, config, spec, seeds)
+        with ThreadPoolExecutor(
+            workers
+        ) as pool:  # one pool for all runs: no idle tail per condition
+            frames.extend(pool.map(one, jobs))
     return pd.concat(frames, ignore_index=True), setups
+
+
+def _one_job(
+    setup: gw.Setup,
+    config: gw.GridConfig,
+    spec: gw.WorldSpec,
+    seeds: list[np.random.SeedSequence],
+    job: tuple[Condition, int],
+) -> pd.DataFrame:
+    """Run ``job = (condition, r)``: see :func:`_one_run`."""
+    cond, r = job
+    return _one_run(setup, cond, config, spec, seeds, r)
 
 
 #: Runs and budgets of ``priorlab reproduce ablations`` per world: fewer than the grid-world
