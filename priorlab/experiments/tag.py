@@ -644,17 +644,17 @@ def quick_comparison(
 
 def show_quick_comparison(
     solo: int = 100, vs_defender: int = 1900, two_runners: int = 2000, period: int = 25
-) -> dict[str, Any]:
+) -> None:
     """Run :func:`quick_comparison` on :func:`custom_curriculum` and print P(score) (the widget).
+
+    It returns nothing, so that a widget's Run button shows only the printed lines; call
+    :func:`quick_comparison` for the numbers.
 
     Args:
         solo: Games of one Runner alone.
         vs_defender: Games of one Runner vs the Defender.
         two_runners: Games of two Runners vs the Defender.
         period: Multiplexor period.
-
-    Returns:
-        The summary.
     """
     start = time.perf_counter()
     s = quick_comparison(custom_curriculum(solo, vs_defender, two_runners), period=period)
@@ -669,7 +669,6 @@ def show_quick_comparison(
         f"better in {d['better_seeds']} of {d['seeds']} seeds; with {d['seeds']} seeds only a "
         f"large difference is more than luck ({time.perf_counter() - start:.1f} s)"
     )
-    return s
 
 
 #: The sensitivity check of ``reproduce``: (Defender speed, alpha) around our choice (0.6, 0.2).
