@@ -62,3 +62,40 @@ def test_reproduce_mdp_writes_report(tmp_path, capsys):
     report = (out / "report.md").read_text()
     assert "## mdp" in report
     assert "mdp: done" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("#####\n#S..#\n#..#\n#..G#\n#####\n", "row 2 has 4 characters"),
+        ("#####\n#S#.#\n###G#\n#...#\n#####\n", "cannot be reached"),
+        ("#####\n#...#\n#..G#\n#####\n", "S"),
+        ("#####\n#S.x#\n#..G#\n#####\n", "x"),
+    ],
+)
+def test_bad_user_maps_are_one_line_errors(tmp_path, text, message):
+    """A ragged map, an unreachable goal, a missing S, an unknown character: one line, code 2."""
+    path = tmp_path / "map.txt"
+    path.write_text(text)
+    result = _run("reproduce", "gridworld", "--map", str(path), "--out", str(tmp_path / "o"))
+    assert result.returncode == 2
+    errors = [line for line in result.stderr.splitlines() if "error" in line]
+    assert len(errors) == 1 and message in errors[0], result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_truncated_and_foreign_skill_files(tmp_path):
+    """A truncated .npz and a text file are refused with a ValueError naming the file."""
+    from priorlab.skills import load_skill
+
+    junk = tmp_path / "junk.npz"
+    junk.write_text("not a skill")
+    with pytest.raises(ValueError, match="not a priorlab skill file"):
+        load_skill(junk)
+    np_file = tmp_path / "half.npz"
+    import numpy as np
+
+    np.savez(np_file, q=np.zeros((2, 3)))
+    np_file.write_bytes(np_file.read_bytes()[:40])
+    with pytest.raises(ValueError, match="half.npz"):
+        load_skill(np_file)

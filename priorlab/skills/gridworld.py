@@ -297,8 +297,11 @@ def load_skill(path: str | Path) -> GoalHoming:
     except ValueError as exc:
         if str(path) in str(exc):
             raise
+        # numpy's own message here suggests loading with allow_pickle=True: never do that with
+        # a file you did not write, so the advice is not passed on.
         raise ValueError(
-            f"{path} is not a priorlab skill file (or holds pickled objects, refused): {exc}"
+            f"{path} is not a priorlab skill file (a priorlab skill is an .npz archive of "
+            "arrays; files holding pickled objects are refused, since loading them could run code)"
         ) from exc
     except (OSError, EOFError, zipfile.BadZipFile, KeyError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path} is truncated or not an .npz skill file: {exc}") from exc
