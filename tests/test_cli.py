@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from priorlab.cli import main
@@ -93,8 +94,6 @@ def test_truncated_and_foreign_skill_files(tmp_path):
     with pytest.raises(ValueError, match="not a priorlab skill file"):
         load_skill(junk)
     np_file = tmp_path / "half.npz"
-    import numpy as np
-
     np.savez(np_file, q=np.zeros((2, 3)))
     np_file.write_bytes(np_file.read_bytes()[:40])
     with pytest.raises(ValueError, match="half.npz"):
