@@ -37,8 +37,16 @@ def build_report(out_dir: Path) -> str:
         if not summary_path.is_file():
             continue
         found = True
-        summary = json.loads(summary_path.read_text(encoding="utf-8"))
-        parts.append(load_experiment(name).report_section(summary, paper).rstrip() + "\n")
+        try:
+            summary = json.loads(summary_path.read_text(encoding="utf-8"))
+            section = load_experiment(name).report_section(summary, paper)
+        except (KeyError, TypeError, ValueError) as exc:
+            # A summary.json left in the folder by an older priorlab lacks what this one reads.
+            section = (
+                f"## {name}\n\n`{summary_path}` could not be read by this version of priorlab "
+                f"({type(exc).__name__}: {exc}); rerun `priorlab reproduce {name}`.\n"
+            )
+        parts.append(section.rstrip() + "\n")
     if not found:
         parts.append("No experiment has been run into this folder yet.\n")
     return "\n".join(parts)

@@ -98,3 +98,12 @@ def test_truncated_and_foreign_skill_files(tmp_path):
     np_file.write_bytes(np_file.read_bytes()[:40])
     with pytest.raises(ValueError, match="half.npz"):
         load_skill(np_file)
+
+
+def test_report_survives_a_stale_summary(tmp_path):
+    """A summary.json from an older version gives a note in report.md, not a traceback."""
+    from priorlab.report import build_report
+
+    (tmp_path / "divergence").mkdir()
+    (tmp_path / "divergence" / "summary.json").write_text('{"old": 1}')
+    assert "rerun `priorlab reproduce divergence`" in build_report(tmp_path)

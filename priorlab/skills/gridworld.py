@@ -14,6 +14,7 @@ A learned skill saves to ``.npz`` (arrays and JSON metadata, never pickle) with
 from __future__ import annotations
 
 import json
+import math
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -127,7 +128,10 @@ def softmax(q_rows: np.ndarray, temperature: float) -> np.ndarray:
     """
     z = np.asarray(q_rows, dtype=float) / temperature
     z = z - z.max(axis=-1, keepdims=True)
-    e = np.exp(z)
+    # Scalar exp (the C library's), not numpy's vectorised one: the two may differ in the last
+    # bit on some processors, and the compiled learner's Boltzmann p_0 uses the scalar one, so
+    # this keeps fast == reference bit for bit.
+    e = np.fromiter((math.exp(x) for x in z.ravel()), dtype=float, count=z.size).reshape(z.shape)
     return e / e.sum(axis=-1, keepdims=True)
 
 
