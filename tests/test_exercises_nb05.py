@@ -41,28 +41,44 @@ def test_wrong_single_skill_answers(tables, answer):
     assert nb05.check_best_single_skill(answer, tables[0]) is False
 
 
-@pytest.mark.parametrize("answer", [None, 98.8, 0.5, "most", float("nan")])
+@pytest.mark.parametrize(
+    "answer", [None, 98.8, 0.5, "most", float("nan"), 0.94, 0.96, 1.0, "0.99", True]
+)
 def test_wrong_share_answers(tables, answer):
-    """A percentage, a wrong fraction and garbage are refused."""
+    """A percentage, near misses (0.96 is GH's share), a string, a bool and garbage are refused."""
     assert nb05.check_share_of_speedup(answer, tables[0]) is False
 
 
-@pytest.mark.parametrize("answer", [None, (0.0, 0.0), (0.5, 1.0), (3.0, 3.0), "2,1", (1,)])
+@pytest.mark.parametrize(
+    "answer", [None, (0.0, 0.0), (0.5, 1.0), (1.0, 1.0), (1.0, 0.5), (3.0, 3.0), "2,1", (1,)]
+)
 def test_wrong_weight_answers(tables, answer):
-    """TRA's cell, a slow cell, a cell not in the grid and garbage are refused."""
+    """TRA's cell, cells 5% off the best (1,1), a cell not in the grid and garbage are refused."""
     assert nb05.check_fastest_weights(answer, tables[1]) is False
 
 
-@pytest.mark.parametrize("answer", [None, 0.1, 0.7, "cold"])
+@pytest.mark.parametrize("answer", [None, 0.1, 1.0, 0.7, "cold", "0.05"])
 def test_wrong_temperature_answers(tables, answer):
-    """The slowest temperature, one not swept and garbage are refused."""
+    """Temperatures outside the best one's interval, one not swept and garbage are refused."""
     assert nb05.check_best_temperature(answer, tables[2]) is False
 
 
-@pytest.mark.parametrize("answer", [None, 30, 1.5, "none"])
+@pytest.mark.parametrize("answer", [None, 30, 1.5, "none", False, "0"])
 def test_wrong_rule_answers(tables, answer):
-    """A wrong count, a fraction and garbage are refused."""
+    """A wrong count, a fraction, a bool, a string and garbage are refused."""
     assert nb05.check_sample_rule_tra(answer, tables[3]) is False
+
+
+@pytest.mark.parametrize("answer", [0.05, 0.3])
+def test_noise_tied_temperatures_pass(tables, answer):
+    """Both temperatures whose means lie inside the best mean's bootstrap interval count."""
+    assert nb05.check_best_temperature(answer, tables[2]) is True
+
+
+@pytest.mark.parametrize("answer", [0.98, 0.995])
+def test_close_share_answers_pass(tables, answer):
+    """A share within 0.01 of the true 0.988 counts."""
+    assert nb05.check_share_of_speedup(answer, tables[0]) is True
 
 
 def test_checkers_survive_an_empty_table():

@@ -35,9 +35,9 @@ def test_wrong_bad_skill_answers(stats, answer):
     assert nb06.check_costliest_bad_skill(answer, stats) is False
 
 
-@pytest.mark.parametrize("answer", [None, 10, 0.5, "none", float("inf")])
+@pytest.mark.parametrize("answer", [None, 10, 0.5, "none", float("inf"), False, "0"])
 def test_wrong_shaping_answers(stats, answer):
-    """A wrong count, a fraction and garbage are refused, never raising."""
+    """A wrong count, a fraction, a bool, a string and garbage are refused, never raising."""
     assert nb06.check_naive_shaping_runs(answer, stats) is False
 
 

@@ -18,6 +18,8 @@ __all__ = [
     "W_GH",
     "TEMPERATURES",
     "RULE_BUDGET",
+    "SHARE_TOLERANCE",
+    "WEIGHT_TOLERANCE",
     "speedups",
     "check_best_single_skill",
     "check_share_of_speedup",
@@ -33,9 +35,15 @@ W_GH = (0.0, 0.5, 1.0, 2.0, 4.0)
 TEMPERATURES = (0.05, 0.1, 0.3, 1.0)
 #: Learning-step budget of the selection-rule comparison on the 10x10 world.
 RULE_BUDGET = 100_000
+#: Exercise 2: how far from the true share (a fraction) an answer may be.
+SHARE_TOLERANCE = 0.01
+#: Exercise 3: relative margin over the best cell's mean that still counts as tied-best.
+WEIGHT_TOLERANCE = 0.005
 
 
 def _number(answer: Any) -> float | None:
+    if isinstance(answer, (str, bytes, bool, np.bool_)):
+        return None  # "0.99" and True are not numbers, even if numpy would convert them
     try:
         value = float(np.asarray(answer, dtype=float).reshape(()))
     except (TypeError, ValueError):
@@ -107,7 +115,8 @@ def check_best_single_skill(answer: Any, stats: pd.DataFrame) -> bool:
 def check_share_of_speedup(answer: Any, stats: pd.DataFrame) -> bool:
     """Exercise 2: the share of OA+GH's saving the better single skill delivers on 10x10.
 
-    The share is ``(TRA - best single) / (TRA - OA+GH)`` on censored means; within 0.05 counts.
+    The share is ``(TRA - best single) / (TRA - OA+GH)`` on censored means; within
+    :data:`SHARE_TOLERANCE` counts (tight enough to refuse the other skill's share).
 
     Args:
         answer: A number in ``[0, 1]`` (a fraction, not a percentage).
@@ -129,7 +138,7 @@ def check_share_of_speedup(answer: Any, stats: pd.DataFrame) -> bool:
     if value > 1.5:
         print("That looks like a percentage: give a fraction (0.9, not 90).")
         return False
-    if abs(value - truth) <= 0.05:
+    if abs(value - truth) <= SHARE_TOLERANCE:
         print(f"Correct! The better single skill saves {truth:.0%} of what OA+GH saves.")
         return True
     print(f"Not quite: it is {'lower' if value > truth else 'higher'}. Use the censored means.")
@@ -139,7 +148,7 @@ def check_share_of_speedup(answer: Any, stats: pd.DataFrame) -> bool:
 def check_fastest_weights(answer: Any, sweep: pd.DataFrame) -> bool:
     """Exercise 3: a pair ``(w_OA, w_GH)`` of the heat map that converges fastest.
 
-    Any cell whose mean is within 5% of the smallest mean counts.
+    Only the cells tied with the smallest mean count (within :data:`WEIGHT_TOLERANCE`, 0.5%).
 
     Args:
         answer: A pair ``(w_oa, w_gh)``.
@@ -163,7 +172,7 @@ def check_fastest_weights(answer: Any, sweep: pd.DataFrame) -> bool:
             f"pick w_OA from {W_OA}, w_GH from {W_GH}."
         )
         return False
-    if value <= 1.05 * best:
+    if value <= (1.0 + WEIGHT_TOLERANCE) * best:
         print(
             f"Correct! ({a:g}, {b:g}) converges in {value:,.0f} steps on average "
             f"(best {best:,.0f})."
@@ -174,7 +183,11 @@ def check_fastest_weights(answer: Any, sweep: pd.DataFrame) -> bool:
 
 
 def check_best_temperature(answer: Any, temps: pd.DataFrame, condition: str = "GH") -> bool:
-    """Exercise 4: the temperature at which GH alone converges fastest on 10x10 (mean).
+    """Exercise 4: a temperature at which GH alone converges fastest on 10x10 (mean).
+
+    With 30 heavy-tailed runs per temperature the curve is noisy, so any temperature whose mean
+    lies inside the 95% bootstrap interval of the best temperature's mean counts
+    (:func:`priorlab.experiments.ablations.bootstrap_ci`, its own ``default_rng(0)``).
 
     Args:
         answer: One of :data:`TEMPERATURES`.
@@ -182,24 +195,36 @@ def check_best_temperature(answer: Any, temps: pd.DataFrame, condition: str = "G
         condition: Which agent's row to read.
 
     Returns:
-        Whether the answer is right (any temperature within 5% of the best mean counts).
+        Whether the answer is right.
     """
+    from priorlab.experiments.ablations import bootstrap_ci
+
     value = _number(answer)
     if value is None:
         print(f"Not yet: give one of the temperatures {TEMPERATURES}.")
         return False
     try:
         sub = temps[(temps["condition"] == condition) & (temps["world"] == "10x10")]
-        means = sub.groupby("temperature")["convergence_step"].mean()
+        groups = sub.groupby("temperature")["convergence_step"]
+        means = groups.mean()
+        t_best = float(means.idxmin())
         best = float(means.min())
         mine = float(means.loc[value])
+        _, high = bootstrap_ci(groups.get_group(t_best).to_numpy(float), np.random.default_rng(0))
     except (KeyError, TypeError, ValueError):
         print(f"{value:g} is not in the sweep: pick one of {TEMPERATURES}.")
         return False
-    if mine <= 1.05 * best:
-        print(f"Correct! At T = {value:g} GH alone converges in {mine:,.0f} steps on average.")
+    if mine <= high:
+        print(
+            f"Correct! At T = {value:g} GH alone converges in {mine:,.0f} steps on average, "
+            f"inside the 95% interval of the best mean (T = {t_best:g}: {best:,.0f}, up to "
+            f"{high:,.0f}): the differences there are within the noise."
+        )
         return True
-    print(f"Not quite: T = {value:g} takes {mine:,.0f} steps; the best takes {best:,.0f}.")
+    print(
+        f"Not quite: T = {value:g} takes {mine:,.0f} steps on average, outside the 95% interval "
+        "of the fastest temperature's mean."
+    )
     return False
 
 

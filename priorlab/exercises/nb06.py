@@ -64,10 +64,12 @@ def check_naive_shaping_runs(answer: Any, stats: pd.DataFrame, world: str = "25x
     Returns:
         Whether the answer is right.
     """
-    try:
-        value = float(np.asarray(answer, dtype=float).reshape(()))
-    except (TypeError, ValueError):
-        value = float("nan")
+    value = float("nan")
+    if not isinstance(answer, (str, bytes, bool, np.bool_)):  # False is not 0 runs
+        try:
+            value = float(np.asarray(answer, dtype=float).reshape(()))
+        except (TypeError, ValueError):
+            pass
     if not np.isfinite(value) or value != int(value):
         print("Not yet: give a whole number of runs.")
         return False
