@@ -988,8 +988,17 @@ def cliff_walking_comparison(
     return out[["agent", "seed", "episode", "return", "length"]]
 
 
-def figure_cliff(frame: pd.DataFrame, window: int = 5) -> Any:
-    """Return per episode (mean over seeds, moving average over ``window``), per agent.
+def figure_cliff(
+    frame: pd.DataFrame, window: int = 5, ylim: tuple[float, float] = (-900.0, 0.0)
+) -> Any:
+    """Return per learning episode (mean over seeds, moving average over ``window``), per agent.
+
+    Each agent gets its own line style, so that lines lying on top of each other stay visible.
+
+    Args:
+        frame: Rows of the CliffWalking runs (``agent``, ``episode``, ``return``).
+        window: Moving-average window in episodes.
+        ylim: Range of the return axis (the default shows the early falls off the cliff).
 
     Returns:
         The matplotlib Figure.
@@ -997,12 +1006,19 @@ def figure_cliff(frame: pd.DataFrame, window: int = 5) -> Any:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7.0, 3.8))
-    for name, g in frame.groupby("agent", sort=False):
+    styles = ["-", "--", ":", "-."]
+    for k, (name, g) in enumerate(frame.groupby("agent", sort=False)):
         mean = g.groupby("episode")["return"].mean()
-        ax.plot(mean.index, mean.rolling(window, min_periods=1).mean(), label=name)
-    ax.set_xlabel("episode")
+        ax.plot(
+            mean.index,
+            mean.rolling(window, min_periods=1).mean(),
+            label=name,
+            linestyle=styles[k % len(styles)],
+            linewidth=2.0,
+        )
+    ax.set_xlabel("learning episode")
     ax.set_ylabel(f"return (mean over seeds, {window}-episode average)")
-    ax.set_ylim(-220, 0)
+    ax.set_ylim(*ylim)
     ax.set_title("CliffWalking-v1: a plain-function skill mixed by the ECM")
     ax.legend()
     fig.tight_layout()
