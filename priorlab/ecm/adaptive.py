@@ -44,8 +44,7 @@ import numpy as np
 
 from priorlab.agent import ECMAgent
 from priorlab.ecm.base import ECM, check_source_distributions
-from priorlab.ecm.mixture import SELECTION_RULES, check_weights
-from priorlab.sampling import categorical, uniform_argmax
+from priorlab.ecm.mixture import SELECTION_RULES, check_weights, select_by_rule
 
 __all__ = ["AdaptiveMixture", "AdaptiveECMAgent", "source_losses"]
 
@@ -221,12 +220,7 @@ class AdaptiveMixture(ECM):
         self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
     ) -> int:
         """Select the action from ``p_ECM`` by the rule (as :meth:`priorlab.ecm.Mixture.select`)."""
-        p = self.distribution(p_sources, t, check)
-        if self.rule == "sample":
-            return categorical(rng, p)
-        if rng.random() < self.epsilon:
-            return int(rng.random() * p.size)
-        return uniform_argmax(rng, p)
+        return select_by_rule(rng, self.distribution(p_sources, t, check), self.rule, self.epsilon)
 
     def __repr__(self) -> str:
         return (

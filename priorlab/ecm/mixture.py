@@ -13,7 +13,7 @@ import numpy as np
 from priorlab.ecm.base import ECM
 from priorlab.sampling import categorical, uniform_argmax
 
-__all__ = ["Mixture", "check_weights", "SELECTION_RULES"]
+__all__ = ["Mixture", "check_weights", "select_by_rule", "SELECTION_RULES"]
 
 SELECTION_RULES = ("sample", "epsilon_greedy")
 
@@ -47,6 +47,29 @@ def check_weights(
     if not np.any(w > 0):
         raise ValueError("weights must not all be zero: p_ECM would be 0/0")
     return w
+
+
+def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: float) -> int:
+    """The paper's two selection rules on a distribution ``p`` (Sec. 4.2.1).
+
+    ``"sample"`` draws from ``p`` (one draw); ``"epsilon_greedy"`` takes, w.p. ``epsilon``, a
+    uniform action (two draws), otherwise the greedy action of ``p`` (ties by one draw). The one
+    place of these rules: :meth:`Mixture.select` and the other ECMs call it.
+
+    Args:
+        rng: Random generator.
+        p: A distribution over the actions.
+        rule: ``"sample"`` or ``"epsilon_greedy"``.
+        epsilon: Epsilon of the epsilon-greedy rule.
+
+    Returns:
+        The action index.
+    """
+    if rule == "sample":
+        return categorical(rng, p)
+    if rng.random() < epsilon:
+        return int(rng.random() * p.size)
+    return uniform_argmax(rng, p)
 
 
 class Mixture(ECM):
@@ -119,12 +142,7 @@ class Mixture(ECM):
         Returns:
             The action index.
         """
-        p = self.distribution(p_sources, t, check)
-        if self.rule == "sample":
-            return categorical(rng, p)
-        if rng.random() < self.epsilon:
-            return int(rng.random() * p.size)
-        return uniform_argmax(rng, p)
+        return select_by_rule(rng, self.distribution(p_sources, t, check), self.rule, self.epsilon)
 
     def __repr__(self) -> str:
         w = "schedule" if self._schedule is not None else self._weights.tolist()

@@ -27,33 +27,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from priorlab.ecm.base import ECM, check_source_distributions
-from priorlab.ecm.mixture import SELECTION_RULES, check_weights
-from priorlab.sampling import categorical, uniform_argmax
+from priorlab.ecm.mixture import SELECTION_RULES, check_weights, select_by_rule
+from priorlab.sampling import categorical
 
 __all__ = ["EpisodicECM", "PolicyReuse", "RollIn", "ProductMixture", "select_by_rule"]
-
-
-def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: float) -> int:
-    """The paper's two selection rules on a distribution ``p`` (Sec. 4.2.1).
-
-    ``"sample"`` draws from ``p`` (one draw); ``"epsilon_greedy"`` takes, w.p. ``epsilon``, a
-    uniform action (two draws), otherwise the greedy action of ``p`` (ties by one draw) -- exactly
-    :meth:`priorlab.ecm.Mixture.select`.
-
-    Args:
-        rng: Random generator.
-        p: A distribution over the actions.
-        rule: ``"sample"`` or ``"epsilon_greedy"``.
-        epsilon: Epsilon of the epsilon-greedy rule.
-
-    Returns:
-        The action index.
-    """
-    if rule == "sample":
-        return categorical(rng, p)
-    if rng.random() < epsilon:
-        return int(rng.random() * p.size)
-    return uniform_argmax(rng, p)
 
 
 def _check_rule(rule: str, epsilon: float) -> float:
