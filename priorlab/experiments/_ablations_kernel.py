@@ -8,11 +8,11 @@ consume the run's generator in the same order, so for the same seed they agree b
 
 The loop is the grid-world experiment's (:func:`priorlab.experiments._gridworld_kernel.run_agent`:
 act, learn by Eq. (1), replay each episode in reverse, evaluate every ``eval_every`` steps) and is
-built from that kernel's ``@njit`` pieces (:func:`p0_row`, :func:`mix_sources`,
-:func:`select_action`, :func:`q_update`, :func:`evaluate_greedy`, :func:`greedy_is_optimal`,
-:func:`index_from_uniform`). What is new: the ECM rule is a code (:data:`METHOD_MIXTURE`, ...),
-the initial Q-table is an array (Q-initialisation from a skill), and the reward array may carry a
-shaping term.
+built from that kernel's ``@njit`` pieces (:func:`evaluate_point`, :func:`p0_row`,
+:func:`mix_sources`, :func:`select_action`, :func:`learn_and_replay`,
+:func:`index_from_uniform`), so only the choice of the action is written here. What is new:
+the ECM rule is a code (:data:`METHOD_MIXTURE`, ...), the initial Q-table is an array
+(Q-initialisation from a skill), and the reward array may carry a shaping term.
 """
 
 from __future__ import annotations
@@ -21,13 +21,11 @@ import numpy as np
 from numba import njit
 
 from priorlab.experiments._gridworld_kernel import (
-    STOP_NEVER,
-    evaluate_greedy,
-    greedy_is_optimal,
+    evaluate_point,
     index_from_uniform,
+    learn_and_replay,
     mix_sources,
     p0_row,
-    q_update,
     select_action,
 )
 
@@ -214,11 +212,11 @@ def run_rule(
     while True:
         if t % eval_every == 0:
             eval_t[k] = t
-            eval_steps[k] = evaluate_greedy(gen, q, next_state, terminal, start, eval_cap)
+            eval_steps[k], stop = evaluate_point(
+                gen, q, next_state, terminal, start, eval_cap, dist, v_star, stop_rule
+            )
             k += 1
-            if stop_rule != STOP_NEVER and greedy_is_optimal(
-                q, next_state, terminal, dist, start, v_star, True
-            ):
+            if stop:
                 break
         if t >= budget:
             break
@@ -257,21 +255,9 @@ def run_rule(
             product_row(p_sources, weights, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         h += 1
-        s2 = next_state[s, a]
-        q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
-        ep_s[ep_len] = s
-        ep_a[ep_len] = a
-        ep_len += 1
+        ep_len = learn_and_replay(
+            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
+        )
+        s = start if ep_len == 0 else next_state[s, a]
         t += 1
-        if terminal[s, a] or ep_len >= ep_cap:
-            for i in range(ep_len - 1, -1, -1):
-                si = ep_s[i]
-                ai = ep_a[i]
-                q_update(
-                    q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma
-                )
-            ep_len = 0
-            s = start
-        else:
-            s = s2
     return eval_t[:k].copy(), eval_steps[:k].copy(), q, w_table, quality, t

@@ -17,8 +17,11 @@ so a new ECM rule is a new code in :func:`mix_sources` / :func:`select_action` p
 * :func:`select_action` -- the selection rules of :class:`priorlab.ecm.Mixture`;
 * :func:`q_update` -- Eq. (1) as :func:`priorlab.learners.tabular.q_learning_update`, its
   target the library's own ``q_learning_target`` compiled (not rewritten);
-* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking;
-* :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate.
+* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking, and
+  :func:`evaluate_point` -- one evaluation point with the early-stopping test;
+* :func:`learn_and_replay` -- Eq. (1) on one step, and the reverse replay at an episode's end;
+* :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate. The
+  ablations' kernel runs the same loop from the same pieces, with other ECM rules.
 """
 
 from __future__ import annotations
@@ -42,6 +45,8 @@ __all__ = [
     "STOP_OPTIMAL",
     "STOP_CERTIFIED",
     "run_agent",
+    "learn_and_replay",
+    "evaluate_point",
     "evaluate_greedy",
     "greedy_is_optimal",
 ]
@@ -252,6 +257,70 @@ def greedy_is_optimal(
     return True
 
 
+@njit(cache=True, nogil=True, inline="always")
+def learn_and_replay(
+    q: np.ndarray,
+    s: int,
+    a: int,
+    next_state: np.ndarray,
+    reward: np.ndarray,
+    terminal: np.ndarray,
+    alpha: float,
+    gamma: float,
+    ep_s: np.ndarray,
+    ep_a: np.ndarray,
+    ep_len: int,
+    ep_cap: int,
+) -> int:
+    """Learn from ``(s, a)`` by Eq. (1); at the episode's end replay it in reverse (Sec. 4.2.2).
+
+    The episode is recorded in ``ep_s`` / ``ep_a`` (its first ``ep_len`` entries). It ends on
+    entering G or after ``ep_cap`` steps; then every step is replayed, last first, and the
+    agent restarts at the start state.
+
+    Returns:
+        The new episode length: 0 when the episode has just ended (restart at the start).
+    """
+    s2 = next_state[s, a]
+    q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
+    ep_s[ep_len] = s
+    ep_a[ep_len] = a
+    ep_len += 1
+    if terminal[s, a] or ep_len >= ep_cap:
+        for i in range(ep_len - 1, -1, -1):
+            si = ep_s[i]
+            ai = ep_a[i]
+            q_update(q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma)
+        return 0
+    return ep_len
+
+
+@njit(cache=True, nogil=True, inline="always")
+def evaluate_point(
+    gen: np.random.Generator,
+    q: np.ndarray,
+    next_state: np.ndarray,
+    terminal: np.ndarray,
+    start: int,
+    eval_cap: int,
+    dist: np.ndarray,
+    v_star: np.ndarray,
+    stop_rule: int,
+) -> tuple[int, bool]:
+    """An evaluation point: the greedy policy's steps to G, and whether the run may stop.
+
+    Returns:
+        ``(steps, stop)``: :func:`evaluate_greedy`'s steps, and whether ``stop_rule`` says the
+        greedy policy from S is optimal (certified with exact values under
+        :data:`STOP_CERTIFIED`).
+    """
+    steps = evaluate_greedy(gen, q, next_state, terminal, start, eval_cap)
+    stop = stop_rule != STOP_NEVER and greedy_is_optimal(
+        q, next_state, terminal, dist, start, v_star, stop_rule == STOP_CERTIFIED
+    )
+    return steps, stop
+
+
 @njit(cache=True, nogil=True)
 def run_agent(
     gen: np.random.Generator,
@@ -326,11 +395,11 @@ def run_agent(
     while True:
         if t % eval_every == 0:
             eval_t[k] = t
-            eval_steps[k] = evaluate_greedy(gen, q, next_state, terminal, start, eval_cap)
+            eval_steps[k], stop = evaluate_point(
+                gen, q, next_state, terminal, start, eval_cap, dist, v_star, stop_rule
+            )
             k += 1
-            if stop_rule != STOP_NEVER and greedy_is_optimal(
-                q, next_state, terminal, dist, start, v_star, stop_rule == STOP_CERTIFIED
-            ):
+            if stop:
                 break
         if t >= budget:
             break
@@ -340,21 +409,9 @@ def run_agent(
                 p_sources[j + 1, i] = skills[j, s, i]
         mix_sources(p_sources, weights, p_ecm)
         a = select_action(gen, p_ecm, rule, epsilon)
-        s2 = next_state[s, a]
-        q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
-        ep_s[ep_len] = s
-        ep_a[ep_len] = a
-        ep_len += 1
+        ep_len = learn_and_replay(
+            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
+        )
+        s = start if ep_len == 0 else next_state[s, a]
         t += 1
-        if terminal[s, a] or ep_len >= ep_cap:
-            for i in range(ep_len - 1, -1, -1):
-                si = ep_s[i]
-                ai = ep_a[i]
-                q_update(
-                    q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma
-                )
-            ep_len = 0
-            s = start
-        else:
-            s = s2
     return eval_t[:k].copy(), eval_steps[:k].copy(), q, t
