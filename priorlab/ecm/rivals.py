@@ -57,7 +57,10 @@ def _skill_mixture(p: np.ndarray, skill_weights: np.ndarray) -> np.ndarray:
 
 
 class EpisodicECM(ECM):
-    """An ECM whose rule depends on the step within the episode.
+    """An ECM that hands each step either to a guide (the skills) or to the learner.
+
+    Which one acts may depend on the step within the episode. Subclasses set ``skill_weights``
+    (the guide is the skills' mixture), ``rule`` and ``epsilon`` (the learner's selection rule).
 
     Attributes:
         h: Actions selected since the episode began.
@@ -66,11 +69,23 @@ class EpisodicECM(ECM):
 
     h: int = 0
     episode_start: int = 0
+    skill_weights: np.ndarray
+    rule: str
+    epsilon: float
 
     def begin_episode(self, t: int) -> None:
         """Start a new episode at learning step ``t``."""
         self.h = 0
         self.episode_start = int(t)
+
+    def _guide_or_learner(self, rng: np.random.Generator, p: np.ndarray, guide: bool) -> int:
+        """The guide samples its mixture, or the learner applies its rule to ``p_0``."""
+        if guide:
+            a = categorical(rng, _skill_mixture(p, self.skill_weights))
+        else:
+            a = select_by_rule(rng, p[0], self.rule, self.epsilon)
+        self.h += 1
+        return a
 
 
 class PolicyReuse(EpisodicECM):
@@ -130,12 +145,8 @@ class PolicyReuse(EpisodicECM):
     ) -> int:
         """Reuse the skills w.p. ``psi_h`` (sampling them), else the learner's rule on ``p_0``."""
         p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        if rng.random() < self.psi_h:
-            a = categorical(rng, _skill_mixture(p, self.skill_weights))
-        else:
-            a = select_by_rule(rng, p[0], self.rule, self.epsilon)
+        a = self._guide_or_learner(rng, p, rng.random() < self.psi_h)
         self.psi_h = self.psi_h * self.upsilon
-        self.h += 1
         return a
 
 
@@ -201,12 +212,7 @@ class RollIn(EpisodicECM):
     ) -> int:
         """The guide samples during the roll-in; afterwards the learner's rule on ``p_0``."""
         p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        if self.h < self.horizon:
-            a = categorical(rng, _skill_mixture(p, self.skill_weights))
-        else:
-            a = select_by_rule(rng, p[0], self.rule, self.epsilon)
-        self.h += 1
-        return a
+        return self._guide_or_learner(rng, p, self.h < self.horizon)
 
 
 class ProductMixture(ECM):
