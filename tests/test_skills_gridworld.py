@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from priorlab.envs.gridworld import GridWorld
-from priorlab.experiments import _gridworld_kernel as kernel
-from priorlab.experiments.gridworld import GridConfig, optimal_values
+from priorlab.experiments.gridworld import GridConfig, kernel, optimal_values
 from priorlab.skills import GoalHoming, ObstacleAvoidance, load_skill
 from priorlab.skills.gridworld import oa_rule, softmax
 

@@ -33,7 +33,7 @@ everywhere; the greedy ``p_0`` is never charged, so as the learner's ``Q`` sharp
 moves toward the learner's own distribution -- the behaviour Sec. 3.2 asks of an ECM.
 
 Only multiplications, divisions and comparisons are used (no ``exp``), so the compiled form in
-:mod:`priorlab.experiments._ablations_kernel` reproduces it bit for bit.
+:mod:`priorlab.experiments.ablations.kernel` reproduces it bit for bit.
 """
 
 from __future__ import annotations

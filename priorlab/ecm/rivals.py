@@ -16,7 +16,7 @@ Two more rivals change the learner rather than the ECM and live in
 The episodic rules (:class:`PolicyReuse`, :class:`RollIn`) need to know where an episode starts:
 an agent loop calls :meth:`EpisodicECM.begin_episode` at each episode's first step. Every random
 choice is one ``rng.random()`` draw (see :mod:`priorlab.sampling`) so the compiled forms in
-:mod:`priorlab.experiments._ablations_kernel` reproduce them bit for bit.
+:mod:`priorlab.experiments.ablations.kernel` reproduce them bit for bit.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ our choice, a field of :class:`TagConfig` with its reason in the field's docstri
 
 The geometry (sensor bins, moves, the Defender's policy, the rules) is written once, here, as
 small compiled functions (``numba.njit``) that the Gymnasium environment :class:`TagGame` and
-the fast learning kernel of :mod:`priorlab.experiments._tag_kernel` both call, so the two cannot
+the fast learning kernel of :mod:`priorlab.experiments.tag.kernel` both call, so the two cannot
 disagree.
 
 Multi-agent design: one :class:`TagGame` steps *all* Runners at once. ``step(actions)`` takes one

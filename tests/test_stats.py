@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from priorlab.experiments.seed_stats import (
+from priorlab.stats import (
     paired_permutation_test,
     sign_test,
     t_cdf,

@@ -26,13 +26,11 @@ so a new ECM rule is a new code in :func:`mix_sources` / :func:`select_action` p
 
 from __future__ import annotations
 
-import types
-from collections.abc import Callable
-
 import numpy as np
 from numba import njit
 
 from priorlab import sampling
+from priorlab.jit import compiled
 from priorlab.learners.tabular import q_learning_target
 
 __all__ = [
@@ -64,27 +62,12 @@ STOP_OPTIMAL = 1
 STOP_CERTIFIED = 2
 
 
-def _compiled(func: Callable, **helpers: Callable) -> Callable:
-    """Compile a library function, its global helpers swapped for their compiled forms.
-
-    Compiled code cannot call plain Python functions, so a function that calls a helper is
-    compiled as a copy of its code whose global name points at the compiled helper: the same
-    source and arithmetic, one place for the formula. The copy gets a qualified name of its own
-    so that its on-disk cache is not mistaken for another copy's.
-    """
-    if helpers:
-        name = func.__name__
-        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
-        func.__qualname__ = f"_gridworld_kernel_{name}"
-    return njit(cache=True, nogil=True)(func)
-
-
 #: Inverse-CDF sampling with one draw: the library's own
 #: :func:`priorlab.sampling.index_from_uniform`, compiled.
-index_from_uniform = _compiled(sampling.index_from_uniform)
+index_from_uniform = compiled(sampling.index_from_uniform)
 
 #: The target of Eq. (1), the library's own :func:`priorlab.learners.tabular.q_learning_target`.
-_target = _compiled(q_learning_target)
+_target = compiled(q_learning_target)
 
 
 @njit(cache=True, nogil=True)

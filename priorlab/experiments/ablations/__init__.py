@@ -25,7 +25,7 @@ Conditions (:data:`CONDITIONS`; a condition's name is its key in ``summary.json`
 
 The paper's fixed-weight conditions run on the grid-world experiment's own fast form
 (:func:`~priorlab.experiments.gridworld.run_fast`); the others on
-:mod:`priorlab.experiments._ablations_kernel`, whose readable reference form is
+:mod:`priorlab.experiments.ablations.kernel`, whose readable reference form is
 :func:`run_reference` (tested equal for the same seed).
 """
 
@@ -44,10 +44,10 @@ import pandas as pd
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture, check_weights
 from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
-from priorlab.experiments import _ablations_kernel as akernel
-from priorlab.experiments import _gridworld_kernel as gkernel
 from priorlab.experiments import gridworld as gw
+from priorlab.experiments.ablations import kernel as akernel
 from priorlab.experiments.common import ReproduceOptions, map_in_threads, quiet
+from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_homing
 
@@ -501,7 +501,7 @@ def run_fast(
 
     The paper's fixed-weight conditions go to the grid-world experiment's own fast form
     (:func:`priorlab.experiments.gridworld.run_fast`); the others to
-    :func:`priorlab.experiments._ablations_kernel.run_rule`.
+    :func:`priorlab.experiments.ablations.kernel.run_rule`.
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``.

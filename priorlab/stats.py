@@ -1,4 +1,6 @@
-"""Statistics over seeds: is a difference between two methods a result or luck?
+"""Statistics: every interval, test and censored mean of priorlab, in one module.
+
+Is a difference between two methods a result or luck?
 
 A seed of an experiment is one independent repetition: its own learning run, its own learned
 policy. Pooling the evaluation games of several seeds into one Bernoulli trial (a Wilson
@@ -12,18 +14,29 @@ range widely, only statistics over seeds say whether another run would tell the 
 * :func:`paired_permutation_test`: one-sided sign-flip permutation test of the mean paired
   difference (exact for up to :data:`EXACT_PERMUTATION_MAX` pairs);
 * :func:`t_quantile`: the Student-t quantile (no SciPy needed), from the regularised
-  incomplete beta function.
+  incomplete beta function;
+* :func:`wilson_interval`: the Wilson score interval of a Bernoulli parameter (pooled games);
+* :func:`bootstrap_ci`: the percentile bootstrap interval of a mean;
+* :func:`normal_band`: mean -+ z sd / sqrt(n), the normal-approximation band of a curve;
+* :func:`censored_steps`: steps to convergence, a run that never converged counted at the
+  steps it used (the censored mean is a lower bound on the true mean).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 __all__ = [
     "EXACT_PERMUTATION_MAX",
+    "Z95",
+    "wilson_interval",
+    "bootstrap_ci",
+    "normal_band",
+    "censored_steps",
     "t_cdf",
     "t_quantile",
     "t_interval",
@@ -33,6 +46,9 @@ __all__ = [
 
 #: Up to this many pairs the permutation test enumerates all 2^n sign flips.
 EXACT_PERMUTATION_MAX = 20
+
+#: The standard normal's 97.5% quantile: a two-sided 95% normal interval is mean -+ Z95 * se.
+Z95 = 1.959963984540054
 
 
 def _betacf(a: float, b: float, x: float) -> float:
@@ -207,3 +223,89 @@ def paired_permutation_test(
         raise ValueError(f"more than {EXACT_PERMUTATION_MAX} differences need an rng")
     signs = 1.0 - 2.0 * (rng.random((int(n_resamples), n)) < 0.5)
     return float((np.sum(signs @ d >= observed) + 1) / (n_resamples + 1))
+
+
+def wilson_interval(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval for a Bernoulli parameter from ``k`` successes in ``n`` trials.
+
+    ``(p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)`` with ``p = k/n``.
+
+    Raises:
+        ValueError: If ``n < 1`` or ``k`` is not in ``0..n``.
+    """
+    if int(n) < 1 or not 0 <= int(k) <= int(n):
+        raise ValueError(f"need 0 <= k <= n and n >= 1; got k={k}, n={n}")
+    p = k / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def bootstrap_ci(
+    values: Sequence[float] | np.ndarray,
+    rng: np.random.Generator,
+    n_boot: int = 2000,
+    level: float = 0.95,
+) -> tuple[float, float]:
+    """Percentile bootstrap interval of the mean (Efron & Tibshirani 1993, Ch. 13).
+
+    Args:
+        values: The sample (NaNs dropped).
+        rng: Random generator of the resamples.
+        n_boot: Number of resamples (>= 1).
+        level: Coverage in ``(0, 1)``.
+
+    Returns:
+        ``(low, high)``; ``(nan, nan)`` for an empty sample.
+
+    Raises:
+        ValueError: If ``n_boot < 1`` or ``level`` is outside ``(0, 1)``.
+    """
+    if int(n_boot) < 1:
+        raise ValueError(f"n_boot must be >= 1; got {n_boot}")
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level must lie in (0, 1); got {level}")
+    x = np.asarray(values, dtype=float)
+    x = x[~np.isnan(x)]
+    if x.size == 0:
+        return float("nan"), float("nan")
+    idx = rng.integers(0, x.size, size=(int(n_boot), x.size))
+    means = x[idx].mean(axis=1)
+    tail = (1.0 - level) / 2.0
+    return float(np.quantile(means, tail)), float(np.quantile(means, 1.0 - tail))
+
+
+def normal_band(
+    mean: np.ndarray, sd: np.ndarray | float, n: np.ndarray | int, z: float = Z95
+) -> tuple[np.ndarray, np.ndarray]:
+    """The normal-approximation band ``mean -+ z * sd / sqrt(n)`` (``n`` below 1 counted as 1).
+
+    Args:
+        mean: Means (any shape).
+        sd: Standard deviations, broadcast against ``mean``.
+        n: Sample sizes, broadcast against ``mean``.
+        z: The normal quantile (default: a two-sided 95% band).
+
+    Returns:
+        ``(low, high)`` arrays.
+    """
+    half = z * np.asarray(sd, dtype=float) / np.sqrt(np.maximum(n, 1))
+    mean = np.asarray(mean, dtype=float)
+    return mean - half, mean + half
+
+
+def censored_steps(frame: Any) -> Any:
+    """Steps to convergence per run, a run that did not converge counted at the steps it used.
+
+    The mean of these is the *censored mean*: a lower bound on the true mean steps to
+    convergence, since a censored run would have needed more.
+
+    Args:
+        frame: A DataFrame with a ``convergence_step`` column (NaN where the run did not
+            converge) and a ``steps_taken`` column (the steps the run used).
+
+    Returns:
+        A float Series, index as ``frame``'s.
+    """
+    return frame["convergence_step"].fillna(frame["steps_taken"].astype(float))

@@ -17,7 +17,7 @@ The paper's experiment, as data and functions:
 * the statistics that tell a result from luck are over *seeds* (each seed is a whole learning
   run, and single seeds' P(score) ranges widely): a Student-t interval of the mean over seeds
   per method, the paired difference with its interval, a sign test and a permutation test
-  (:mod:`priorlab.experiments.seed_stats`). The Wilson interval of the pooled games (our
+  (:mod:`priorlab.stats`). The Wilson interval of the pooled games (our
   reading of the paper's intervals) only says how well the evaluation games pin down the seeds'
   average.
 
@@ -55,11 +55,11 @@ from priorlab.envs.tag import (
     wedge_of,
 )
 from priorlab.experiments.common import Progress, ReproduceOptions, map_in_threads, quiet
-from priorlab.experiments.seed_stats import paired_permutation_test, sign_test, t_interval
 from priorlab.io import ensure_dir, write_csv, write_figure, write_json
 from priorlab.learners.linear_q import LinearQ, active_bins
 from priorlab.paper import paper_facts
 from priorlab.sampling import categorical
+from priorlab.stats import paired_permutation_test, sign_test, t_interval
 
 __all__ = [
     "Increment",
@@ -319,7 +319,7 @@ def play_games(
         ``(outcomes, steps, t)``: per-game outcome codes and lengths, and the learning step
         reached.
     """
-    from priorlab.experiments._tag_kernel import play_games as kernel
+    from priorlab.experiments.tag.kernel import play_games as kernel
 
     n_r = game.n_runners
     if w.shape != (n_r, game.n_actions, N_FEATURES):

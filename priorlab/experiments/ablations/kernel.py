@@ -6,7 +6,7 @@ The readable reference form is :func:`priorlab.experiments.ablations.run_referen
 consume the run's generator in the same order, so for the same seed they agree bit for bit
 (``tests/test_experiments_ablations.py``).
 
-The loop is the grid-world experiment's (:func:`priorlab.experiments._gridworld_kernel.run_agent`:
+The loop is the grid-world experiment's (:func:`priorlab.experiments.gridworld.kernel.run_agent`:
 act, learn by Eq. (1), replay each episode in reverse, evaluate every ``eval_every`` steps) and is
 built from that kernel's ``@njit`` pieces (:func:`evaluate_point`, :func:`p0_row`,
 :func:`mix_sources`, :func:`select_action`, :func:`learn_and_replay`,
@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from priorlab.experiments._gridworld_kernel import (
+from priorlab.experiments.gridworld.kernel import (
     evaluate_point,
     index_from_uniform,
     learn_and_replay,

@@ -23,7 +23,7 @@ running on). Runs that are not certified run the whole budget.
 
 Two forms compute the same thing: :func:`run_reference` (readable: a Gymnasium env, a
 :class:`~priorlab.learners.tabular.QLearner`, a :class:`~priorlab.ecm.Mixture`, the skills) and
-:func:`run_fast` (the numba kernel of :mod:`priorlab.experiments._gridworld_kernel`); for the
+:func:`run_fast` (the numba kernel of :mod:`priorlab.experiments.gridworld.kernel`); for the
 same seed they give exactly the same numbers.
 """
 
@@ -39,8 +39,8 @@ import pandas as pd
 
 from priorlab.ecm.mixture import SELECTION_RULES, Mixture, check_weights
 from priorlab.envs.gridworld import GridWorld, homing_map_text, map_path
-from priorlab.experiments import _gridworld_kernel as kernel
 from priorlab.experiments.common import ReproduceOptions, map_in_threads, quiet
+from priorlab.experiments.gridworld import kernel
 from priorlab.learners.tabular import QLearner
 from priorlab.sampling import uniform_argmax
 from priorlab.skills.base import Skill
@@ -271,7 +271,7 @@ def optimal_values(dist: np.ndarray, gamma: float) -> np.ndarray:
 def certified(q: np.ndarray, world: GridWorld, dist: np.ndarray, v_star: np.ndarray) -> bool:
     """Whether every greedy path from S is shortest with exact values (the stopping certificate).
 
-    Reference form of :func:`priorlab.experiments._gridworld_kernel.greedy_is_optimal`.
+    Reference form of :func:`priorlab.experiments.gridworld.kernel.greedy_is_optimal`.
     """
     m = world.model
     seen = {m.start}

@@ -14,9 +14,6 @@ rewritten.
 
 from __future__ import annotations
 
-import types
-from collections.abc import Callable
-
 import numpy as np
 from numba import njit
 
@@ -30,6 +27,7 @@ from priorlab.envs.tag import (
     sense,
     start_positions,
 )
+from priorlab.jit import compiled
 from priorlab.learners.linear_q import q_values_jit, update_jit
 from priorlab.learners.tabular import epsilon_greedy_distribution, greedy_distribution
 from priorlab.sampling import index_from_uniform
@@ -37,25 +35,10 @@ from priorlab.sampling import index_from_uniform
 __all__ = ["play_games"]
 
 
-def _compiled(func: Callable, **helpers: Callable) -> Callable:
-    """Compile a library function, its global helper functions swapped for compiled ones.
-
-    ``numba`` cannot call a plain Python function from compiled code, so a function that calls
-    ``greedy_distribution`` is compiled as a copy whose global name points at the compiled
-    helper: the same source, the same arithmetic. The copy gets its own qualified name, so its
-    on-disk compilation cache cannot be mistaken for that of another compiled copy.
-    """
-    if helpers:
-        name = func.__name__
-        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
-        func.__qualname__ = f"_tag_kernel_{name}"
-    return njit(cache=True)(func)
-
-
-_active_source = _compiled(active_source)
-_greedy = _compiled(greedy_distribution)
-_epsilon_greedy = _compiled(epsilon_greedy_distribution, greedy_distribution=_greedy)
-_index_from_uniform = _compiled(index_from_uniform)
+_active_source = compiled(active_source)
+_greedy = compiled(greedy_distribution)
+_epsilon_greedy = compiled(epsilon_greedy_distribution, greedy_distribution=_greedy, key="tag")
+_index_from_uniform = compiled(index_from_uniform)
 
 
 @njit(cache=True)
