@@ -5,10 +5,12 @@ import json
 import numpy as np
 import pytest
 
+from priorlab.envs.gridworld import GridWorld
 from priorlab.experiments import EXPERIMENTS
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import ReproduceOptions
+from priorlab.skills.bad import moved_goal_map_text
 
 SMALL = gw.paper_world("10x10", 2, 4000)
 
@@ -120,3 +122,19 @@ def test_reproduce_writes_summary(tmp_path):
             assert data[size][cond.name]["runs"] == 1
     assert (tmp_path / "ablations" / "convergence_25x25.png").exists()
     assert summary["seed"] == 0
+
+
+def test_misplaced_goal_homing_heads_for_the_wrong_goal():
+    """Learned on the moved-goal homing world, its greedy path from S ends at the wrong goal."""
+    world = GridWorld(map_text="#####\n#S..#\n#.#.#\n#..G#\n#####\n")
+    skill = ab.misplaced_goal_homing(world, (1, 3), np.random.default_rng(0), gw.GridConfig())
+    assert skill.name == "GH-WRONG"
+    target = GridWorld(map_text=moved_goal_map_text(world.map_text, (1, 3)))
+    s = target.start_state
+    for _ in range(20):
+        a = int(np.argmax(skill.q[s]))
+        if target.model.terminal[s, a]:
+            break
+        s = int(target.model.next_state[s, a])
+    x, y, _ = target.decode(int(target.model.next_state[s, a]))
+    assert (x, y) == (1, 3)

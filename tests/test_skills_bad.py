@@ -4,11 +4,10 @@ import numpy as np
 import pytest
 
 from priorlab.envs.gridworld import CCW, CW, FWD, GridWorld
-from priorlab.experiments.gridworld import GridConfig
 from priorlab.skills.bad import (
     WallSeeking,
     goal_avoiding,
-    misplaced_goal_homing,
+    misplaced_goal_world,
     moved_goal_map_text,
 )
 from priorlab.skills.gridworld import GoalHoming
@@ -70,16 +69,10 @@ def test_moved_goal_map_and_its_checks(world):
             moved_goal_map_text(world.map_text, bad)
 
 
-def test_misplaced_goal_homing_heads_for_the_wrong_goal(world):
-    """Learned on the moved-goal homing world, its greedy path from S ends at the wrong goal."""
-    skill = misplaced_goal_homing(world, (1, 3), np.random.default_rng(0), GridConfig())
-    assert skill.name == "GH-WRONG"
-    target = GridWorld(map_text=moved_goal_map_text(world.map_text, (1, 3)))
-    s = target.start_state
-    for _ in range(20):
-        a = int(np.argmax(skill.q[s]))
-        if target.model.terminal[s, a]:
-            break
-        s = int(target.model.next_state[s, a])
-    x, y, _ = target.decode(int(target.model.next_state[s, a]))
-    assert (x, y) == (1, 3)
+def test_misplaced_goal_world_moves_only_the_goal(world):
+    """The homing world of the target, G at the given cell, S and orientation kept."""
+    homing = misplaced_goal_world(world, (1, 3))
+    assert homing.goal_cell == (1, 3)
+    assert homing.start_cell == world.start_cell
+    assert homing.start_orientation == world.start_orientation
+    assert homing.map_text == moved_goal_map_text(world.map_text, (1, 3))

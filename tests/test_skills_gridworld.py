@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from priorlab.envs.gridworld import GridWorld
-from priorlab.experiments.gridworld import GridConfig, kernel, optimal_values
+from priorlab.experiments.gridworld import GridConfig, kernel, learn_goal_homing, optimal_values
 from priorlab.skills import GoalHoming, ObstacleAvoidance, load_skill
 from priorlab.skills.gridworld import oa_rule, softmax
 
@@ -72,7 +72,7 @@ def test_softmax_is_a_weak_preference_at_temperature_one():
 def homing():
     """A small homing world and GH learned on it."""
     world = GridWorld.from_text("#######\n#....G#\n#.....#\n#S....#\n#######\n")
-    return world, GoalHoming.learn(world, np.random.default_rng(3), GridConfig())
+    return world, learn_goal_homing(world, np.random.default_rng(3), GridConfig())
 
 
 def test_goal_homing_is_optimal_from_the_start(homing):

@@ -14,7 +14,7 @@ _EXPORTS = {
     "load_skill": ".gridworld",
     "WallSeeking": ".bad",
     "goal_avoiding": ".bad",
-    "misplaced_goal_homing": ".bad",
+    "misplaced_goal_world": ".bad",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

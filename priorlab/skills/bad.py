@@ -7,13 +7,12 @@ happens when they are not. These skills give poor advice on purpose, each in a d
   obstacle and, facing one, always suggests FWD, the action that strikes it (reward -1);
 * :func:`goal_avoiding` -- goal homing with its preferences reversed: the Boltzmann
   distribution of ``-Q`` (it moves *away* from G);
-* :func:`misplaced_goal_homing` -- a goal-homing skill learned, by the paper's procedure, on a
-  homing world whose goal is somewhere else (good advice for another task).
+* :func:`misplaced_goal_world` -- the homing world with its goal somewhere else: goal homing
+  learned on it by the paper's procedure is good advice for another task (the ablations learn
+  it, as the grid-world experiment learns GH).
 """
 
 from __future__ import annotations
-
-from typing import Any
 
 import numpy as np
 
@@ -21,7 +20,7 @@ from priorlab.envs.gridworld import GridWorld
 from priorlab.skills.base import Skill
 from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance, oa_rule
 
-__all__ = ["WallSeeking", "goal_avoiding", "misplaced_goal_homing", "moved_goal_map_text"]
+__all__ = ["WallSeeking", "goal_avoiding", "misplaced_goal_world", "moved_goal_map_text"]
 
 
 class WallSeeking(Skill):
@@ -110,37 +109,25 @@ def moved_goal_map_text(map_text: str, goal_cell: tuple[int, int]) -> str:
     return "\n".join("".join(r) for r in rows) + "\n"
 
 
-def misplaced_goal_homing(
-    world: GridWorld,
-    goal_cell: tuple[int, int],
-    rng: np.random.Generator,
-    config: Any = None,
-    temperature: float = 1.0,
-) -> GoalHoming:
-    """Goal homing learned for the wrong goal: good advice, for another task.
+def misplaced_goal_world(world: GridWorld, goal_cell: tuple[int, int]) -> GridWorld:
+    """The homing world of ``world`` with G moved to ``goal_cell``: another task's world.
 
-    The skill is learned exactly as the paper's GH (:meth:`GoalHoming.learn`, Sec. 4.2.2) on the
-    homing world of ``world`` with G moved to ``goal_cell``; its states are ``world``'s states.
+    Goal homing learned on it by the paper's procedure (Sec. 4.2.2, done by
+    :func:`priorlab.experiments.gridworld.learn_goal_homing`) is good advice for the wrong goal;
+    its states are ``world``'s states.
 
     Args:
         world: The target world (its size, start and start orientation are used).
         goal_cell: ``(x, y)`` of the wrong goal.
-        rng: Random generator of the learning run.
-        config: The grid-world config (``GridConfig``); default the experiment's.
-        temperature: Temperature of the resulting skill.
 
     Returns:
-        The skill, named ``"GH-WRONG"``.
+        The homing world with the goal moved.
 
     Raises:
         ValueError: If ``goal_cell`` is not a valid goal (see :func:`moved_goal_map_text`).
     """
-    text = moved_goal_map_text(world.map_text, goal_cell)
-    homing = GridWorld(
-        map_text=text,
+    return GridWorld(
+        map_text=moved_goal_map_text(world.map_text, goal_cell),
         start_orientation=world.start_orientation,
         diagonal_past_corners=world.diagonal_past_corners,
     )
-    skill = GoalHoming.learn(homing, rng, config, temperature=temperature)
-    skill.name = "GH-WRONG"
-    return skill

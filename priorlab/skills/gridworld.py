@@ -186,52 +186,6 @@ class GoalHoming(Skill):
         self.metadata = dict(metadata or {})
         self.n_actions = 3
 
-    @classmethod
-    def learn(
-        cls,
-        homing_world: GridWorld,
-        rng: np.random.Generator,
-        config: Any = None,
-        max_steps: int = 2_000_000,
-        temperature: float = 1.0,
-    ) -> GoalHoming:
-        """Learn GH on ``homing_world`` until the greedy policy is optimal from S.
-
-        The learner is the tabula rasa agent of the experiment: the tabular Q-learner with the
-        paper's replay, choosing actions by the config's ``p_0`` and selection rule (see
-        :class:`priorlab.experiments.gridworld.GridConfig`; training always uses ``alpha = 1``
-        and ``q0 <= 0``, which make the stopping check sound). It stops at the first evaluation
-        point where every greedy path from S (every way of breaking ties) is a shortest path
-        with exact values (:func:`priorlab.experiments.gridworld.learn_homing_q`).
-
-        Args:
-            homing_world: The homing world (Fig. 13).
-            rng: Random generator.
-            config: A ``GridConfig``; default ``GridConfig()``.
-            max_steps: Give up (``ValueError``) after this many learning steps.
-            temperature: Temperature of the resulting skill.
-
-        Returns:
-            The learned skill; ``metadata`` records the world, the config and the steps used.
-
-        Raises:
-            ValueError: If the greedy policy is not optimal from S within ``max_steps``.
-        """
-        from priorlab.experiments.gridworld import GridConfig, learn_homing_q
-
-        config = GridConfig() if config is None else config
-        q, steps = learn_homing_q(homing_world, rng, config, max_steps)
-        meta = {
-            "skill": "GoalHoming",
-            "homing_map": homing_world.map_text,
-            "start_orientation": homing_world.start_orientation,
-            "learning_steps": int(steps),
-            "alpha": config.alpha,
-            "gamma": config.gamma,
-            "q0": config.q0,
-        }
-        return cls(q, temperature=temperature, metadata=meta)
-
     def with_temperature(self, temperature: float) -> GoalHoming:
         """The same Q-table at another temperature."""
         return GoalHoming(self.q, temperature, self.metadata)

@@ -14,7 +14,7 @@ Conditions (:data:`CONDITIONS`; a condition's name is its key in ``summary.json`
 * the paper's mixture with fixed weights: ``TRA`` (no skill), ``OA``, ``GH``, ``OA+GH``;
 * bad advice, mixed 1:1 with the learner: ``WALL`` (:class:`~priorlab.skills.bad.WallSeeking`),
   ``AVOID`` (:func:`~priorlab.skills.bad.goal_avoiding`), ``GH-WRONG``
-  (:func:`~priorlab.skills.bad.misplaced_goal_homing`, G reflected left-right);
+  (:func:`misplaced_goal_homing`, G reflected left-right);
 * adaptive weights (:class:`~priorlab.ecm.adaptive.AdaptiveMixture`): ``ADAPT:OA+GH``,
   ``ADAPT:WALL``, ``ADAPT:AVOID``, ``ADAPT:GH-WRONG``;
 * rivals, all on OA+GH: ``REUSE`` (pi-reuse), ``ROLLIN`` (JumpStart-style roll-in), ``PRODUCT``
@@ -49,7 +49,7 @@ from priorlab.experiments.ablations import kernel as akernel
 from priorlab.experiments.common import ReproduceOptions, map_in_threads, quiet
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.learners.tabular import QLearner
-from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_homing
+from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
 
 __all__ = [
     "Condition",
@@ -58,6 +58,7 @@ __all__ = [
     "METHODS",
     "SHAPINGS",
     "wrong_goal_cell",
+    "misplaced_goal_homing",
     "prepare_world",
     "q_init_from_skill",
     "shaping_reward",
@@ -249,6 +250,40 @@ def wrong_goal_cell(world: Any) -> tuple[int, int]:
     if cell == world.start_cell or cell == world.goal_cell:
         raise ValueError(f"the reflected goal {cell} is S or G; this map has no wrong goal")
     return cell
+
+
+def misplaced_goal_homing(
+    world: Any,
+    goal_cell: tuple[int, int],
+    rng: np.random.Generator,
+    config: gw.GridConfig | None = None,
+    temperature: float = 1.0,
+) -> Any:
+    """Goal homing learned for the wrong goal (``GH-WRONG``): good advice, for another task.
+
+    The skill is learned exactly as the paper's GH
+    (:func:`priorlab.experiments.gridworld.learn_goal_homing`, Sec. 4.2.2) on the homing world
+    of ``world`` with G moved to ``goal_cell``
+    (:func:`priorlab.skills.bad.misplaced_goal_world`); its states are ``world``'s states.
+
+    Args:
+        world: The target world (its size, start and start orientation are used).
+        goal_cell: ``(x, y)`` of the wrong goal.
+        rng: Random generator of the learning run.
+        config: The grid-world config; default ``GridConfig()``.
+        temperature: Temperature of the resulting skill.
+
+    Returns:
+        The skill, named ``"GH-WRONG"``.
+
+    Raises:
+        ValueError: If ``goal_cell`` is not a valid goal.
+    """
+    skill = gw.learn_goal_homing(
+        misplaced_goal_world(world, goal_cell), rng, config, temperature=temperature
+    )
+    skill.name = "GH-WRONG"
+    return skill
 
 
 def prepare_world(

@@ -44,6 +44,7 @@ from priorlab.experiments.gridworld import kernel
 from priorlab.learners.tabular import QLearner
 from priorlab.sampling import uniform_argmax
 from priorlab.skills.base import Skill
+from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
 
 __all__ = [
     "GridConfig",
@@ -62,6 +63,7 @@ __all__ = [
     "run_reference",
     "run_fast",
     "learn_homing_q",
+    "learn_goal_homing",
     "run_experiment",
     "convergence_step",
     "convergence_table",
@@ -500,6 +502,50 @@ def learn_homing_q(
     return q, steps
 
 
+def learn_goal_homing(
+    homing_world: GridWorld,
+    rng: np.random.Generator,
+    config: GridConfig | None = None,
+    max_steps: int = 2_000_000,
+    temperature: float = 1.0,
+) -> GoalHoming:
+    """Learn the GH skill on ``homing_world`` until the greedy policy is optimal from S.
+
+    The learner is the tabula rasa agent of the experiment: the tabular Q-learner with the
+    paper's replay, choosing actions by the config's ``p_0`` and selection rule (see
+    :class:`GridConfig`; training always uses ``alpha = 1`` and ``q0 <= 0``, which make the
+    stopping check sound). It stops at the first evaluation point where every greedy path from
+    S (every way of breaking ties) is a shortest path with exact values (:func:`learn_homing_q`).
+    The skill itself is made from the learned Q table
+    (:class:`~priorlab.skills.gridworld.GoalHoming`); learning it is this experiment's job.
+
+    Args:
+        homing_world: The homing world (Fig. 13).
+        rng: Random generator.
+        config: A ``GridConfig``; default ``GridConfig()``.
+        max_steps: Give up (``ValueError``) after this many learning steps.
+        temperature: Temperature of the resulting skill.
+
+    Returns:
+        The learned skill; ``metadata`` records the world, the config and the steps used.
+
+    Raises:
+        ValueError: If the greedy policy is not optimal from S within ``max_steps``.
+    """
+    config = GridConfig() if config is None else config
+    q, steps = learn_homing_q(homing_world, rng, config, max_steps)
+    meta = {
+        "skill": "GoalHoming",
+        "homing_map": homing_world.map_text,
+        "start_orientation": homing_world.start_orientation,
+        "learning_steps": int(steps),
+        "alpha": config.alpha,
+        "gamma": config.gamma,
+        "q0": config.q0,
+    }
+    return GoalHoming(q, temperature=temperature, metadata=meta)
+
+
 def prepare(
     map_text: str,
     homing_text: str | None,
@@ -523,8 +569,6 @@ def prepare(
     Raises:
         ValueError: If a map is bad, or the homing world differs in size, S or G.
     """
-    from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
-
     world = GridWorld.from_text(map_text)
     homing = GridWorld.from_text(
         homing_text if homing_text is not None else homing_map_text(map_text)
