@@ -12,7 +12,7 @@ from typing import Protocol, TypeVar
 
 import numpy as np
 
-__all__ = ["ReproduceOptions", "Progress", "spawn_generators", "map_in_threads"]
+__all__ = ["ReproduceOptions", "Progress", "spawn_generators", "world_seeds", "map_in_threads"]
 
 _T = TypeVar("_T")
 _R = TypeVar("_R")
@@ -68,6 +68,26 @@ def quiet(message: str) -> None:
 def spawn_generators(seed: int, n: int) -> list[np.random.Generator]:
     """``n`` independent generators from one seed (``SeedSequence(seed).spawn(n)``)."""
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
+
+
+def world_seeds(
+    seed: int, world_index: int
+) -> tuple[np.random.SeedSequence, np.random.SeedSequence]:
+    """The two seed streams of one grid world: goal homing's, and the parent of its runs'.
+
+    ``SeedSequence([seed, world_index]).spawn(2)``: the grid-world experiment and the
+    ablations draw from the same streams, so that their runs of a shared condition are the
+    same runs. Spawn the second into one stream per run.
+
+    Args:
+        seed: The base seed.
+        world_index: The world's index (0 for 10x10, 1 for 25x25 in the paper's order).
+
+    Returns:
+        ``(goal_homing_seed, runs_seed)``.
+    """
+    gh_seed, runs_seed = np.random.SeedSequence([int(seed), int(world_index)]).spawn(2)
+    return gh_seed, runs_seed
 
 
 def map_in_threads(
