@@ -196,6 +196,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="gridworld only: the homing world for --map (default: --map with its interior "
         "obstacles cleared)",
     )
+    rep.add_argument(
+        "--sensitivity",
+        action="store_true",
+        help="tag only: also run the sensitivity grid of the multiplexor's settings into "
+        "DIR/tag_sensitivity/ (about 10 s per point with 4 seeds)",
+    )
+    rep.add_argument(
+        "--sensitivity-seeds",
+        type=int,
+        default=4,
+        metavar="N",
+        help="tag --sensitivity only: seeds per point of the grid (default: 4)",
+    )
     nb = sub.add_parser(
         "run-notebooks",
         help="re-execute notebooks in place so their stored outputs match the current code",
@@ -315,6 +328,10 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         parser.error("--map and --homing-map apply to the gridworld experiment only")
     if args.homing_map_file and not args.map_file:
         parser.error("--homing-map needs --map")
+    if args.sensitivity and "tag" not in names:
+        parser.error("--sensitivity applies to the tag experiment only")
+    if args.sensitivity_seeds < 1:
+        parser.error(f"--sensitivity-seeds must be >= 1; got {args.sensitivity_seeds}")
     for flag, path in (("--map", args.map_file), ("--homing-map", args.homing_map_file)):
         if path is not None and not path.is_file():
             parser.error(f"{flag} {path}: no such file")
@@ -341,6 +358,12 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         except ValueError as exc:
             parser.error(f"{name}: {exc}")
         progress(f"{name}: done, written to {args.out / name}")
+        if name == "tag" and args.sensitivity:
+            progress(f"tag sensitivity: starting ({args.sensitivity_seeds} seeds per point)")
+            load_experiment(name).reproduce_sensitivity(
+                args.out, seeds=args.sensitivity_seeds, progress=progress
+            )
+            progress(f"tag sensitivity: done, written to {args.out / 'tag_sensitivity'}")
     report = write_report(args.out)
     progress(f"report written to {report}")
     _STOP.check()

@@ -25,6 +25,8 @@ def _run(*args, cwd=None):
         (["reproduce", "mdp", "--seed", "-1"], "seed must be"),
         (["reproduce", "mdp", "--runs", "0"], "runs must be"),
         (["reproduce", "mdp", "--map", "m.txt"], "gridworld"),
+        (["reproduce", "mdp", "--sensitivity"], "tag experiment only"),
+        (["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "0"], "must be >= 1"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_code_2(args, message):
@@ -51,7 +53,7 @@ def test_help_explains_every_option():
     """--help names each option."""
     result = _run("reproduce", "--help")
     assert result.returncode == 0
-    for option in ("--out", "--seed", "--runs", "--map", "--homing-map"):
+    for option in ("--out", "--seed", "--runs", "--map", "--homing-map", "--sensitivity"):
         assert option in result.stdout
 
 
@@ -107,3 +109,21 @@ def test_report_survives_a_stale_summary(tmp_path):
     (tmp_path / "divergence").mkdir()
     (tmp_path / "divergence" / "summary.json").write_text('{"old": 1}')
     assert "rerun `priorlab reproduce divergence`" in build_report(tmp_path)
+
+
+def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch):
+    """``priorlab reproduce tag --sensitivity`` runs the tag experiment, then its grid."""
+    import types
+
+    import priorlab.cli as cli
+
+    calls = []
+    fake = types.SimpleNamespace(
+        reproduce=lambda out, options, progress: calls.append(("reproduce", out)) or {},
+        reproduce_sensitivity=lambda out, seeds, progress: calls.append(("grid", out, seeds)),
+    )
+    monkeypatch.setattr(cli, "load_experiment", lambda name: fake)
+    monkeypatch.setattr("priorlab.report.write_report", lambda out: out / "report.md")
+    args = ["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "2", "--out", str(tmp_path)]
+    assert main(args) == 0
+    assert calls == [("reproduce", tmp_path), ("grid", tmp_path, 2)]
