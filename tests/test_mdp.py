@@ -172,3 +172,91 @@ def test_undefined_values_with_gamma_one_raise():
     mdp = three_state_mdp().with_gamma(1.0)
     with pytest.raises(ValueError, match="not defined"):
         evaluate_policy(mdp, np.zeros(3, dtype=int))
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kwargs", "gamma", "expected"),
+    [
+        ("FrozenLake-v1", {}, 0.99, 0.542026),
+        ("FrozenLake-v1", {"map_name": "8x8"}, 0.99, 0.414640),
+        ("CliffWalking-v1", {}, 1.0, -13.0),
+        ("Taxi-v4", {}, 0.99, 6.32746),
+    ],
+)
+def test_from_gymnasium_gives_the_known_optimal_values(env_id, kwargs, gamma, expected):
+    """V* of Gymnasium's toy-text models, from the env's own start distribution."""
+    import gymnasium
+
+    env = gymnasium.make(env_id, **kwargs)
+    mdp = FiniteMDP.from_gymnasium(env, gamma)
+    n = env.observation_space.n
+    assert mdp.n_states == n + 1 and mdp.terminal.tolist() == [False] * n + [True]
+    starts = np.flatnonzero(env.unwrapped.initial_state_distrib)
+    v = value_iteration(mdp, tol=1e-10).v
+    assert np.mean(v[starts]) == pytest.approx(expected, abs=5e-6)
+    pi = policy_iteration(mdp, initial_policy=value_iteration(mdp, tol=1e-10).policy)
+    np.testing.assert_allclose(pi.v, v, atol=1e-6)
+
+
+def test_from_gymnasium_merges_entries_and_keeps_expected_rewards():
+    """Two entries to one s' add their probabilities; R is their weighted mean reward."""
+
+    class Tiny:
+        class observation_space:  # noqa: N801 - the attribute names of a Gymnasium env
+            n = 2
+
+        class action_space:  # noqa: N801
+            n = 1
+
+        P = {  # noqa: RUF012
+            0: {0: [(0.25, 1, 2.0, False), (0.25, 1, 4.0, False), (0.5, 0, 0.0, True)]},
+            1: {0: [(1.0, 1, 0.0, True)]},
+        }
+
+    mdp = FiniteMDP.from_gymnasium(Tiny(), 0.5)
+    np.testing.assert_allclose(mdp.P[0, 0], [0.0, 0.5, 0.5])
+    assert mdp.R[0, 0, 1] == 3.0
+    np.testing.assert_allclose(mdp.expected_reward[:, 0], [1.5, 0.0, 0.0])
+    assert mdp.state_names == ("0", "1", "end")
+
+
+def test_from_gymnasium_refuses_an_env_without_a_model():
+    """An env with no tabular model is refused by name."""
+    import gymnasium
+
+    with pytest.raises(ValueError, match="tabular model"):
+        FiniteMDP.from_gymnasium(gymnasium.make("CartPole-v1"), 0.9)
+
+
+def test_policy_iteration_from_a_given_policy_and_a_helpful_error():
+    """At gamma 1 action 0 walks into CliffWalking's wall forever; a given start policy works."""
+    import gymnasium
+
+    mdp = FiniteMDP.from_gymnasium(gymnasium.make("CliffWalking-v1"), 1.0)
+    with pytest.raises(ValueError, match="initial_policy"):
+        policy_iteration(mdp)
+    start = value_iteration(mdp).policy
+    assert policy_iteration(mdp, initial_policy=start).v[36] == pytest.approx(-13.0)
+    for bad in (np.zeros(3, dtype=int), np.full(mdp.n_states, 4), np.zeros(mdp.n_states)):
+        with pytest.raises(ValueError, match="initial_policy"):
+            policy_iteration(mdp, initial_policy=bad)
+
+
+def test_evaluate_policy_names_the_looping_states_and_evaluates_from_starts():
+    """A loop in an unvisited state is named; from start states that avoid it, V^pi is defined."""
+    # 0 -> 1 -> terminal 2; state 3 loops on itself (never visited from 0)
+    P = np.zeros((4, 1, 4))
+    P[0, 0, 1] = P[1, 0, 2] = P[2, 0, 2] = P[3, 0, 3] = 1.0
+    R = np.zeros((4, 1, 4))
+    R[0, 0, 1] = R[1, 0, 2] = -1.0
+    mdp = FiniteMDP(P, R, 1.0, terminal=np.array([False, False, True, False]))
+    policy = np.zeros(4, dtype=int)
+    with pytest.raises(ValueError, match=r"from state\(s\) 3;"):
+        evaluate_policy(mdp, policy)
+    for method in ("exact", "iterative"):
+        v = evaluate_policy(mdp, policy, method=method, start_states=[0])
+        np.testing.assert_allclose(v[:3], [-2.0, -1.0, 0.0])
+        assert np.isnan(v[3])
+    for bad in ([], [4], [0.5]):
+        with pytest.raises(ValueError, match="start_states"):
+            evaluate_policy(mdp, policy, start_states=bad)

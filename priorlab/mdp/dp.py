@@ -1,12 +1,4 @@
-"""Finite Markov decision processes as arrays, and dynamic programming on them (Sec. 2.1-2.2).
-
-The paper specifies an MDP by a finite state set S, a finite action set A, transition
-probabilities ``p(s, a, s')`` and rewards ``r(s, a, s')``. Here both are arrays indexed
-``[s, a, s']``, so that the paper's ``p(1, 0, 2)`` is ``mdp.P[1, 0, 2]``.
-
-Dynamic programming (DP) needs this model and finds the global optimum (Sec. 2.2); the
-learners in :mod:`priorlab.learners` do without it. Every Bellman formula used in the package
-lives in this module:
+"""Dynamic programming on a finite MDP (Sec. 2.1-2.2): every Bellman formula of the package.
 
 * ``Q^pi(s, a) = sum_s' p(s, a, s') (r(s, a, s') + gamma V^pi(s'))`` -- :func:`q_from_v`;
 * ``V^pi(s) = sum_a pi(a|s) Q^pi(s, a)`` solved exactly or iteratively -- :func:`evaluate_policy`;
@@ -16,12 +8,14 @@ lives in this module:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
+from priorlab.mdp.model import FiniteMDP
+
 __all__ = [
-    "FiniteMDP",
     "DPResult",
     "GreedyPolicy",
     "evaluate_policy",
@@ -32,108 +26,9 @@ __all__ = [
     "policy_matrix",
     "policy_chain",
     "stationary_distribution",
-    "three_state_mdp",
 ]
 
 _ATOL = 1e-9
-
-
-@dataclass(frozen=True)
-class FiniteMDP:
-    """A finite MDP given by arrays (Sec. 2.1).
-
-    Attributes:
-        P: Transition probabilities ``P[s, a, s'] = p(s, a, s')``, shape ``(S, A, S)``; each row
-            ``P[s, a, :]`` is a distribution.
-        R: Rewards ``R[s, a, s'] = r(s, a, s')``, shape ``(S, A, S)``.
-        gamma: Discount factor in ``(0, 1]``.
-        terminal: Boolean mask of shape ``(S,)``: states where an episode ends. A terminal state
-            must be absorbing with zero reward, so that the infinite-horizon sums stay finite.
-        state_names: Optional display names, one per state.
-        action_names: Optional display names, one per action.
-
-    Raises:
-        ValueError: If a shape is wrong, a probability is negative or not finite, a row of ``P``
-            does not sum to 1, a reward is not finite, ``gamma`` is outside ``(0, 1]``, or a
-            terminal state is not absorbing with zero reward.
-    """
-
-    P: np.ndarray
-    R: np.ndarray
-    gamma: float
-    terminal: np.ndarray | None = None
-    state_names: tuple[str, ...] = field(default=())
-    action_names: tuple[str, ...] = field(default=())
-
-    def __post_init__(self) -> None:
-        P = np.asarray(self.P, dtype=float)
-        R = np.asarray(self.R, dtype=float)
-        if P.ndim != 3 or P.shape[0] != P.shape[2] or P.shape[0] == 0 or P.shape[1] == 0:
-            raise ValueError(f"P must have shape (S, A, S) with S, A >= 1; got shape {P.shape}")
-        if R.shape != P.shape:
-            raise ValueError(f"R must have the same shape as P {P.shape}; got shape {R.shape}")
-        if not np.all(np.isfinite(P)) or np.any(P < 0):
-            s, a, s2 = np.argwhere(~np.isfinite(P) | (P < 0))[0]
-            raise ValueError(
-                f"P[{s}, {a}, {s2}] = {P[s, a, s2]} is not a probability (must be finite and >= 0)"
-            )
-        sums = P.sum(axis=2)
-        bad = np.argwhere(np.abs(sums - 1.0) > 1e-8)
-        if bad.size:
-            s, a = bad[0]
-            raise ValueError(f"row P[{s}, {a}, :] sums to {sums[s, a]:.6g}, expected 1")
-        if not np.all(np.isfinite(R)):
-            s, a, s2 = np.argwhere(~np.isfinite(R))[0]
-            raise ValueError(f"R[{s}, {a}, {s2}] = {R[s, a, s2]} is not finite")
-        gamma = float(self.gamma)
-        if not (0.0 < gamma <= 1.0):
-            raise ValueError(f"gamma must lie in (0, 1]; got {self.gamma}")
-        n_states, n_actions = P.shape[:2]
-        if self.terminal is None:
-            terminal = np.zeros(n_states, dtype=bool)
-        else:
-            terminal = np.asarray(self.terminal, dtype=bool)
-            if terminal.shape != (n_states,):
-                raise ValueError(
-                    f"terminal must have shape ({n_states},); got {np.shape(self.terminal)}"
-                )
-        for s in np.flatnonzero(terminal):
-            if not np.allclose(P[s, :, s], 1.0) or np.any(R[s] != 0):
-                raise ValueError(f"terminal state {s} must be absorbing with zero reward")
-        for name, names, n in (
-            ("state_names", self.state_names, n_states),
-            ("action_names", self.action_names, n_actions),
-        ):
-            if names and len(names) != n:
-                raise ValueError(f"{name} must have {n} entries; got {len(names)}")
-        P.setflags(write=False)
-        R.setflags(write=False)
-        terminal.setflags(write=False)
-        object.__setattr__(self, "P", P)
-        object.__setattr__(self, "R", R)
-        object.__setattr__(self, "gamma", gamma)
-        object.__setattr__(self, "terminal", terminal)
-        object.__setattr__(self, "state_names", tuple(self.state_names))
-        object.__setattr__(self, "action_names", tuple(self.action_names))
-
-    @property
-    def n_states(self) -> int:
-        """Number of states ``|S|``."""
-        return self.P.shape[0]
-
-    @property
-    def n_actions(self) -> int:
-        """Number of actions ``|A|``."""
-        return self.P.shape[1]
-
-    @property
-    def expected_reward(self) -> np.ndarray:
-        """Expected one-step reward ``sum_s' p(s, a, s') r(s, a, s')``, shape ``(S, A)``."""
-        return np.einsum("ijk,ijk->ij", self.P, self.R)
-
-    def with_gamma(self, gamma: float) -> FiniteMDP:
-        """Return the same MDP with another discount factor."""
-        return FiniteMDP(self.P, self.R, gamma, self.terminal, self.state_names, self.action_names)
 
 
 @dataclass(frozen=True)
@@ -273,12 +168,34 @@ def q_from_v(mdp: FiniteMDP, v: np.ndarray) -> np.ndarray:
     return np.einsum("ijk,ijk->ij", mdp.P, mdp.R + mdp.gamma * v[None, None, :])
 
 
+def _reachable(P_pi: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Mask of the states reachable from ``start`` (a mask) in the chain ``P_pi``."""
+    seen = start.copy()
+    frontier = start.copy()
+    while frontier.any():
+        frontier = (P_pi[frontier] > 0).any(axis=0) & ~seen
+        seen |= frontier
+    return seen
+
+
+def _never_ending(mdp: FiniteMDP, P_pi: np.ndarray, states: np.ndarray) -> np.ndarray:
+    """The states of the mask ``states`` from which the chain never reaches a terminal state."""
+    ends = mdp.terminal.copy()
+    while True:
+        more = ~ends & (P_pi[:, ends].sum(axis=1) > 0)
+        if not more.any():
+            break
+        ends |= more
+    return np.flatnonzero(states & ~ends)
+
+
 def evaluate_policy(
     mdp: FiniteMDP,
     policy: np.ndarray,
     method: str = "exact",
     tol: float = 1e-12,
     max_iterations: int = 100_000,
+    start_states: Sequence[int] | None = None,
 ) -> np.ndarray:
     """Compute ``V^pi`` of a policy (Sec. 2.1).
 
@@ -286,25 +203,55 @@ def evaluate_policy(
     Bellman expectation backup ``V <- r_pi + gamma P_pi V`` until the largest change is below
     ``tol``. Both give the same values; the notebook shows why.
 
+    At ``gamma = 1`` a value is defined only where the policy ends an episode for sure. A
+    policy that loops forever in some state the agent never visits need not spoil the others:
+    with ``start_states`` only the states reachable from them under the policy are evaluated.
+
     Args:
         mdp: The MDP.
         policy: A deterministic ``(S,)`` or stochastic ``(S, A)`` policy.
         method: ``"exact"`` or ``"iterative"``.
         tol: Stopping tolerance of the iterative method.
         max_iterations: Sweep limit of the iterative method.
+        start_states: Evaluate only the states reachable from these (default: all states).
 
     Returns:
-        ``V^pi``, shape ``(S,)``. Use :func:`q_from_v` for ``Q^pi``.
+        ``V^pi``, shape ``(S,)``; NaN for the states not reachable from ``start_states``. Use
+        :func:`q_from_v` for ``Q^pi``.
 
     Raises:
-        ValueError: If the method is unknown, the policy is malformed, the values are not
-            defined (``gamma = 1`` and the policy never ends), or iteration does not converge.
+        ValueError: If the method is unknown, the policy or a start state is malformed, the
+            values are not defined (``gamma = 1`` and the policy never ends from some state:
+            the message names them), or iteration does not converge.
     """
+    if method not in ("exact", "iterative"):
+        raise ValueError(f"method must be 'exact' or 'iterative'; got {method!r}")
     P_pi, r_pi = policy_chain(mdp, policy)
     S = mdp.n_states
+    if start_states is None:
+        evaluated = np.ones(S, dtype=bool)
+    else:
+        starts = np.asarray(start_states)
+        if starts.ndim != 1 or starts.size == 0 or starts.dtype.kind not in "iu":
+            raise ValueError(
+                f"start_states must be a non-empty list of states; got {start_states!r}"
+            )
+        if np.any(starts < 0) or np.any(starts >= S):
+            raise ValueError(f"start_states must lie in 0..{S - 1}; got {starts.tolist()}")
+        mask = np.zeros(S, dtype=bool)
+        mask[starts] = True
+        evaluated = _reachable(P_pi, mask)
+    v = np.where(evaluated, 0.0, np.nan)
+    live = evaluated & ~mdp.terminal
+    if mdp.gamma == 1.0:
+        loops = _never_ending(mdp, P_pi, live)
+        if loops.size:
+            shown = ", ".join(str(s) for s in loops[:10]) + (", ..." if loops.size > 10 else "")
+            raise ValueError(
+                "V^pi is not defined: with gamma = 1 this policy never reaches a terminal state "
+                f"from state(s) {shown}; evaluate from start_states that do not reach them"
+            )
     if method == "exact":
-        live = ~mdp.terminal
-        v = np.zeros(S)
         system = np.eye(int(live.sum())) - mdp.gamma * P_pi[np.ix_(live, live)]
         if np.linalg.cond(system) > 1e12:
             raise ValueError(
@@ -312,15 +259,16 @@ def evaluate_policy(
             )
         v[live] = np.linalg.solve(system, r_pi[live])
         return v
-    if method == "iterative":
-        v = np.zeros(S)
-        for _ in range(max_iterations):
-            v_new = r_pi + mdp.gamma * P_pi @ v
-            if np.max(np.abs(v_new - v)) < tol:
-                return v_new
-            v = v_new
-        raise ValueError(f"iterative evaluation did not converge in {max_iterations} sweeps")
-    raise ValueError(f"method must be 'exact' or 'iterative'; got {method!r}")
+    # The states reachable from the start form a closed chain: iterate on it alone.
+    w = np.zeros(int(evaluated.sum()))
+    P_sub, r_sub = P_pi[np.ix_(evaluated, evaluated)], r_pi[evaluated]
+    for _ in range(max_iterations):
+        w_new = r_sub + mdp.gamma * P_sub @ w
+        if np.max(np.abs(w_new - w)) < tol:
+            v[evaluated] = w_new
+            return v
+        w = w_new
+    raise ValueError(f"iterative evaluation did not converge in {max_iterations} sweeps")
 
 
 def greedy_policy(q: np.ndarray, tol: float = _ATOL) -> GreedyPolicy:
@@ -370,27 +318,54 @@ def value_iteration(mdp: FiniteMDP, tol: float = 1e-12, max_iterations: int = 10
     raise ValueError(f"value iteration did not converge in {max_iterations} sweeps")
 
 
-def policy_iteration(mdp: FiniteMDP, max_iterations: int = 10_000) -> DPResult:
+def policy_iteration(
+    mdp: FiniteMDP, max_iterations: int = 10_000, initial_policy: np.ndarray | None = None
+) -> DPResult:
     """Policy iteration: evaluate exactly, improve greedily, until the policy is stable (Sec. 2.2).
 
-    Starts from the policy that always takes action 0. An improvement step changes the action
-    in a state only where another action is better by more than a tolerance, so the method
-    stops even when several actions are optimal.
+    Starts from ``initial_policy``, by default the policy that always takes action 0. At
+    ``gamma = 1`` the start must reach a terminal state from every state, or its values are
+    not defined: give one that does (for example the greedy policy of a value-iteration run),
+    since action 0 often does not (it walks into a wall of CliffWalking forever). An
+    improvement step changes the action in a state only where another action is better by more
+    than a tolerance, so the method stops even when several actions are optimal.
 
     Args:
         mdp: The MDP.
         max_iterations: Improvement-step limit.
+        initial_policy: Deterministic starting policy, one action per state, shape ``(S,)``.
 
     Returns:
         ``V*``, ``Q*``, ``pi*`` and the number of improvement steps.
 
     Raises:
-        ValueError: If the starting policy has undefined values (``gamma = 1`` without an end),
-            or the policy is not stable within ``max_iterations`` steps.
+        ValueError: If ``initial_policy`` is malformed, the starting policy has undefined values
+            (``gamma = 1`` without an end), or the policy is not stable within
+            ``max_iterations`` steps.
     """
-    policy = np.zeros(mdp.n_states, dtype=int)
+    if initial_policy is None:
+        policy = np.zeros(mdp.n_states, dtype=int)
+    else:
+        policy = np.asarray(initial_policy)
+        if (
+            policy.shape != (mdp.n_states,)
+            or policy.dtype.kind not in "iu"
+            or np.any(policy < 0)
+            or np.any(policy >= mdp.n_actions)
+        ):
+            raise ValueError(
+                f"initial_policy must be {mdp.n_states} integer actions in 0..{mdp.n_actions - 1}; "
+                f"got shape {policy.shape}, dtype {policy.dtype}"
+            )
+        policy = policy.astype(int)
     for step in range(1, max_iterations + 1):
-        v = evaluate_policy(mdp, policy)
+        try:
+            v = evaluate_policy(mdp, policy)
+        except ValueError as exc:
+            raise ValueError(
+                f"{exc}. policy_iteration needs an initial_policy whose values are defined, "
+                "for example value_iteration(mdp).policy"
+            ) from None
         q = q_from_v(mdp, v)
         current = q[np.arange(mdp.n_states), policy]
         better = q.max(axis=1) > current + 1e-10
@@ -398,62 +373,3 @@ def policy_iteration(mdp: FiniteMDP, max_iterations: int = 10_000) -> DPResult:
             return DPResult(v, q, policy, step)
         policy = np.where(better, np.argmax(q, axis=1), policy)
     raise ValueError(f"policy iteration did not stabilise in {max_iterations} steps")
-
-
-def three_state_mdp(
-    gamma: float = 0.9, travel_success: float = 0.9, push_success: float = 0.8
-) -> FiniteMDP:
-    """A three-state, two-action MDP for the paper's Figure 2 -- our design, not the paper's.
-
-    The paper shows "a three-state MDP with two actions in each state" but its figure is not in
-    the text, so this one is ours. It is built to teach: it contains the paper's two worked
-    examples (``p(1, 0, 2)`` and ``r(2, 1, 0)``, Sec. 2.1), stochastic transitions, and a
-    delayed reward, so that the optimal policy changes with ``gamma``.
-
-    ============  =========================  ==========================================
-    state         action 0                   action 1
-    ============  =========================  ==========================================
-    0 "home"      "rest": stay, r = +1       "travel": to 1 w.p. ``travel_success``
-                                             (else stay), r = 0
-    1 "road"      "push on": to 2 w.p.       "go back": to 0, r = 0
-                  ``push_success``, r = 0;
-                  else slip to 0, r = -1
-    2 "summit"    "linger": stay, r = +1     "cash in": to 0, r = +10
-    ============  =========================  ==========================================
-
-    With the defaults and ``gamma = 0.9`` the optimal policy is travel, push on, cash in; with a
-    short enough horizon (a small ``gamma``) resting at home is optimal instead.
-
-    Args:
-        gamma: Discount factor in ``(0, 1)``.
-        travel_success: Probability that "travel" reaches the road (1 makes it deterministic).
-        push_success: Probability that "push on" reaches the summit (1 makes it deterministic).
-
-    Returns:
-        The MDP.
-
-    Raises:
-        ValueError: If a probability is outside ``[0, 1]`` or ``gamma`` outside ``(0, 1]``.
-    """
-    for name, value in (("travel_success", travel_success), ("push_success", push_success)):
-        if not 0.0 <= value <= 1.0:
-            raise ValueError(f"{name} must lie in [0, 1]; got {value}")
-    P = np.zeros((3, 2, 3))
-    R = np.zeros((3, 2, 3))
-    P[0, 0, 0] = 1.0
-    R[0, 0, 0] = 1.0
-    P[0, 1, 1], P[0, 1, 0] = travel_success, 1.0 - travel_success
-    P[1, 0, 2], P[1, 0, 0] = push_success, 1.0 - push_success
-    R[1, 0, 0] = -1.0
-    P[1, 1, 0] = 1.0
-    P[2, 0, 2] = 1.0
-    R[2, 0, 2] = 1.0
-    P[2, 1, 0] = 1.0
-    R[2, 1, 0] = 10.0
-    return FiniteMDP(
-        P,
-        R,
-        gamma,
-        state_names=("home", "road", "summit"),
-        action_names=("rest / push on / linger", "travel / go back / cash in"),
-    )
