@@ -14,8 +14,11 @@ are left.
 from __future__ import annotations
 
 import argparse
+import os
 import signal
+import stat
 import sys
+import tempfile
 import threading
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -160,7 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rep.add_argument(
         "--out",
-        type=Path,
+        type=_out_dir,
         default=Path("results"),
         metavar="DIR",
         help="output folder (default: results/, created if missing)",
@@ -316,9 +319,64 @@ def _course(args: argparse.Namespace) -> int:
     return 0
 
 
-def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+def _out_dir(text: str) -> Path:
+    """``--out``: a folder path, not the empty string."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a folder; got ''")
+    return Path(text)
+
+
+def _check_input(flag: str, path: Path) -> str | None:
+    """Why ``path`` cannot be read as an input file, or ``None`` if it can."""
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        return "no such file" if not path.is_symlink() else "a dangling symbolic link"
+    except OSError as exc:
+        return exc.strerror or str(exc)  # e.g. a symbolic link loop
+    if stat.S_ISDIR(info.st_mode):
+        return "is a folder, not a file"
+    if not stat.S_ISREG(info.st_mode):
+        return "is not a regular file (a FIFO, device or socket)"
+    if not os.access(path, os.R_OK):
+        return "permission denied"
+    return None
+
+
+def _cannot_write(path: Path | str, exc: OSError) -> str:
+    """The one line for an OS error of a write."""
+    return f"cannot write {exc.filename or path}: {exc.strerror or exc}"
+
+
+def _check_outputs(out: Path, folders: list[str]) -> None:
+    """Check, before any computation, that every folder and fixed file of the run can be written.
+
+    Makes ``out`` and ``out/NAME`` for each experiment, writes and removes a probe file in each,
+    and refuses a folder where ``report.md`` or a ``summary.json`` must go.
+
+    Raises:
+        ValueError: Naming the path and the reason (the CLI prints it as one line).
+    """
     from priorlab.io import ensure_dir
-    from priorlab.report import write_report
+
+    paths = [out, *(out / name for name in folders)]
+    for folder in paths:
+        try:
+            if folder.is_symlink() and not folder.exists():
+                raise ValueError(f"cannot write {folder}: a dangling symbolic link")
+            ensure_dir(folder)
+            fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
+            os.close(fd)
+            os.unlink(probe)
+        except OSError as exc:
+            raise ValueError(_cannot_write(folder, exc)) from None
+    for target in [out / "report.md", *(out / name / "summary.json" for name in folders)]:
+        if target.is_dir():
+            raise ValueError(f"cannot write {target}: it is a folder")
+
+
+def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from priorlab.io import folder_lock, remove_stale_temporaries
 
     names = args.experiments or list(EXPERIMENTS)
     unknown = [n for n in names if n not in EXPERIMENTS]
@@ -333,8 +391,17 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     if args.sensitivity_seeds < 1:
         parser.error(f"--sensitivity-seeds must be >= 1; got {args.sensitivity_seeds}")
     for flag, path in (("--map", args.map_file), ("--homing-map", args.homing_map_file)):
-        if path is not None and not path.is_file():
-            parser.error(f"{flag} {path}: no such file")
+        problem = None if path is None else _check_input(flag, path)
+        if problem:
+            parser.error(f"{flag} {path}: {problem}")
+    if not args.out.is_absolute():
+        try:
+            os.getcwd()
+        except FileNotFoundError:
+            parser.error(
+                "the current folder no longer exists; cd elsewhere or give --out a full path"
+            )
+    folders = names + (["tag_sensitivity"] if args.sensitivity else [])
     try:
         options = ReproduceOptions(
             seed=args.seed,
@@ -342,9 +409,29 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
             map_file=args.map_file,
             homing_map_file=args.homing_map_file,
         )
-        ensure_dir(args.out)
+        _check_outputs(args.out, folders)
     except ValueError as exc:
         parser.error(str(exc))
+    try:
+        with folder_lock(args.out):
+            remove_stale_temporaries(args.out)
+            _run(args, names, options, parser)
+    except ValueError as exc:  # the folder is held by another run
+        parser.error(str(exc))
+    except OSError as exc:  # a disk that fills up, a folder made read-only meanwhile
+        parser.error(_cannot_write(args.out, exc))
+    return 0
+
+
+def _run(
+    args: argparse.Namespace,
+    names: list[str],
+    options: ReproduceOptions,
+    parser: argparse.ArgumentParser,
+) -> None:
+    """Run the experiments ``names`` into ``args.out``, then write the report."""
+    from priorlab.report import write_report
+
     printer = StderrProgress()
 
     def progress(message: str) -> None:
@@ -367,7 +454,6 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     report = write_report(args.out)
     progress(f"report written to {report}")
     _STOP.check()
-    return 0
 
 
 def _run_notebooks(args: argparse.Namespace) -> int:

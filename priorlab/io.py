@@ -1,19 +1,60 @@
-"""Atomic output: every file is written to a temporary name beside it, then renamed.
+"""Safe output: atomic files, JSON that always serialises, one run per output folder.
 
-An interrupted ``priorlab reproduce`` therefore never leaves a half-written CSV, JSON or PNG
-that a notebook would read as complete: a file either has its old content or its new one.
+* Every file is written to a temporary name beside it (``.NAME.XXXXXXXX.tmp``), then renamed,
+  so an interrupted ``priorlab reproduce`` never leaves a half-written CSV, JSON or PNG that a
+  notebook would read as complete: a file either has its old content or its new one. Its mode
+  follows the umask, as any file the user makes (``0644`` under the usual ``022``).
+* :func:`write_json` writes numpy scalars and arrays as plain numbers and lists.
+* :func:`folder_lock` lets one run at a time write into a folder: a second run refuses at once,
+  naming the process that holds it, instead of mixing its files with the first one's.
+* :func:`remove_stale_temporaries` removes the temporary files of a run that was killed
+  (SIGKILL, a power cut) before it could clean up.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
 
-__all__ = ["atomic_write", "write_text", "write_json", "write_csv", "write_figure", "ensure_dir"]
+import numpy as np
+
+__all__ = [
+    "atomic_write",
+    "write_text",
+    "write_json",
+    "write_csv",
+    "write_figure",
+    "ensure_dir",
+    "folder_lock",
+    "remove_stale_temporaries",
+    "LOCK_NAME",
+]
+
+#: The lock file :func:`folder_lock` keeps in an output folder (it holds the owner's process id).
+LOCK_NAME = ".priorlab.lock"
+
+#: The name of a temporary file of :func:`atomic_write` (``tempfile.mkstemp``'s 8 characters).
+_TEMPORARY = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp$")
+
+
+def _umask() -> int:
+    """The process's umask, read without changing it where the system allows."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def ensure_dir(path: Path) -> Path:
@@ -45,6 +86,7 @@ def atomic_write(path: Path, write: Callable[[IO[Any]], None], binary: bool = Fa
     ensure_dir(path.parent)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a result file follows the umask
         with os.fdopen(
             fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})
         ) as f:
@@ -63,9 +105,29 @@ def write_text(path: Path, text: str) -> Path:
     return atomic_write(path, lambda f: f.write(text))
 
 
+def _plain(value: Any) -> Any:
+    """A numpy scalar or array, or a path, as the plain value JSON can hold."""
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"{type(value).__name__} is not JSON serializable")
+
+
 def write_json(path: Path, data: Any) -> Path:
-    """Write JSON atomically (indented, keys in the order given, trailing newline)."""
-    return write_text(path, json.dumps(data, indent=2) + "\n")
+    """Write JSON atomically (indented, keys in the order given, trailing newline).
+
+    numpy scalars and arrays are written as plain numbers and lists, paths as strings. The
+    text is made before the file is opened, so a value that cannot be written leaves the old
+    file as it was.
+    """
+    return write_text(path, json.dumps(data, indent=2, default=_plain) + "\n")
 
 
 def write_csv(path: Path, frame: Any) -> Path:
@@ -81,3 +143,66 @@ def write_figure(path: Path, fig: Any, dpi: int = 120) -> Path:
         return atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=dpi), binary=True)
     finally:
         plt.close(fig)
+
+
+@contextmanager
+def folder_lock(folder: Path) -> Iterator[Path]:
+    """Hold the output folder for this process: one ``priorlab reproduce`` at a time writes there.
+
+    The lock is an advisory ``flock`` on ``folder/.priorlab.lock``, which records the holder's
+    process id; the system releases it when the process ends, however it ends, so a killed
+    run never leaves the folder locked. On a system without ``fcntl`` (Windows) nothing is
+    locked.
+
+    Args:
+        folder: The output folder (it must exist).
+
+    Yields:
+        The lock file's path.
+
+    Raises:
+        ValueError: If another process holds the folder (the message names its process id).
+    """
+    path = Path(folder) / LOCK_NAME
+    try:
+        import fcntl
+    except ImportError:  # Windows: no advisory locks
+        yield path
+        return
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666 & ~_umask())
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
+            raise ValueError(
+                f"output folder {folder} is in use by another priorlab run (process {holder}); "
+                "wait for it to finish or choose another --out"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+        yield path
+    finally:
+        os.close(fd)  # closing releases the lock
+
+
+def remove_stale_temporaries(folder: Path) -> list[Path]:
+    """Remove the temporary files that killed runs left in ``folder`` and its sub-folders.
+
+    Only names :func:`atomic_write` makes (``.NAME.XXXXXXXX.tmp``) are removed; call it while
+    holding :func:`folder_lock`, so that no running write loses its file.
+
+    Args:
+        folder: The output folder.
+
+    Returns:
+        The files removed.
+    """
+    removed = []
+    folder = Path(folder)
+    for candidate in [folder, *(p for p in folder.iterdir() if p.is_dir() and not p.is_symlink())]:
+        for entry in candidate.iterdir():
+            if _TEMPORARY.match(entry.name) and entry.is_file() and not entry.is_symlink():
+                entry.unlink(missing_ok=True)
+                removed.append(entry)
+    return removed

@@ -39,17 +39,34 @@ def build_report(out_dir: Path) -> str:
         found = True
         try:
             summary = json.loads(summary_path.read_text(encoding="utf-8"))
+            if not isinstance(summary, dict):
+                raise ValueError(f"expected a JSON object, got a {type(summary).__name__}")
             section = load_experiment(name).report_section(summary, paper)
-        except (KeyError, TypeError, ValueError) as exc:
-            # A summary.json left in the folder by an older priorlab lacks what this one reads.
+        except (
+            OSError,
+            RecursionError,
+            ArithmeticError,
+            LookupError,
+            TypeError,
+            ValueError,
+            AttributeError,
+        ) as exc:
+            # A summary.json left by an older priorlab, or not written by priorlab at all,
+            # lacks what this version reads: the report says so and goes on.
             section = (
                 f"## {name}\n\n`{summary_path}` could not be read by this version of priorlab "
-                f"({type(exc).__name__}: {exc}); rerun `priorlab reproduce {name}`.\n"
+                f"({type(exc).__name__}: {_short(exc)}); rerun `priorlab reproduce {name}`.\n"
             )
         parts.append(section.rstrip() + "\n")
     if not found:
         parts.append("No experiment has been run into this folder yet.\n")
     return "\n".join(parts)
+
+
+def _short(exc: BaseException, limit: int = 200) -> str:
+    """The first ``limit`` characters of an exception's message, on one line."""
+    text = " ".join(str(exc).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def write_report(out_dir: Path) -> Path:

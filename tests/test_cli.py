@@ -127,3 +127,107 @@ def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch):
     args = ["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "2", "--out", str(tmp_path)]
     assert main(args) == 0
     assert calls == [("reproduce", tmp_path), ("grid", tmp_path, 2)]
+
+
+def _one_line_error(result, message):
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
+    assert lines[0].startswith("priorlab: error: ") and message in lines[0], lines[0]
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda d: "", "must name a folder"),
+        (lambda d: "/proc/x", "cannot write /proc/x"),
+        (lambda d: "/sys/kernel/priorlab-x", "cannot write /sys/kernel/priorlab-x"),
+        (
+            lambda d: (d / "dangling").symlink_to(d / "nowhere") or d / "dangling",
+            "a dangling symbolic link",
+        ),
+        (lambda d: (d / "loop").symlink_to(d / "loop") or d / "loop" / "out", "symbolic links"),
+        (lambda d: d / ("n" * 300), "File name too long"),
+        (
+            lambda d: (d / "o" / "report.md").mkdir(parents=True) or d / "o",
+            "report.md: it is a folder",
+        ),
+        (
+            lambda d: (d / "o" / "mdp" / "summary.json").mkdir(parents=True) or d / "o",
+            "summary.json: it is a folder",
+        ),
+    ],
+)
+def test_unwritable_outputs_are_refused_before_any_work(tmp_path, make, message):
+    """Every path the run writes is checked first; an OS error is one line with exit code 2."""
+    out = make(tmp_path)
+    result = _run("reproduce", "mdp", "--out", str(out))
+    _one_line_error(result, message)
+    assert "mdp: starting" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda d: d, "is a folder, not a file"),
+        (lambda d: (d / "loop").symlink_to(d / "loop") or d / "loop", "symbolic links"),
+        (
+            lambda d: (d / "dangling").symlink_to(d / "nowhere") or d / "dangling",
+            "dangling symbolic link",
+        ),
+        (lambda d: d / "missing.txt", "no such file"),
+    ],
+)
+def test_map_paths_that_are_not_files_say_what_they_are(tmp_path, make, message):
+    """A map that is a folder, a loop or a dangling link is not reported as 'does not exist'."""
+    result = _run(
+        "reproduce", "gridworld", "--map", str(make(tmp_path)), "--out", str(tmp_path / "out")
+    )
+    _one_line_error(result, message)
+
+
+def test_a_fifo_map_is_refused_without_blocking(tmp_path):
+    """A FIFO given as a map is refused at once (reading it would wait forever)."""
+    import os
+
+    fifo = tmp_path / "map.fifo"
+    os.mkfifo(fifo)
+    result = _run("reproduce", "gridworld", "--map", str(fifo), "--out", str(tmp_path / "o"))
+    _one_line_error(result, "not a regular file")
+
+
+def test_deleted_working_folder(tmp_path):
+    """Run from a folder that was deleted: one line saying so."""
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    script = (
+        "import os, sys; os.chdir(sys.argv[1]); os.rmdir(sys.argv[1]); "
+        "from priorlab.cli import main; sys.exit(main(['reproduce', 'mdp']))"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", script, str(gone)], capture_output=True, text=True
+    )
+    _one_line_error(result, "the current folder no longer exists")
+
+
+def test_a_second_run_on_the_same_folder_is_refused_at_once(tmp_path):
+    """While a run holds --out, another is refused naming its process; stale temporaries go.
+
+    The temporaries a killed run left are removed when the next run starts.
+    """
+    import os
+
+    from priorlab.io import folder_lock
+
+    out = tmp_path / "out"
+    out.mkdir()
+    with folder_lock(out):
+        result = _run("reproduce", "mdp", "--out", str(out))
+    _one_line_error(result, f"in use by another priorlab run (process {os.getpid()})")
+    assert not (out / "mdp" / "summary.json").exists()
+    (out / "mdp").mkdir(exist_ok=True)
+    stale = out / "mdp" / ".summary.json.x1y2z3w4.tmp"
+    stale.write_text("{")
+    result = _run("reproduce", "divergence", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    assert not stale.exists()

@@ -37,3 +37,91 @@ def test_output_folder_that_is_a_file(tmp_path):
     blocker.write_text("not a folder")
     with pytest.raises(ValueError, match="is a file"):
         ensure_dir(blocker / "mdp")
+
+
+@pytest.mark.parametrize("mask", [0o022, 0o077, 0o002])
+def test_files_follow_the_umask(tmp_path, mask):
+    """A written file has the mode any new file gets (0644 under 022), replacing one too."""
+    import os
+
+    old = os.umask(mask)
+    try:
+        path = tmp_path / "summary.json"
+        write_json(path, {"a": 1})
+        assert path.stat().st_mode & 0o777 == 0o666 & ~mask
+        path.chmod(0o600)
+        write_json(path, {"a": 2})
+        assert path.stat().st_mode & 0o777 == 0o666 & ~mask
+    finally:
+        os.umask(old)
+
+
+def test_json_takes_numpy_values_and_keeps_the_old_file_on_failure(tmp_path):
+    """numpy scalars and arrays are written plainly; an unwritable value leaves no file."""
+    import numpy as np
+
+    path = tmp_path / "summary.json"
+    write_json(
+        path,
+        {
+            "seed": np.int64(3),
+            "x": np.float32(0.5),
+            "ok": np.bool_(True),
+            "v": np.arange(2),
+            "p": tmp_path,
+        },
+    )
+    assert json.loads(path.read_text()) == {
+        "seed": 3,
+        "x": 0.5,
+        "ok": True,
+        "v": [0, 1],
+        "p": str(tmp_path),
+    }
+    with pytest.raises(TypeError, match="object is not JSON serializable"):
+        write_json(path, {"seed": object()})
+    assert json.loads(path.read_text())["seed"] == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.json"]
+
+
+def test_folder_lock_refuses_a_second_holder_naming_the_first(tmp_path):
+    """While one process holds the folder, another is refused at once with the holder's pid."""
+    import os
+    import subprocess
+    import sys
+
+    from priorlab.io import LOCK_NAME, folder_lock
+
+    probe = (
+        "import sys\nfrom priorlab.io import folder_lock\n"
+        "try:\n    with folder_lock(sys.argv[1]):\n        print('got it')\n"
+        "except ValueError as exc:\n    print(exc)\n"
+    )
+    with folder_lock(tmp_path):
+        assert (tmp_path / LOCK_NAME).read_text().strip() == str(os.getpid())
+        out = subprocess.run(
+            [sys.executable, "-c", probe, str(tmp_path)], capture_output=True, text=True, check=True
+        ).stdout
+        assert f"in use by another priorlab run (process {os.getpid()})" in out
+    out = subprocess.run(
+        [sys.executable, "-c", probe, str(tmp_path)], capture_output=True, text=True, check=True
+    ).stdout
+    assert out.strip() == "got it"
+
+
+def test_stale_temporaries_are_removed_and_nothing_else(tmp_path):
+    """Only names atomic_write makes go: in the folder and one level down."""
+    from priorlab.io import remove_stale_temporaries
+
+    (tmp_path / "mdp").mkdir()
+    stale = [tmp_path / ".report.md.k2j4_x9a.tmp", tmp_path / "mdp" / ".summary.json.abcd1234.tmp"]
+    kept = [
+        tmp_path / "notes.tmp",
+        tmp_path / ".x.tmp",
+        tmp_path / "mdp" / "summary.json",
+        tmp_path / "mdp" / ".summary.json.ABCD1234.tmp",
+    ]
+    for p in stale + kept:
+        p.write_text("x")
+    assert sorted(remove_stale_temporaries(tmp_path)) == sorted(stale)
+    assert all(p.exists() for p in kept) and not any(p.exists() for p in stale)

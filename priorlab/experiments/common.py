@@ -2,20 +2,55 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol, TypeVar
+from typing import Any, Protocol, TypeVar
 
 import numpy as np
 
-__all__ = ["ReproduceOptions", "Progress", "spawn_generators", "world_seeds", "map_in_threads"]
+__all__ = [
+    "MAX_RUNS",
+    "check_seed",
+    "ReproduceOptions",
+    "Progress",
+    "spawn_generators",
+    "world_seeds",
+    "map_in_threads",
+]
 
 _T = TypeVar("_T")
 _R = TypeVar("_R")
+
+
+#: The most independent runs per condition ``priorlab reproduce --runs`` accepts: each is a
+#: learning run of up to 3,000,000 steps (25x25 grid world), so 1,000 of them take about a day
+#: on two cores and hold every evaluation row in memory; more is a typo, not an experiment.
+MAX_RUNS = 1000
+
+
+def check_seed(seed: Any, name: str = "seed") -> int:
+    """A seed as a Python ``int``: any integer type (``np.int64`` too), >= 0.
+
+    Args:
+        seed: The value given.
+        name: Its name, for the message.
+
+    Returns:
+        ``int(seed)``.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer (a bool, float, string or ``None``), or < 0.
+    """
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"{name} must be an integer >= 0; got {seed!r} ({type(seed).__name__})")
+    if int(seed) < 0:
+        raise ValueError(f"{name} must be an integer >= 0; got {seed}")
+    return int(seed)
 
 
 @dataclass(frozen=True)
@@ -23,10 +58,15 @@ class ReproduceOptions:
     """Options of ``priorlab reproduce``; each experiment uses those that apply to it.
 
     Attributes:
-        seed: Base seed; each run gets its own stream from ``SeedSequence(seed).spawn``.
-        runs: Number of independent runs (seeds) per condition; ``None`` means the paper's.
+        seed: Base seed (any integer type, >= 0); each run gets its own stream from
+            ``SeedSequence(seed).spawn``.
+        runs: Number of independent runs (seeds) per condition, 1 to :data:`MAX_RUNS`;
+            ``None`` means the paper's.
         map_file: A user's grid-world map (``gridworld`` only).
         homing_map_file: The homing world for ``map_file`` (``gridworld`` only).
+
+    Raises:
+        ValueError: If ``seed`` or ``runs`` is not an integer in range, or a map is not a path.
     """
 
     seed: int = 0
@@ -35,10 +75,21 @@ class ReproduceOptions:
     homing_map_file: Path | None = None
 
     def __post_init__(self) -> None:
-        if int(self.seed) < 0:
-            raise ValueError(f"seed must be >= 0; got {self.seed}")
-        if self.runs is not None and int(self.runs) < 1:
-            raise ValueError(f"runs must be >= 1; got {self.runs}")
+        object.__setattr__(self, "seed", check_seed(self.seed))
+        if self.runs is not None:
+            runs = check_seed(self.runs, "runs")
+            if not 1 <= runs <= MAX_RUNS:
+                raise ValueError(
+                    f"runs must lie in 1..{MAX_RUNS} (each run learns for up to 3,000,000 "
+                    f"steps; {MAX_RUNS} already take about a day); got {self.runs}"
+                )
+            object.__setattr__(self, "runs", runs)
+        for name in ("map_file", "homing_map_file"):
+            value = getattr(self, name)
+            if value is not None:
+                if not isinstance(value, (str, os.PathLike)) or not str(value):
+                    raise ValueError(f"{name} must be a path; got {value!r}")
+                object.__setattr__(self, name, Path(value))
 
 
 class Progress(Protocol):
@@ -66,7 +117,14 @@ def quiet(message: str) -> None:
 
 
 def spawn_generators(seed: int, n: int) -> list[np.random.Generator]:
-    """``n`` independent generators from one seed (``SeedSequence(seed).spawn(n)``)."""
+    """``n`` independent generators from one seed (``SeedSequence(seed).spawn(n)``).
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0 (``None`` would mean fresh entropy: a
+            different result every time) or ``n`` is negative.
+    """
+    seed = check_seed(seed)
+    n = check_seed(n, "n")
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
 
 
