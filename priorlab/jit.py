@@ -6,16 +6,128 @@ concept (the Q-learning target in :mod:`priorlab.learners.tabular`, p_ECM in
 compiled twin that :func:`compiled` makes from that same function, so the readable and the
 fast form share their source and their arithmetic, and a test of the function on a
 hand-computed case can run on both forms.
+
+Every compiled function of priorlab is made by :func:`njit` (or :func:`compiled`, which uses
+it), which caches the machine code on disk so that a second run does not compile again:
+
+* in ``NUMBA_CACHE_DIR`` if it is set; else in the user's cache folder
+  (``$XDG_CACHE_HOME/priorlab/numba``, by default ``~/.cache/priorlab/numba``); else, if that
+  cannot be written (a read-only home on a shared hub), in ``/tmp/priorlab-numba-UID``; never
+  in the package's own folder, which may be a read-only, shared install;
+* if no folder can be written, nothing is cached: priorlab says so in one line on standard
+  error and compiles afresh in each process (slower, not wrong);
+* a cache file that cannot be read (corrupted by a full disk or a killed process) is
+  discarded and the function compiled again, instead of failing in every later run.
 """
 
 from __future__ import annotations
 
+import os
+import sys
+import tempfile
 import types
 from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
-from numba import njit
+import numba
 
-__all__ = ["compiled"]
+__all__ = ["compiled", "njit", "cache_folder", "CACHE_DIR"]
+
+
+def _writable(folder: Path) -> bool:
+    """Whether files can be made in ``folder`` (created if missing)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError:
+        return False
+    return True
+
+
+def cache_folder(environ: dict[str, str] | None = None) -> Path | None:
+    """The folder compiled code is cached in, chosen as the module docstring says.
+
+    Args:
+        environ: The environment to read (default: ``os.environ``).
+
+    Returns:
+        The first writable candidate, or ``None`` if none is (then nothing is cached).
+    """
+    env = os.environ if environ is None else environ
+    if env.get("NUMBA_CACHE_DIR"):
+        candidates = [Path(env["NUMBA_CACHE_DIR"])]
+    else:
+        base = env.get("XDG_CACHE_HOME") or str(Path(env.get("HOME", "~")).expanduser() / ".cache")
+        uid = os.getuid() if hasattr(os, "getuid") else "user"
+        candidates = [
+            Path(base) / "priorlab" / "numba",
+            Path(tempfile.gettempdir()) / f"priorlab-numba-{uid}",
+        ]
+    for folder in candidates:
+        if folder.is_absolute() and _writable(folder):
+            return folder
+    return None
+
+
+#: Where compiled code is cached in this process (``None``: not cached).
+CACHE_DIR = cache_folder()
+if CACHE_DIR is None:
+    print(
+        "priorlab: no writable folder for numba's cache (NUMBA_CACHE_DIR, ~/.cache, the temp "
+        "folder); compiled code is not cached and compiles afresh in each process",
+        file=sys.stderr,
+    )
+else:
+    numba.config.CACHE_DIR = str(CACHE_DIR)
+
+
+def _discard_unreadable_cache(dispatcher: Any) -> None:
+    """Make ``dispatcher`` treat a cache file it cannot read as absent (and overwrite it)."""
+    cache = getattr(dispatcher, "_cache", None)
+    load = getattr(cache, "load_overload", None)
+    if load is None:
+        return
+
+    def load_overload(sig: Any, target_context: Any) -> Any:
+        try:
+            return load(sig, target_context)
+        except Exception:  # an unpicklable, truncated or foreign index or data file
+            cache_file = getattr(cache, "_cache_file", None)
+            if cache_file is not None:
+                try:
+                    cache_file.flush()  # an empty index: the next save writes fresh files
+                except OSError:
+                    pass
+            return None
+
+    cache.load_overload = load_overload
+
+
+def njit(func: Callable | None = None, **options: Any) -> Any:
+    """``numba.njit`` with priorlab's cache policy (see the module docstring).
+
+    Use it as ``@njit`` or ``@njit(nogil=True, ...)``. ``cache`` defaults to on (and is off
+    when no cache folder can be written).
+
+    Args:
+        func: The function, when used as ``@njit`` without arguments.
+        **options: numba's options.
+
+    Returns:
+        The compiled dispatcher, or a decorator that makes one.
+    """
+    options["cache"] = bool(options.get("cache", True)) and CACHE_DIR is not None
+
+    def decorate(f: Callable) -> Any:
+        dispatcher = numba.njit(**options)(f)
+        if options["cache"]:
+            _discard_unreadable_cache(dispatcher)
+        return dispatcher
+
+    return decorate if func is None else decorate(func)
 
 
 def compiled(func: Callable, key: str = "", **helpers: Callable) -> Callable:
@@ -24,8 +136,8 @@ def compiled(func: Callable, key: str = "", **helpers: Callable) -> Callable:
     Compiled code cannot call a plain Python function, so a function that calls a helper (say
     ``greedy_distribution``) is compiled as a copy of its code whose global name points at the
     helper's compiled twin: the same source, the same arithmetic. The copy gets the qualified
-    name ``f"{key}_{name}"``, so that its on-disk compilation cache is not mistaken for that of
-    another copy made with other helpers.
+    name ``f"_{key}_kernel_{name}"``, so that its on-disk compilation cache is not mistaken
+    for that of another copy made with other helpers.
 
     Args:
         func: The library function (numba-compatible: arrays and scalars in, out).
@@ -33,10 +145,10 @@ def compiled(func: Callable, key: str = "", **helpers: Callable) -> Callable:
         **helpers: Global name -> compiled function to call instead.
 
     Returns:
-        The compiled function (``numba.njit(cache=True, nogil=True)``).
+        The compiled function (:func:`njit` with ``nogil=True``).
     """
     if helpers:
         name = func.__name__
         func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
         func.__qualname__ = f"_{key}_kernel_{name}"
-    return njit(cache=True, nogil=True)(func)
+    return njit(nogil=True)(func)

@@ -1,0 +1,119 @@
+"""Tests of priorlab.jit: the compile helper and the cache policy of every compiled function."""
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from priorlab.jit import cache_folder, compiled
+
+
+def _add(x, y):
+    return x + y
+
+
+def _twice_add(x, y):
+    return 2.0 * _add(x, y)
+
+
+def test_compiled_is_the_same_function_compiled():
+    """A twin gives the function's own results; helpers are swapped for their twins."""
+    add = compiled(_add)
+    twice = compiled(_twice_add, key="test", _add=add)
+    assert add(1.5, 2.25) == _add(1.5, 2.25) == 3.75
+    assert twice(1.5, 2.25) == _twice_add(1.5, 2.25) == 7.5
+    assert twice.py_func.__qualname__ == "_test_kernel__twice_add"
+
+
+def test_cache_folder_order(tmp_path):
+    """NUMBA_CACHE_DIR, else the user's cache folder, else the temp folder, else none."""
+    assert cache_folder({"NUMBA_CACHE_DIR": str(tmp_path / "n")}) == tmp_path / "n"
+    assert cache_folder({"XDG_CACHE_HOME": str(tmp_path)}) == tmp_path / "priorlab" / "numba"
+    assert cache_folder({"HOME": str(tmp_path)}) == tmp_path / ".cache" / "priorlab" / "numba"
+    fallback = cache_folder({"XDG_CACHE_HOME": "/proc/priorlab-cannot"})
+    assert fallback is not None and fallback.name.startswith("priorlab-numba-")
+    assert cache_folder({"NUMBA_CACHE_DIR": "/proc/priorlab-cannot"}) is None
+
+
+MODULE = textwrap.dedent(
+    """
+    from priorlab.jit import njit
+
+    @njit
+    def triple(x):
+        return 3 * x
+    """
+)
+
+RUN = "import sys; sys.path.insert(0, sys.argv[1]); import probe_mod; print(probe_mod.triple(7))"
+
+
+def _run(folder: Path, env: dict[str, str]):
+    return subprocess.run(
+        [sys.executable, "-c", RUN, str(folder)],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **env},
+        timeout=300,
+    )
+
+
+def test_a_corrupt_cache_is_recompiled_not_fatal(tmp_path):
+    """Garbage in the index or data file: the next run compiles afresh and rewrites them."""
+    (tmp_path / "probe_mod.py").write_text(MODULE)
+    env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    assert _run(tmp_path, env).stdout.strip() == "21"
+    files = sorted((tmp_path / "cache").rglob("*.nb[ic]"))
+    assert {f.suffix for f in files} == {".nbi", ".nbc"}
+    for f in files:
+        f.write_bytes(b"\x80\x04garbage, not a pickle")
+        result = _run(tmp_path, env)
+        assert result.returncode == 0 and result.stdout.strip() == "21", result.stderr
+        assert "Traceback" not in result.stderr
+    assert _run(tmp_path, env).stdout.strip() == "21"
+
+
+def test_no_writable_cache_folder_runs_uncached_with_one_line(tmp_path):
+    """A read-only home and temp folder: priorlab says so once and still computes."""
+    (tmp_path / "probe_mod.py").write_text(MODULE)
+    script = "import tempfile; tempfile.tempdir = '/proc/priorlab-cannot'; " + RUN
+    env = {**os.environ, "HOME": "/proc/priorlab-home", "XDG_CACHE_HOME": ""}
+    env.pop("NUMBA_CACHE_DIR", None)
+    result = subprocess.run(
+        [sys.executable, "-c", script, str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "21"
+    lines = [line for line in result.stderr.splitlines() if line.startswith("priorlab:")]
+    assert len(lines) == 1 and "not cached" in lines[0]
+
+
+def test_the_cache_is_not_written_into_the_package(tmp_path):
+    """Without NUMBA_CACHE_DIR the cache goes to the user's cache folder, not the package's."""
+    (tmp_path / "probe_mod.py").write_text(MODULE)
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "xdg")}
+    env.pop("NUMBA_CACHE_DIR", None)
+    result = subprocess.run(
+        [sys.executable, "-c", RUN, str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert result.stdout.strip() == "21", result.stderr
+    assert list((tmp_path / "xdg" / "priorlab" / "numba").rglob("probe_mod.triple*.nbi"))
+    assert not list(tmp_path.glob("__pycache__/*.nbi"))
+
+
+@pytest.mark.parametrize("value", [np.float64(2.0), 2])
+def test_compiled_accepts_numpy_and_python_scalars(value):
+    """The twin is an ordinary numba dispatcher."""
+    assert compiled(_add)(value, 1.0) == 3.0
