@@ -8,7 +8,15 @@ Information into Reinforcement Learning Agents". The package is cut by the paper
 * :mod:`priorlab.learners` -- Q-learning, Eq. (1), tabular and linear;
 * :mod:`priorlab.skills` -- prior-knowledge controllers ``p(a|s)`` (Sec. 3.1, 4.2);
 * :mod:`priorlab.ecm` -- Exploration Control Modules: multiplexor and mixture (Sec. 3.2, 4);
-* :mod:`priorlab.experiments` -- the paper's experiments, run headless by ``priorlab reproduce``.
+* :mod:`priorlab.agent` -- the paper's agent (Fig. 6) on any discrete Gymnasium environment;
+* :mod:`priorlab.experiments` -- the paper's experiments, run headless by ``priorlab reproduce``;
+* :mod:`priorlab.widgets`, :mod:`priorlab.exercises`, :mod:`priorlab.course` -- the notebooks'
+  widgets, checkers and class editions;
+* underneath: :mod:`priorlab.sampling` (every random draw), :mod:`priorlab.stats` (every
+  interval and test), :mod:`priorlab.jit` (the one compile helper), :mod:`priorlab.io` (safe
+  output), :mod:`priorlab.paper` (the paper's numbers).
+
+Each layer imports only the layers below it (``tests/test_layers.py`` checks it).
 
 Public names are imported lazily on first use, so ``from priorlab import Mixture`` is cheap.
 Importing the package registers its environments with Gymnasium, so that

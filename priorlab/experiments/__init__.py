@@ -1,14 +1,24 @@
-"""The paper's experiments, each a module that ``priorlab reproduce NAME`` runs headless.
+"""The paper's experiments, each a package that ``priorlab reproduce NAME`` runs headless.
 
-Each experiment module provides:
+Every experiment has the same shape (bsuite's: settings, running and analysis apart), in
+``priorlab/experiments/NAME/``:
 
-* ``reproduce(out_dir, options, progress) -> dict``: run it, write ``out_dir/NAME/`` (CSV,
-  PNG figures, ``summary.json``, all atomically) and return the summary;
-* ``report_section(summary, paper) -> str``: a Markdown section of ``report.md`` setting the
-  summary beside the paper's numbers (``paper`` is :func:`priorlab.paper.paper_facts`).
+* ``sweep.py`` -- the settings as data: the paper's, ours, the seeds (frozen dataclasses);
+* ``experiment.py`` -- world set-up, the readable reference loop and the runners, which return
+  tidy DataFrames (one row per run x evaluation point); no figures, no files;
+* ``kernel.py`` -- the compiled loop, made from the library's own functions with
+  :func:`priorlab.jit.compiled` (where a loop needs one), importing nothing of its package;
+* ``analysis.py`` -- DataFrame -> summary, tables and statistics (:mod:`priorlab.stats`), and
+  one function per figure of the paper, named after it; it never runs an agent;
+* ``reproduce.py`` -- ``reproduce(out_dir, options, progress) -> dict``, which writes
+  ``out_dir/NAME/`` (CSV, PNG figures, ``summary.json``, all atomically), and
+  ``report_section(summary, paper) -> str``, the experiment's section of ``report.md`` beside
+  the paper's numbers (``paper`` is :func:`priorlab.paper.paper_facts`);
+* ``__init__.py`` -- re-exports the public names, so ``from priorlab.experiments import
+  gridworld as gw`` reaches all of them.
 
-Running and analysis are apart: runners return tidy DataFrames, summaries and figures are
-computed from those DataFrames.
+The notebooks' widgets are in :mod:`priorlab.widgets`; :mod:`.common` holds what every
+experiment shares (its options, its progress line, seed streams, worker threads).
 """
 
 from __future__ import annotations
