@@ -1,0 +1,459 @@
+"""Running the ablations: world setup, the readable loop, its compiled form, tidy runs.
+
+:func:`prepare_world` sets up a world exactly as the grid-world experiment does
+(:func:`priorlab.experiments.gridworld.prepare`, its seed streams) and adds the bad skills;
+:func:`run_reference` is the readable loop of one run (the grid-world loop with the ECM of a
+:class:`~priorlab.experiments.ablations.Condition`), :func:`run_fast` its compiled form (tested
+equal for the same seed); :func:`run_conditions` runs every condition on every world and
+returns one tidy row per run x evaluation. The ``*_cached`` forms share those runs within a
+session.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from functools import partial
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from priorlab.ecm.adaptive import AdaptiveMixture
+from priorlab.ecm.mixture import Mixture
+from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
+from priorlab.experiments import gridworld as gw
+from priorlab.experiments.ablations import kernel as akernel
+from priorlab.experiments.common import map_in_threads, quiet, world_seeds
+from priorlab.experiments.gridworld import kernel as gkernel
+from priorlab.learners.tabular import QLearner
+from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
+
+from .learner_options import _learner_arrays
+from .sweep import CONDITIONS, Condition
+
+__all__ = [
+    "wrong_goal_cell",
+    "misplaced_goal_homing",
+    "prepare_world",
+    "prepare_world_cached",
+    "run_reference",
+    "run_fast",
+    "final_weights",
+    "run_conditions",
+    "run_conditions_cached",
+]
+
+_METHOD_CODES = {
+    "mixture": akernel.METHOD_MIXTURE,
+    "adaptive": akernel.METHOD_ADAPTIVE,
+    "policy_reuse": akernel.METHOD_POLICY_REUSE,
+    "roll_in": akernel.METHOD_ROLL_IN,
+    "product": akernel.METHOD_PRODUCT,
+}
+
+
+def wrong_goal_cell(world: Any) -> tuple[int, int]:
+    """The goal of ``GH-WRONG``: G reflected left-right, ``(width - 1 - gx, gy)``.
+
+    Raises:
+        ValueError: If that cell is S or an outer-wall cell (no wrong goal for this map).
+    """
+    gx, gy = world.goal_cell
+    cell = (world.width - 1 - gx, gy)
+    if cell == world.start_cell or cell == world.goal_cell:
+        raise ValueError(f"the reflected goal {cell} is S or G; this map has no wrong goal")
+    return cell
+
+
+def misplaced_goal_homing(
+    world: Any,
+    goal_cell: tuple[int, int],
+    rng: np.random.Generator,
+    config: gw.GridConfig | None = None,
+    temperature: float = 1.0,
+) -> Any:
+    """Goal homing learned for the wrong goal (``GH-WRONG``): good advice, for another task.
+
+    The skill is learned exactly as the paper's GH
+    (:func:`priorlab.experiments.gridworld.learn_goal_homing`, Sec. 4.2.2) on the homing world
+    of ``world`` with G moved to ``goal_cell``
+    (:func:`priorlab.skills.bad.misplaced_goal_world`); its states are ``world``'s states.
+
+    Args:
+        world: The target world (its size, start and start orientation are used).
+        goal_cell: ``(x, y)`` of the wrong goal.
+        rng: Random generator of the learning run.
+        config: The grid-world config; default ``GridConfig()``.
+        temperature: Temperature of the resulting skill.
+
+    Returns:
+        The skill, named ``"GH-WRONG"``.
+
+    Raises:
+        ValueError: If ``goal_cell`` is not a valid goal.
+    """
+    skill = gw.learn_goal_homing(
+        misplaced_goal_world(world, goal_cell), rng, config, temperature=temperature
+    )
+    skill.name = "GH-WRONG"
+    return skill
+
+
+def prepare_world(
+    spec: gw.WorldSpec, config: gw.GridConfig, seed: int, world_index: int
+) -> tuple[gw.Setup, list[np.random.SeedSequence]]:
+    """The grid-world experiment's setup of one world, plus the bad skills, and its run seeds.
+
+    The seeds are exactly :func:`priorlab.experiments.gridworld.run_experiment`'s
+    (:func:`priorlab.experiments.common.world_seeds`): goal homing's stream and the runs'
+    parent (spawned into one stream per run). ``GH-WRONG`` is learned from the separate stream
+    ``SeedSequence([seed, world_index, 1])``.
+
+    Args:
+        spec: The world.
+        config: Shared settings.
+        seed: Base seed.
+        world_index: Index of the world (0 for 10x10, 1 for 25x25 in the paper's order).
+
+    Returns:
+        ``(setup, run_seeds)``; ``setup.skills`` / ``setup.tables`` hold OA, GH, WALL, AVOID and
+        GH-WRONG.
+    """
+    gh_seed, runs_seed = world_seeds(seed, world_index)
+    setup = gw.prepare(spec.map_text, spec.homing_text, config, np.random.default_rng(gh_seed))
+    world = setup.world
+    wrong_rng = np.random.default_rng(np.random.SeedSequence([seed, world_index, 1]))
+    bad = {
+        "WALL": WallSeeking(world),
+        "AVOID": goal_avoiding(setup.skills["GH"]),
+        "GH-WRONG": misplaced_goal_homing(
+            world, wrong_goal_cell(world), wrong_rng, config, config.gh_temperature
+        ),
+    }
+    for name, skill in bad.items():
+        setup.skills[name] = skill
+        setup.tables[name] = np.ascontiguousarray(skill.table(), dtype=float)
+    return setup, runs_seed.spawn(spec.runs)
+
+
+#: Memos of :func:`prepare_world_cached` and :func:`run_conditions_cached`.
+_SETUP_CACHE: dict[tuple, tuple[gw.Setup, list[np.random.SeedSequence]]] = {}
+_RUN_CACHE: dict[tuple, pd.DataFrame] = {}
+
+
+def prepare_world_cached(
+    spec: gw.WorldSpec, config: gw.GridConfig, seed: int, world_index: int
+) -> tuple[gw.Setup, list[np.random.SeedSequence]]:
+    """:func:`prepare_world`, learned once per ``(spec, config, seed, world_index)``.
+
+    Learning goal homing (for the goal and for the wrong goal) takes seconds on 25x25; a
+    notebook and the checkers that recompute its outcomes share one learned setup this way.
+    Every call returns a deep copy, so changing what it returns changes neither the memo nor
+    another caller's copy.
+
+    Returns:
+        ``(setup, run_seeds)``, as :func:`prepare_world`.
+    """
+    key = (spec, config, int(seed), int(world_index))
+    if key not in _SETUP_CACHE:
+        _SETUP_CACHE[key] = prepare_world(spec, config, seed, world_index)
+    return copy.deepcopy(_SETUP_CACHE[key])
+
+
+def _ecm(condition: Condition, config: gw.GridConfig, n_states: int) -> Any:
+    """The reference ECM object of a condition."""
+    w = condition.weights
+    rule, eps = config.rule, config.epsilon
+    if condition.method == "adaptive":
+        c = condition
+        return AdaptiveMixture(
+            w, c.eta, c.eta_quality, c.loss_scale, c.per_state, n_states, rule, eps
+        )
+    if condition.method == "policy_reuse":
+        return PolicyReuse(w[1:], condition.psi, condition.upsilon, rule, eps)
+    if condition.method == "roll_in":
+        return RollIn(w[1:], condition.h0, condition.anneal_steps, rule, eps)
+    if condition.method == "product":
+        return ProductMixture(w, rule, eps)
+    return Mixture(w, rule=rule, epsilon=eps)
+
+
+def _stops(condition: Condition, config: gw.GridConfig, q_init: np.ndarray) -> bool:
+    return config.stops_early and condition.stops_early and bool(np.all(q_init <= 0.0))
+
+
+def run_reference(
+    setup: gw.Setup,
+    condition: Condition,
+    config: gw.GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One run of a condition, readable form (the loop of ``gridworld.run_reference``).
+
+    Args:
+        setup: The prepared world (see :func:`prepare_world`).
+        condition: The condition.
+        config: Shared settings.
+        rng: The run's generator.
+        budget: Learning steps.
+
+    Returns:
+        ``(eval_t, eval_steps, q, steps_taken)``.
+    """
+    env = setup.world
+    q_init, reward = _learner_arrays(setup, condition, config)
+    learner = QLearner(env.n_states, 3, alpha=config.alpha, gamma=config.gamma, replay=True)
+    learner.q[:] = q_init
+    ecm = _ecm(condition, config, env.n_states)
+    skills = [setup.skills[name] for name in condition.skills]
+    p0_epsilon = config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0
+    episode_cap = config.episode_cap or budget
+    stops = _stops(condition, config, q_init)
+    eval_t: list[int] = []
+    eval_steps: list[int] = []
+    s, _ = env.reset()
+    t = ep_len = 0
+    while True:
+        if t % config.eval_every == 0:  # evaluate the greedy policy, no learning
+            eval_t.append(t)
+            eval_steps.append(gw.evaluate_greedy(learner.q, env, rng, config.eval_cap))
+            if stops and gw.certified(learner.q, env, setup.dist, setup.v_star):
+                break
+        if t >= budget:
+            break
+        if ep_len == 0 and isinstance(ecm, EpisodicECM):
+            ecm.begin_episode(t)
+        p_sources = np.array([learner.distribution(s, p0_epsilon)] + [k(s) for k in skills])
+        if isinstance(ecm, AdaptiveMixture):  # weights from the learner's evidence (Sec. 6)
+            ecm.observe(s, learner.q[s], p_sources)
+        a = ecm.select(rng, p_sources, t, check=False)
+        s_next, _, terminated, _, _ = env.step(a)
+        learner.update(s, a, float(reward[s, a]), s_next, terminated)  # Eq. (1)
+        t += 1
+        ep_len += 1
+        if terminated or ep_len >= episode_cap:
+            learner.end_episode()  # replay the episode in reverse (shaped rewards remembered)
+            s, _ = env.reset()
+            ep_len = 0
+        else:
+            s = s_next
+    return np.array(eval_t), np.array(eval_steps), learner.q, t
+
+
+def run_fast(
+    setup: gw.Setup,
+    condition: Condition,
+    config: gw.GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One run of a condition, compiled form: exactly :func:`run_reference`.
+
+    The paper's fixed-weight conditions go to the grid-world experiment's own fast form
+    (:func:`priorlab.experiments.gridworld.run_fast`); the others to
+    :func:`priorlab.experiments.ablations.kernel.run_rule`.
+
+    Returns:
+        ``(eval_t, eval_steps, q, steps_taken)``.
+    """
+    if condition.is_paper_mixture:
+        agent = gw.AgentSpec(condition.name, condition.skills, condition.weights)
+        return gw.run_fast(setup, agent, config, rng, budget)
+    eval_t, eval_steps, q, _, _, steps = _run_rule(setup, condition, config, rng, budget)
+    return eval_t, eval_steps, q, steps
+
+
+def _run_rule(
+    setup: gw.Setup,
+    condition: Condition,
+    config: gw.GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    m = setup.world.model
+    q_init, reward = _learner_arrays(setup, condition, config)
+    if condition.skills:
+        skills = np.ascontiguousarray(np.stack([setup.tables[k] for k in condition.skills]))
+    else:
+        skills = np.zeros((0, setup.world.n_states, 3))
+    c = condition
+    params = np.array(
+        [
+            c.eta,
+            c.loss_scale,
+            float(c.per_state),
+            c.psi,
+            c.upsilon,
+            c.h0,
+            c.anneal_steps,
+            c.eta_quality,
+        ],
+        float,
+    )
+    return akernel.run_rule(
+        rng,
+        m.next_state,
+        reward,
+        m.terminal,
+        m.start,
+        skills,
+        np.asarray(c.weights, dtype=float),
+        q_init,
+        float(config.alpha),
+        float(config.gamma),
+        gkernel.P0_GREEDY if config.p0 == "greedy" else gkernel.P0_EPSILON_GREEDY,
+        float(config.p0_epsilon),
+        gkernel.RULE_SAMPLE if config.rule == "sample" else gkernel.RULE_EPSILON_GREEDY,
+        float(config.epsilon),
+        _METHOD_CODES[c.method],
+        params,
+        int(budget),
+        int(config.eval_every),
+        int(config.eval_cap),
+        int(config.episode_cap or 0),
+        setup.dist,
+        setup.v_star,
+        gkernel.STOP_CERTIFIED if _stops(c, config, q_init) else gkernel.STOP_NEVER,
+    )
+
+
+def final_weights(
+    setup: gw.Setup,
+    condition: Condition,
+    config: gw.GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The adaptive weights at the end of one run (fast form), for inspection.
+
+    Returns:
+        ``(local, quality)``: the per-state table ``l_j(s)``, shape ``(S, 1 + N)`` (``(1, 1 + N)``
+        without ``per_state``), and the quality factors ``g_j``, shape ``(1 + N,)``.
+    """
+    if condition.method != "adaptive":
+        raise ValueError(f"condition {condition.name!r} is not adaptive")
+    out = _run_rule(setup, condition, config, rng, budget)
+    return out[3], out[4]
+
+
+def _one_run(
+    setup: gw.Setup,
+    config: gw.GridConfig,
+    spec: gw.WorldSpec,
+    seeds: list[np.random.SeedSequence],
+    job: tuple[Condition, int],
+) -> pd.DataFrame:
+    """Run ``r`` of a condition, ``job = (condition, r)``, on its own stream ``seeds[r]``."""
+    cond, r = job
+    rng = np.random.default_rng(seeds[r])
+    eval_t, eval_steps, _, steps = run_fast(setup, cond, config, rng, spec.budget)
+    return pd.DataFrame(
+        {
+            "world": spec.key,
+            "condition": cond.name,
+            "run": r,
+            "t": eval_t.astype(np.int64),
+            "steps": eval_steps.astype(np.int64),
+            "optimal": setup.optimal,
+            "certified": bool(steps < spec.budget),
+        }
+    )
+
+
+def _runs_of_world(
+    setup: gw.Setup,
+    seeds: list[np.random.SeedSequence],
+    spec: gw.WorldSpec,
+    conditions: tuple[Condition, ...] | list[Condition],
+    config: gw.GridConfig,
+) -> list[pd.DataFrame]:
+    """Every run of every condition in one world, condition by condition, a frame per run.
+
+    One pool for all runs of the world: no idle tail per condition.
+    """
+    workers = config.workers or min(os.cpu_count() or 2, 8)
+    jobs = [(cond, r) for cond in conditions for r in range(spec.runs)]
+    return map_in_threads(partial(_one_run, setup, config, spec, seeds), jobs, workers)
+
+
+def run_conditions(
+    worlds: tuple[gw.WorldSpec, ...] | list[gw.WorldSpec],
+    conditions: tuple[Condition, ...] | list[Condition] = CONDITIONS,
+    config: gw.GridConfig | None = None,
+    seed: int = 0,
+    progress: Any = quiet,
+    world_indices: tuple[int, ...] | None = None,
+    skill_config: gw.GridConfig | None = None,
+) -> tuple[pd.DataFrame, dict[str, gw.Setup]]:
+    """Run every condition on every world (fast form); one tidy row per run x evaluation.
+
+    Args:
+        worlds: The worlds (e.g. from :func:`~priorlab.experiments.ablations.paper_worlds`).
+        conditions: The conditions.
+        config: Shared settings (default ``GridConfig()``, the grid-world experiment's).
+        seed: Base seed (the grid-world experiment's streams; see :func:`prepare_world`).
+        progress: Called with one message per world.
+        world_indices: Index of each world in the seed streams (default ``0, 1, ...``; the
+            paper's 25x25 world alone is index 1).
+        skill_config: Settings goal homing is learned with (default ``config``); e.g. the
+            default config when ``config`` changes only the agents' selection rule.
+
+    Returns:
+        ``(results, setups)``: columns ``world, condition, run, t, steps, optimal, certified``.
+    """
+    config = gw.GridConfig() if config is None else config
+    frames: list[pd.DataFrame] = []
+    setups: dict[str, gw.Setup] = {}
+    for spec, index in zip(worlds, world_indices or range(len(worlds)), strict=True):
+        setup, seeds = prepare_world(spec, skill_config or config, seed, index)
+        setups[spec.key] = setup
+        progress(
+            f"{spec.key}: {len(conditions)} conditions x {spec.runs} runs, "
+            f"up to {spec.budget:,} steps each"
+        )
+        frames.extend(_runs_of_world(setup, seeds, spec, conditions, config))
+    return pd.concat(frames, ignore_index=True), setups
+
+
+def run_conditions_cached(
+    worlds: tuple[gw.WorldSpec, ...] | list[gw.WorldSpec],
+    conditions: tuple[Condition, ...] | list[Condition] = CONDITIONS,
+    config: gw.GridConfig | None = None,
+    seed: int = 0,
+    world_indices: tuple[int, ...] | None = None,
+) -> tuple[pd.DataFrame, dict[str, gw.Setup]]:
+    """:func:`run_conditions`, the same rows, each world x condition computed once per session.
+
+    Run ``r`` of a condition depends only on its world, the condition, the config and the seed
+    (its own stream, see :func:`prepare_world`), so the rows of a condition serve every later
+    call that asks for it in the same world, whatever other conditions it asks for: a notebook
+    and the checker that recomputes an outcome of its experiment run each condition once.
+
+    Args:
+        worlds: The worlds (e.g. from :func:`~priorlab.experiments.ablations.paper_worlds`).
+        conditions: The conditions.
+        config: Shared settings (default ``GridConfig()``).
+        seed: Base seed.
+        world_indices: Index of each world in the seed streams (default ``0, 1, ...``).
+
+    Returns:
+        ``(results, setups)`` as :func:`run_conditions`: new frames and copies of the setups,
+        so changing them leaves the memo as it was.
+    """
+    config = gw.GridConfig() if config is None else config
+    frames: list[pd.DataFrame] = []
+    setups: dict[str, gw.Setup] = {}
+    for spec, index in zip(worlds, world_indices or range(len(worlds)), strict=True):
+        setup, seeds = prepare_world_cached(spec, config, seed, index)
+        setups[spec.key] = setup
+        keys = [(spec, int(index), cond, config, int(seed)) for cond in conditions]
+        todo = [c for c, k in zip(conditions, keys, strict=True) if k not in _RUN_CACHE]
+        missing = list(dict.fromkeys(todo))
+        rows = _runs_of_world(setup, seeds, spec, missing, config)
+        for i, cond in enumerate(missing):
+            part = rows[i * spec.runs : (i + 1) * spec.runs]
+            _RUN_CACHE[(spec, int(index), cond, config, int(seed))] = pd.concat(part)
+        frames.extend(_RUN_CACHE[k] for k in keys)
+    return pd.concat(frames, ignore_index=True), setups
