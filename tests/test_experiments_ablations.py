@@ -3,13 +3,14 @@
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from priorlab.envs.gridworld import GridWorld
 from priorlab.experiments import EXPERIMENTS
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.common import ReproduceOptions
+from priorlab.experiments.common import ReproduceOptions, world_seeds
 from priorlab.skills.bad import moved_goal_map_text
 
 SMALL = gw.paper_world("10x10", 2, 4000)
@@ -138,3 +139,35 @@ def test_misplaced_goal_homing_heads_for_the_wrong_goal():
         s = int(target.model.next_state[s, a])
     x, y, _ = target.decode(int(target.model.next_state[s, a]))
     assert (x, y) == (1, 3)
+
+
+def test_prepare_world_uses_the_grid_world_s_seed_streams():
+    """The runs' streams are ``world_seeds(seed, world_index)``'s, one spawned per run."""
+    spec = gw.paper_world("10x10", 3, 1000)
+    _, seeds = ab.prepare_world(spec, gw.GridConfig(), 7, 1)
+    expected = world_seeds(7, 1)[1].spawn(3)
+    assert [s.entropy for s in seeds] == [s.entropy for s in expected]
+    assert [s.spawn_key for s in seeds] == [s.spawn_key for s in expected]
+
+
+def test_cached_runs_are_the_runs():
+    """run_conditions_cached gives run_conditions' rows, also when asked again in another mix."""
+    conds = ab.PAPER_CONDITIONS[:2]
+    fresh, _ = ab.run_conditions([SMALL], conds)
+    cached, _ = ab.run_conditions_cached([SMALL], conds)
+    pd.testing.assert_frame_equal(cached, fresh)
+    again, _ = ab.run_conditions_cached([SMALL], conds[::-1])
+    pd.testing.assert_frame_equal(
+        again.sort_values(["condition", "run", "t"], ignore_index=True),
+        fresh.sort_values(["condition", "run", "t"], ignore_index=True),
+    )
+
+
+def test_sweeps_label_their_rows_and_the_cached_rules_repeat_the_runs():
+    """Each swept value labels its rows; rule_comparison_cached gives rule_comparison's rows."""
+    tiny = gw.paper_world("10x10", 1, 1000)
+    temps = ab.temperature_sweep(tiny, (0.1, 1.0), (ab.PAPER_CONDITIONS[2],))
+    assert list(temps["temperature"]) == [0.1, 1.0]
+    rules = ab.rule_comparison(tiny, ab.PAPER_CONDITIONS[:1])
+    assert list(rules["rule"]) == list(ab.RULES)
+    pd.testing.assert_frame_equal(ab.rule_comparison_cached(tiny, ab.PAPER_CONDITIONS[:1]), rules)

@@ -158,9 +158,8 @@ def figure_sweep_ci(
     Lines are shifted a little along ``x`` so that their bars do not hide each other.
 
     Args:
-        table: A convergence table with a column ``x`` (e.g. from
-            :func:`~priorlab.experiments.ablations.temperature_sweep`).
-        x: The swept column (``"temperature"``).
+        table: As :func:`figure_sweep`'s.
+        x: The swept column, as :func:`figure_sweep`'s.
         title: Figure title.
         log_x: Log scale on the x axis.
         rng: Generator of the bootstrap (default ``default_rng(0)``).
