@@ -23,12 +23,12 @@ from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
 from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.ablations import kernel as akernel
 from priorlab.experiments.common import map_in_threads, quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
 
+from . import kernel as akernel
 from .learner_options import _learner_arrays
 from .sweep import CONDITIONS, Condition
 
