@@ -1,20 +1,54 @@
-"""Tests of priorlab.experiments.mdp: Q-learning reaches Q* under both controllers."""
+"""Tests of priorlab.experiments.mdp: Q-learning reaches Q* under both controllers.
+
+The compiled loop and the readable one give the same curves and Q-tables bit for bit.
+"""
 
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from priorlab.experiments.common import ReproduceOptions
 from priorlab.experiments.mdp import (
     QLearningConfig,
     controller_ecm,
+    figure_convergence,
+    report_section,
     reproduce,
     run_controllers,
     run_q_learning,
+    run_q_learning_reference,
     solve_dp,
+    summarise,
 )
-from priorlab.mdp import three_state_mdp, value_iteration
+from priorlab.mdp import FiniteMDP, three_state_mdp, value_iteration
+from priorlab.paper import paper_facts
+
+
+def _episodic_mdp() -> FiniteMDP:
+    """A stochastic chain 0 -> 1 -> 2 with an absorbing terminal state 2 (episodes end)."""
+    P = np.zeros((3, 2, 3))
+    R = np.zeros((3, 2, 3))
+    P[0, 0, 1], P[0, 0, 0] = 0.7, 0.3
+    P[0, 1, 0] = 1.0
+    R[0, 1, 0] = 0.1
+    P[1, 0, 2], P[1, 0, 0] = 0.6, 0.4
+    R[1, 0, 2] = 1.0
+    P[1, 1, 1] = 1.0
+    P[2, :, 2] = 1.0
+    return FiniteMDP(P, R, 0.9, terminal=np.array([False, False, True]))
+
+
+#: (MDP, config, seed): constant and decaying steps, pure exploration and none, a start away
+#: from zero, a run length that is no multiple of ``every``, terminal states.
+FORMS_CASES = [
+    (three_state_mdp(0.9), QLearningConfig(steps=3_000), 0),
+    (three_state_mdp(0.9), QLearningConfig(alpha=0.3, alpha_decay=0.0, steps=2_050), 7),
+    (three_state_mdp(0.5), QLearningConfig(gamma=0.5, epsilon=1.0, steps=1_000, every=7), 3),
+    (three_state_mdp(0.9), QLearningConfig(epsilon=0.0, q0=5.0, episode_steps=3, steps=999), 11),
+    (_episodic_mdp(), QLearningConfig(alpha_decay=1.0, steps=2_000, every=50), 5),
+]
 
 
 @pytest.mark.parametrize("controller", ["on-policy", "off-policy"])
@@ -40,6 +74,71 @@ def test_q_learning_error_shrinks_on_the_stochastic_mdp(controller):
     assert not curve["greedy_is_optimal"].iloc[0]  # all-zero Q: every action ties
 
 
+@pytest.mark.parametrize("controller", ["on-policy", "off-policy"])
+@pytest.mark.parametrize(("mdp", "config", "seed"), FORMS_CASES)
+def test_compiled_loop_equals_reference_bit_for_bit(mdp, config, seed, controller):
+    """Same generator, same draws: identical curves, Q-tables and generator states after."""
+    q_star = value_iteration(mdp.with_gamma(config.gamma)).q
+    rng_fast, rng_ref = np.random.default_rng(seed), np.random.default_rng(seed)
+    curve, q = run_q_learning(mdp, q_star, controller, config, rng_fast)
+    curve_ref, q_ref = run_q_learning_reference(mdp, q_star, controller, config, rng_ref)
+    assert curve.equals(curve_ref)
+    assert np.array_equal(q, q_ref)
+    assert rng_fast.random() == rng_ref.random()  # the same number of draws was made
+    assert len(curve) == config.steps // config.every + 1
+
+
+def test_run_controllers_fast_and_reference_tables_are_equal():
+    """The tidy table of both controllers is the same from either loop."""
+    config = QLearningConfig(steps=1_500, every=100)
+    fast = run_controllers(config, runs=3, seed=2)
+    assert fast.equals(run_controllers(config, runs=3, seed=2, fast=False))
+
+
+def test_fast_loop_checks_parameters_at_the_door():
+    """A bad step size is refused by the compiled path as by the reference."""
+    mdp = three_state_mdp()
+    q_star = value_iteration(mdp).q
+    for fast in (True, False):
+        with pytest.raises(ValueError, match="alpha"):
+            config = QLearningConfig(alpha=0.0)
+            run_q_learning(mdp, q_star, "on-policy", config, np.random.default_rng(0), fast)
+
+
+def test_summarise_mean_and_quantiles_over_runs():
+    """Per controller and step: the mean and the 5% and 95% quantiles of the runs (by hand)."""
+    curves = pd.DataFrame(
+        {
+            "controller": ["on-policy"] * 6,
+            "run": [0, 1, 2, 0, 1, 2],
+            "step": [0, 0, 0, 10, 10, 10],
+            "max_abs_error": [1.0, 2.0, 6.0, 0.5, 0.0, 1.0],
+        }
+    )
+    stats = summarise(curves)
+    assert list(stats.columns) == ["mean", "low", "high"]
+    assert np.allclose(stats.loc[("on-policy", 0)], [3.0, 1.1, 5.6])
+    assert np.allclose(stats.loc[("on-policy", 10)], [0.5, 0.05, 0.95])
+
+
+def test_figure_convergence_band_or_each_run():
+    """Band: one mean line per controller; each_run: a thin line per run and a bold mean."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    curves = run_controllers(QLearningConfig(steps=300, every=100), runs=2, seed=0)
+    band = figure_convergence(curves)
+    assert len(band.axes[0].collections) == 2  # one 5-95% band per controller
+    assert len(band.axes[0].get_lines()) == 2
+    runs = figure_convergence(curves, each_run=True)
+    widths = sorted(line.get_linewidth() for line in runs.axes[0].get_lines())
+    assert widths.count(2.2) == 2 and len(widths) == 2 * 2 + 2 + 1
+    assert not runs.axes[0].collections
+    plt.close("all")
+
+
 def test_runs_are_reproducible_bit_for_bit():
     """Same seed, same curves."""
     config = QLearningConfig(steps=500, every=100)
@@ -58,9 +157,6 @@ def test_dp_agreement_and_bad_controller():
 
 def test_reproduce_writes_summary_and_report_section(tmp_path):
     """Reproduce writes complete files whose summary matches DP."""
-    from priorlab.experiments.mdp import report_section
-    from priorlab.paper import paper_facts
-
     summary = reproduce(tmp_path, ReproduceOptions(seed=0, runs=1))
     on_disk = json.loads((tmp_path / "mdp" / "summary.json").read_text())
     assert on_disk == summary
