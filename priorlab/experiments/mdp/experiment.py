@@ -107,22 +107,13 @@ def run_q_learning_reference(
 ) -> tuple[pd.DataFrame, np.ndarray]:
     """Learn ``Q`` from samples of ``mdp`` and record ``max |Q - Q*|``: the readable form.
 
-    The learner sees only ``(s, a, r, s')`` samples from :class:`~priorlab.envs.FiniteMDPEnv`;
-    ``q_star`` is used for the record only, never for learning. Each step the learner's
-    epsilon-greedy distribution and the static random controller are handed to the
-    controller's ECM, which selects the action (Sec. 2.3, Figs. 3-4); Eq. (1) learns from the
-    transition.
-
-    Args:
-        mdp: The MDP (its ``gamma`` is replaced by ``config.gamma``).
-        q_star: ``Q*`` of the MDP at ``config.gamma``, for the error curve.
-        controller: ``"on-policy"`` or ``"off-policy"``.
-        config: Learning parameters.
-        rng: Random generator (actions and transitions are drawn from it).
+    Each step the learner's epsilon-greedy distribution and the static random controller are
+    handed to the controller's ECM, which selects the action (Sec. 2.3, Figs. 3-4); the
+    environment samples the next state and Eq. (1) learns from the transition. Arguments and
+    result are those of :func:`run_q_learning`, which runs this loop when ``fast`` is False.
 
     Returns:
-        One row per record (``step``, ``max_abs_error``, ``greedy_is_optimal``: every greedy
-        action of ``Q-hat`` is optimal) and the final Q-table.
+        The curve (one row per record) and the final Q-table, as :func:`run_q_learning`.
     """
     ecm = controller_ecm(controller)
     env = FiniteMDPEnv(
@@ -159,9 +150,10 @@ def run_q_learning(
 ) -> tuple[pd.DataFrame, np.ndarray]:
     """Learn ``Q`` from samples of ``mdp`` and record ``max |Q - Q*|`` as it goes.
 
-    Exactly :func:`run_q_learning_reference` (the same draws from ``rng``, the same numbers),
-    by the compiled loop :func:`priorlab.experiments.mdp.kernel.learn` unless ``fast`` is
-    False.
+    The learner sees only ``(s, a, r, s')`` samples of the MDP; ``q_star`` is used for the
+    record only, never for learning. By the compiled loop
+    :func:`priorlab.experiments.mdp.kernel.learn` unless ``fast`` is False; either way exactly
+    :func:`run_q_learning_reference` (the same draws from ``rng``, the same numbers).
 
     Args:
         mdp: The MDP (its ``gamma`` is replaced by ``config.gamma``).

@@ -5,10 +5,12 @@
 loop out with :class:`~priorlab.envs.FiniteMDPEnv`, :class:`~priorlab.learners.QLearner` and
 :class:`~priorlab.ecm.Mixture` objects. The two consume the random generator in the same order
 (per step one draw for the ECM's action, then one for the environment's next state) and give
-the same numbers bit for bit (tested). Every formula is the library's own function, compiled by
+the same numbers bit for bit (tested). Each formula is the library's own function compiled by
 :func:`priorlab.jit.compiled`, not rewritten: the learner's epsilon-greedy ``p_0``, the ECM's
-``p_ECM`` and selection rule (Sec. 4.2.1), the environment's inverse-CDF sampling, the step
-size of :meth:`QLearner.step_size <priorlab.learners.tabular.QLearner.step_size>` and Eq. (1).
+selection rule (Sec. 4.2.1), the environment's inverse-CDF sampling, the step size of
+:meth:`QLearner.step_size <priorlab.learners.tabular.QLearner.step_size>` and Eq. (1).
+``p_ECM = w^T p / sum_j w_j`` (Sec. 4.2.1) is the compiled one the grid-world kernel uses,
+:func:`priorlab.experiments.gridworld.kernel.mix_sources`.
 """
 
 from __future__ import annotations
