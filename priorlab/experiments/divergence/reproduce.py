@@ -22,33 +22,8 @@ from priorlab.envs.counterexamples import (
     two_state_growth_factor,
 )
 from priorlab.experiments.common import Progress, ReproduceOptions, quiet, spawn_generators
-from priorlab.experiments.divergence.analysis import (
-    expected_growth_table,
-    figure_11_2,
-    figure_baird_star,
-    figure_beta_sweep,
-    figure_trajectories,
-    figure_two_state,
-    final_weight_norms,
-    measured_beta_threshold,
-    per_run_beta_thresholds,
-    summarise_sweep,
-)
-from priorlab.experiments.divergence.experiment import (
-    measured_gamma_threshold,
-    run_baird,
-    run_beta_sweep,
-    run_tsitsiklis_van_roy,
-    run_two_state,
-    two_state_measured_growth,
-)
+from priorlab.experiments.divergence import analysis, experiment, theory
 from priorlab.experiments.divergence.sweep import NAME, DivergenceConfig
-from priorlab.experiments.divergence.theory import (
-    beta_threshold_closed_form,
-    beta_threshold_from_eigenvalues,
-    on_policy_fixed_point,
-    on_policy_fixed_point_error,
-)
 from priorlab.io import ensure_dir, write_csv, write_figure, write_json
 
 __all__ = ["reproduce", "report_section"]
@@ -78,43 +53,45 @@ def reproduce(
     folder = ensure_dir(Path(out_dir) / NAME)
     problem = baird_counterexample(config.gamma)
 
-    two_state = run_two_state(config)
-    tvr = run_tsitsiklis_van_roy(config)
+    two_state = experiment.run_two_state(config)
+    tvr = experiment.run_tsitsiklis_van_roy(config)
     progress("divergence: two-state and Tsitsiklis-Van Roy examples done")
 
     rng_fig, rng_on = spawn_generators(options.seed, 2)
-    fig_off = run_baird(rng_fig, 0.0, config.alpha, config.gamma, config.figure_steps)
-    fig_on = run_baird(rng_on, 1.0, config.alpha, config.gamma, config.on_policy_steps)
+    fig_off = experiment.run_baird(rng_fig, 0.0, config.alpha, config.gamma, config.figure_steps)
+    fig_on = experiment.run_baird(rng_on, 1.0, config.alpha, config.gamma, config.on_policy_steps)
     progress("divergence: Fig. 11.2 runs done")
 
-    sweep = run_beta_sweep(config, options.seed)
-    expected = expected_growth_table(config)
-    table = summarise_sweep(sweep)
-    measured = measured_beta_threshold(table)
-    per_run = per_run_beta_thresholds(sweep)
-    exact = beta_threshold_from_eigenvalues(problem)
-    exact_discrete = beta_threshold_from_eigenvalues(problem, config.alpha)
+    sweep = experiment.run_beta_sweep(config, options.seed)
+    expected = analysis.expected_growth_table(config)
+    table = analysis.summarise_sweep(sweep)
+    measured = analysis.measured_beta_threshold(table)
+    per_run = analysis.per_run_beta_thresholds(sweep)
+    exact = theory.beta_threshold_from_eigenvalues(problem)
+    exact_discrete = theory.beta_threshold_from_eigenvalues(problem, config.alpha)
     progress(f"divergence: beta sweep done ({len(config.betas)} betas x {config.runs} runs)")
 
-    norms_off, norms_on = final_weight_norms(fig_off), final_weight_norms(fig_on)
+    norms_off, norms_on = analysis.final_weight_norms(fig_off), analysis.final_weight_norms(fig_on)
     last = sweep["step"].max()
     at = table.set_index("beta")
     eps = config.tvr_epsilons[len(config.tvr_epsilons) // 2]
     summary: dict[str, Any] = {
         "two_state_alpha": config.two_state_alpha,
         "two_state_gamma": config.two_state_gamma,
-        "two_state_growth_factor": two_state_measured_growth(
+        "two_state_growth_factor": experiment.two_state_measured_growth(
             config.two_state_alpha, config.two_state_gamma
         ),
         "two_state_growth_factor_closed_form": two_state_growth_factor(
             config.two_state_alpha, config.two_state_gamma
         ),
-        "two_state_gamma_threshold_measured": measured_gamma_threshold(
+        "two_state_gamma_threshold_measured": experiment.measured_gamma_threshold(
             "two_state", config.two_state_alpha
         ),
         "two_state_gamma_threshold_closed_form": two_state_gamma_threshold(),
         "tvr_epsilon": eps,
-        "tvr_gamma_threshold_measured": measured_gamma_threshold("tsitsiklis_van_roy", epsilon=eps),
+        "tvr_gamma_threshold_measured": experiment.measured_gamma_threshold(
+            "tsitsiklis_van_roy", epsilon=eps
+        ),
         "tvr_gamma_threshold_closed_form": tsitsiklis_van_roy_gamma_threshold(eps),
         "gamma": config.gamma,
         "alpha": config.alpha,
@@ -123,8 +100,8 @@ def reproduce(
         "baird_dp_norm_fig_11_2": norms_off["semi-gradient DP"],
         "on_policy_steps": config.on_policy_steps,
         "baird_onpolicy_td_norm": norms_on["semi-gradient TD(0)"],
-        "baird_onpolicy_fixed_point": on_policy_fixed_point(problem).tolist(),
-        "baird_onpolicy_fixed_point_error": on_policy_fixed_point_error(
+        "baird_onpolicy_fixed_point": theory.on_policy_fixed_point(problem).tolist(),
+        "baird_onpolicy_fixed_point_error": theory.on_policy_fixed_point_error(
             problem, config.alpha, 10 * config.sweep_steps
         ),
         "baird_onpolicy_fixed_point_updates": 10 * config.sweep_steps,
@@ -139,7 +116,7 @@ def reproduce(
         "beta_threshold_per_run_max": float(per_run["beta_threshold"].max()),
         "beta_threshold_exact": exact,
         "beta_threshold_exact_discrete_alpha": exact_discrete,
-        "beta_threshold_closed_form": beta_threshold_closed_form(config.gamma),
+        "beta_threshold_closed_form": theory.beta_threshold_closed_form(config.gamma),
         "betas": list(config.betas),
         "config": {k: v for k, v in asdict(config).items() if k not in ("betas", "gamma_grid")},
     }
@@ -149,14 +126,16 @@ def reproduce(
     write_csv(folder / "beta_sweep.csv", sweep)
     write_csv(folder / "beta_sweep_summary.csv", table)
     write_csv(folder / "expected_update.csv", expected)
-    write_figure(folder / "baird_star.png", figure_baird_star())
-    write_figure(folder / "two_state.png", figure_two_state(two_state, tvr))
-    write_figure(folder / "figure_11_2.png", figure_11_2(fig_off))
+    write_figure(folder / "baird_star.png", analysis.figure_baird_star())
+    write_figure(folder / "two_state.png", analysis.figure_two_state(two_state, tvr))
+    write_figure(folder / "figure_11_2.png", analysis.figure_11_2(fig_off))
     write_figure(
         folder / "on_policy.png",
-        figure_trajectories(fig_on, "The same learners on-policy: beta = 1"),
+        analysis.figure_trajectories(fig_on, "The same learners on-policy: beta = 1"),
     )
-    write_figure(folder / "beta_sweep.png", figure_beta_sweep(sweep, expected, measured, exact))
+    write_figure(
+        folder / "beta_sweep.png", analysis.figure_beta_sweep(sweep, expected, measured, exact)
+    )
     progress(f"divergence: written in {time.perf_counter() - start:.1f} s")
     write_json(folder / "summary.json", summary)
     return summary
