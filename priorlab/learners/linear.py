@@ -50,8 +50,11 @@ __all__ = [
 
 
 def linear_value(w: np.ndarray, x: np.ndarray) -> float:
-    """The linear value estimate ``v(s, w) = x(s) . w``."""
-    return float(x @ w)
+    """The linear value estimate ``v(s, w) = x(s) . w``, summed left to right (numba-compilable)."""
+    v = 0.0
+    for i in range(w.shape[0]):
+        v += x[i] * w[i]
+    return float(v)
 
 
 def td_error(
