@@ -17,11 +17,16 @@ it), which caches the machine code on disk so that a second run does not compile
 * if no folder can be written, nothing is cached: priorlab says so in one line on standard
   error and compiles afresh in each process (slower, not wrong);
 * a cache file that cannot be read (corrupted by a full disk or a killed process) is
-  discarded and the function compiled again, instead of failing in every later run.
+  discarded and the function compiled again, instead of failing in every later run;
+* the cache lives in a sub-folder named after a digest of priorlab's own source files (their
+  names, sizes and modification times): numba checks only the file of the function it
+  compiles, so a kernel that calls a compiled twin of a library function would otherwise keep
+  its old machine code after that library function was edited.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import sys
 import tempfile
@@ -32,7 +37,7 @@ from typing import Any
 
 import numba
 
-__all__ = ["compiled", "njit", "cache_folder", "CACHE_DIR"]
+__all__ = ["compiled", "njit", "cache_folder", "source_digest", "CACHE_DIR"]
 
 
 def _writable(folder: Path) -> bool:
@@ -72,8 +77,27 @@ def cache_folder(environ: dict[str, str] | None = None) -> Path | None:
     return None
 
 
+def source_digest() -> str:
+    """A short digest of priorlab's source files: names, sizes and modification times."""
+    root = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        info = path.stat()
+        digest.update(f"{path.relative_to(root)}:{info.st_size}:{info.st_mtime_ns};".encode())
+    return digest.hexdigest()[:16]
+
+
+def _cache_dir() -> Path | None:
+    """:func:`cache_folder` with the sub-folder of this source (made if it can be)."""
+    folder = cache_folder()
+    if folder is None:
+        return None
+    sub = folder / f"src-{source_digest()}"
+    return sub if _writable(sub) else None
+
+
 #: Where compiled code is cached in this process (``None``: not cached).
-CACHE_DIR = cache_folder()
+CACHE_DIR = _cache_dir()
 if CACHE_DIR is None:
     print(
         "priorlab: no writable folder for numba's cache (NUMBA_CACHE_DIR, ~/.cache, the temp "

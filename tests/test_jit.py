@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from priorlab.jit import cache_folder, compiled
+from priorlab.jit import cache_folder, compiled, source_digest
 
 
 def _add(x, y):
@@ -109,7 +109,9 @@ def test_the_cache_is_not_written_into_the_package(tmp_path):
         timeout=300,
     )
     assert result.stdout.strip() == "21", result.stderr
-    assert list((tmp_path / "xdg" / "priorlab" / "numba").rglob("probe_mod.triple*.nbi"))
+    folder = tmp_path / "xdg" / "priorlab" / "numba"
+    assert [p.name for p in folder.iterdir()] == [f"src-{source_digest()}"]
+    assert list(folder.rglob("probe_mod.triple*.nbi"))
     assert not list(tmp_path.glob("__pycache__/*.nbi"))
 
 
@@ -117,3 +119,17 @@ def test_the_cache_is_not_written_into_the_package(tmp_path):
 def test_compiled_accepts_numpy_and_python_scalars(value):
     """The twin is an ordinary numba dispatcher."""
     assert compiled(_add)(value, 1.0) == 3.0
+
+
+def test_the_source_digest_changes_with_any_source_file(tmp_path, monkeypatch):
+    """Editing any priorlab file moves the cache to a new folder (numba checks only its own)."""
+    import priorlab.jit as jit
+
+    root = tmp_path / "priorlab"
+    root.mkdir()
+    (root / "jit.py").write_text("x")
+    (root / "learners.py").write_text("def f(): return 1\n")
+    monkeypatch.setattr(jit, "__file__", str(root / "jit.py"))
+    before = jit.source_digest()
+    (root / "learners.py").write_text("def f(): return 22\n")  # another size: mtimes may tie
+    assert jit.source_digest() != before
