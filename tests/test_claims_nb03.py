@@ -21,7 +21,7 @@ def _sorted(rows: pd.DataFrame) -> pd.DataFrame:
 @pytest.fixture(scope="module")
 def main_run() -> dict:
     """Sec. 6 of the notebook: the paper's curriculum vs tabula rasa, 10 reported seeds."""
-    return tag.summarize(tag.compare_curriculum(paper_curriculum()))
+    return tag.summarise(tag.compare_curriculum(paper_curriculum()))
 
 
 def _scripted(runner_speed: float, defender_speed: float, n_runners: int) -> dict:
@@ -108,7 +108,7 @@ def test_main_run_claims(main_run):
 
 def test_tuning_seeds_were_borderline():
     """Base seed 0: +0.191 [+0.004, +0.377], 8 of 10; sign test p = 0.055, permutation 0.021."""
-    d = tag.summarize(tag.run_experiment(TagExperimentConfig(), seed=tag.TUNING_BASE_SEED))[
+    d = tag.summarise(tag.run_experiment(TagExperimentConfig(), seed=tag.TUNING_BASE_SEED))[
         "difference"
     ]
     assert round(d["mean"], 3) == 0.191
@@ -132,7 +132,7 @@ def test_moving_one_game_moves_p_score(main_run):
     assert round(main_run["incremental"]["p_score"], 3) == 0.558
     for counts, p in ONE_GAME_MOVES.items():
         curriculum = tuple(Increment(n, d, g) for (n, d), g in zip(SETTINGS, counts, strict=True))
-        s = tag.summarize(tag.compare_curriculum(curriculum))
+        s = tag.summarise(tag.compare_curriculum(curriculum))
         assert round(s["incremental"]["p_score"], 3) == p
     drops = [main_run["incremental"]["p_score"] - p for p in ONE_GAME_MOVES.values()]
     assert round(max(drops), 2) == 0.08  # "up to 0.08"
@@ -143,7 +143,7 @@ def test_restarting_alone_costs_a_lot(main_run):
     restart = (Increment(2, True, 2000), Increment(2, True, 2000))
     rows = tag.compare_curriculum(restart)
     assert set(rows["eval_games"]) == {2500} and rows["seed"].nunique() == 10
-    s = tag.summarize(rows)
+    s = tag.summarise(rows)
     assert round(s["incremental"]["p_score"], 3) == 0.111
     assert (
         round(s["tabula_rasa"]["p_score"], 3)
@@ -178,7 +178,7 @@ def test_sensitivity_table():
     rows = tag.sensitivity(tuple(SENSITIVITY_TABLE), seeds=10, eval_games=1000, seed=100)
     for point, expected in SENSITIVITY_TABLE.items():
         r = rows[(rows["defender_speed"] == point[0]) & (rows["alpha"] == point[1])]
-        s = tag.summarize(r)
+        s = tag.summarise(r)
         d = s["difference"]
         got = (
             s["tabula_rasa"]["p_score"],
@@ -201,7 +201,7 @@ def test_period_one_collapses():
 
     The widget's seeds (base 200), as in the notebook.
     """
-    s = tag.summarize(
+    s = tag.summarise(
         tag.compare_curriculum(
             paper_curriculum(), 1, seeds=4, eval_games=300, seed=tag.EXPLORATION_BASE_SEED
         )
@@ -216,7 +216,7 @@ def test_widget_reruns_on_run(monkeypatch, capsys):
     import matplotlib
 
     matplotlib.use("Agg")
-    from priorlab.experiments.tag_draw import curriculum_widget
+    from priorlab.widgets.tag import curriculum_widget
 
     calls, bases = [], []
     real = tag.compare_curriculum

@@ -1,5 +1,6 @@
 """Tests of the tag-game experiment (Sec. 4.1): curriculum, Wilson interval, fast == reference."""
 
+import importlib
 import json
 
 import numpy as np
@@ -19,12 +20,16 @@ from priorlab.experiments.tag import (
     play_games_reference,
     run_curriculum,
     run_experiment,
-    summarize,
+    summarise,
     tabula_rasa_curriculum,
     wilson_interval,
 )
 from priorlab.learners.linear_q import LinearQ
 from priorlab.paper import paper_facts
+
+# the modules whose names the tests replace (the package re-exports the same objects)
+EXPERIMENT = importlib.import_module("priorlab.experiments.tag.experiment")
+REPRODUCE = importlib.import_module("priorlab.experiments.tag.reproduce")
 
 
 def test_wilson_interval_textbook_case():
@@ -71,7 +76,7 @@ def _fake_play_games(calls):
 def test_curriculum_hands_each_greedy_controller_to_the_next(monkeypatch):
     """Increment k+1's prior is increment k's learned weights; 1 -> 2 Runners copies Runner 0."""
     calls = []
-    monkeypatch.setattr(tag, "play_games", _fake_play_games(calls))
+    monkeypatch.setattr(EXPERIMENT, "play_games", _fake_play_games(calls))
     incs = (Increment(1, False, 2), Increment(1, True, 3), Increment(2, True, 4))
     w, log = run_curriculum(np.random.default_rng(0), incs, TagConfig(), LearningConfig())
     assert calls[0]["priors"] is None and not calls[0]["w"].any()
@@ -86,7 +91,7 @@ def test_curriculum_hands_each_greedy_controller_to_the_next(monkeypatch):
 def test_carry_weights_starts_from_the_previous_weights(monkeypatch):
     """With carry_weights the learner also starts from the previous increment's weights."""
     calls = []
-    monkeypatch.setattr(tag, "play_games", _fake_play_games(calls))
+    monkeypatch.setattr(EXPERIMENT, "play_games", _fake_play_games(calls))
     incs = (Increment(1, False, 1), Increment(2, True, 1))
     run_curriculum(
         np.random.default_rng(0), incs, TagConfig(), LearningConfig(), carry_weights=True
@@ -138,25 +143,33 @@ def test_run_experiment_is_tidy_and_reproducible():
     assert np.allclose(a["learning_sim_days"], a["learning_steps"] / 86400.0)
 
 
-def test_summarize_by_hand():
+def _hand_rows(days_grow: bool) -> pd.DataFrame:
+    """Three seeds of 10 evaluation games: tabula rasa scores 3, 5, 2; incremental 6, 4, 8.
+
+    Learning takes 1 simulated day, or ``1 + seed`` days with ``days_grow``.
+    """
+    return pd.DataFrame(
+        [
+            {
+                "method": method,
+                "seed": seed,
+                "p_score": k / 10,
+                "eval_scored": k,
+                "eval_games": 10,
+                "eval_tagged": 0,
+                "eval_out": 0,
+                "eval_draws": 10 - k,
+                "learning_sim_days": 1.0 + seed if days_grow else 1.0,
+            }
+            for seed, pair in enumerate([(3, 6), (5, 4), (2, 8)])
+            for method, k in zip(("tabula_rasa", "incremental"), pair, strict=True)
+        ]
+    )
+
+
+def test_summarise_by_hand():
     """Mean P over seeds, Wilson CI of the pooled games, count of seeds where incremental wins."""
-    rows = []
-    for seed, (k_tr, k_inc) in enumerate([(3, 6), (5, 4), (2, 8)]):
-        for method, k in (("tabula_rasa", k_tr), ("incremental", k_inc)):
-            rows.append(
-                {
-                    "method": method,
-                    "seed": seed,
-                    "p_score": k / 10,
-                    "eval_scored": k,
-                    "eval_games": 10,
-                    "eval_tagged": 0,
-                    "eval_out": 0,
-                    "eval_draws": 10 - k,
-                    "learning_sim_days": 1.0 + seed,
-                }
-            )
-    s = summarize(pd.DataFrame(rows))
+    s = summarise(_hand_rows(days_grow=True))
     assert s["tabula_rasa"]["p_score"] == pytest.approx(1 / 3)
     assert s["incremental"]["ci95"] == list(wilson_interval(18, 30))
     assert s["incremental_better_seeds"] == 2 and s["incremental"]["seeds"] == 3
@@ -177,29 +190,14 @@ def test_summarize_by_hand():
 
 def test_report_says_when_the_seeds_do_not_show_a_difference():
     """A paired interval that includes zero is reported as such, with both kinds of interval."""
-    rows = [
-        {
-            "method": method,
-            "seed": seed,
-            "p_score": k / 10,
-            "eval_scored": k,
-            "eval_games": 10,
-            "eval_tagged": 0,
-            "eval_out": 0,
-            "eval_draws": 10 - k,
-            "learning_sim_days": 1.0,
-        }
-        for seed, pair in enumerate([(3, 6), (5, 4), (2, 8)])
-        for method, k in zip(("tabula_rasa", "incremental"), pair, strict=True)
-    ]
-    text = tag.report_section(summarize(pd.DataFrame(rows)), paper_facts())
+    text = tag.report_section(summarise(_hand_rows(days_grow=False)), paper_facts())
     assert "includes zero" in text and "do not show" in text
     assert "95% t interval over seeds" in text and "Wilson" in text
 
 
 def test_reproduce_writes_results_and_report(tmp_path, monkeypatch):
     """reproduce writes results.csv, both figures and summary.json; the report cites the paper."""
-    monkeypatch.setattr(tag, "TagExperimentConfig", _small_config)
+    monkeypatch.setattr(REPRODUCE, "TagExperimentConfig", _small_config)
     summary = tag.reproduce(tmp_path, ReproduceOptions(seed=1, runs=2), lambda m: None)
     folder = tmp_path / "tag"
     for name in ("results.csv", "figure_9.png", "figure_10.png", "summary.json"):
@@ -210,23 +208,25 @@ def test_reproduce_writes_results_and_report(tmp_path, monkeypatch):
     assert saved["incremental_better_seeds"] in (0, 1, 2)
     assert saved["base_seed"] == tag.EVALUATION_BASE_SEED + 1 != tag.TUNING_BASE_SEED
     assert set(saved["difference"]) >= {"mean", "ci95_seeds", "sign_test_p", "permutation_p"}
-    assert "sensitivity" not in saved  # a separate run (main), not part of reproduce
+    assert "sensitivity" not in saved  # a separate run (reproduce_sensitivity)
     text = tag.report_section(summary, paper_facts())
     assert "0.2916" in text and "0.5724" in text and "9.6" in text and "3.6" in text
     assert "tag/figure_9.png" in text and "interval over seeds" in text
 
 
-def test_sensitivity_is_a_separate_command(tmp_path, monkeypatch, capsys):
-    """python -m priorlab.experiments.tag --sensitivity OUT writes the grid's files."""
-    monkeypatch.setattr(tag, "SENSITIVITY_POINTS", ((0.5, 0.2),))
+def test_sensitivity_is_a_separate_run(tmp_path, monkeypatch):
+    """reproduce_sensitivity writes the grid's files, its table one row per point."""
+    monkeypatch.setattr(REPRODUCE, "SENSITIVITY_POINTS", ((0.5, 0.2),))
     real = tag.sensitivity
     monkeypatch.setattr(
-        tag, "sensitivity", lambda points, seeds, seed, progress: real(points, 1, 5, seed)
+        REPRODUCE, "sensitivity", lambda points, seeds, seed, progress: real(points, 1, 5, seed)
     )
-    assert tag.main(["--sensitivity", str(tmp_path), "--seeds", "1"]) == 0
+    rows = tag.reproduce_sensitivity(tmp_path, seeds=1)
     for name in ("sensitivity.csv", "table.csv", "figure_sensitivity.png"):
         assert (tmp_path / "tag_sensitivity" / name).is_file()
-    assert "defender_speed" in capsys.readouterr().out
+    table = pd.read_csv(tmp_path / "tag_sensitivity" / "table.csv")
+    assert "defender_speed" in table.columns and len(table) == 1
+    assert set(rows["defender_speed"]) == {0.5}
 
 
 def test_game_is_hard_but_winnable():

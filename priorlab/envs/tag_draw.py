@@ -1,6 +1,10 @@
-"""Drawing the tag game (Fig. 7), the Runner's sensor (Fig. 8) and games as animations.
+"""Drawing the tag game: the arena (Fig. 7), the Runner's sensor (Fig. 8), games as animations.
 
-Kept apart from the dynamics in :mod:`priorlab.envs.tag`: these functions only read positions.
+Kept apart from the rules in :mod:`priorlab.envs.tag_rules`: these functions only read positions
+and the game's parameters. :meth:`priorlab.envs.tag.TagGame.render` draws with
+:func:`draw_arena`; notebook 03 draws the figures and animates recorded games
+(:func:`priorlab.experiments.tag.record_games`). ``matplotlib`` is imported when a figure is
+drawn.
 """
 
 from __future__ import annotations
@@ -10,11 +14,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from priorlab.envs.tag import TagConfig, object_code
-from priorlab.experiments.tag import N_FEATURES, LearningConfig, play_games_reference
-from priorlab.learners.linear_q import LinearQ
+from priorlab.envs.tag_rules import TagConfig, object_code
 
-__all__ = ["draw_arena", "draw_sensor", "record_games", "animate_games", "curriculum_widget"]
+__all__ = ["draw_arena", "draw_sensor", "animate_games"]
 
 _RUNNER_COLOURS = ("tab:blue", "tab:green")
 
@@ -180,32 +182,6 @@ def draw_sensor(
     return fig
 
 
-def record_games(
-    rng: np.random.Generator,
-    game: TagConfig,
-    w: np.ndarray | None,
-    n_games: int = 1,
-) -> tuple[list[np.ndarray], np.ndarray]:
-    """Play greedy games with learned weights ``w`` (``None``: random Runners) and keep positions.
-
-    Zero weights make every action tie, so the greedy controller with uniform tie-breaking is
-    the random controller.
-
-    Returns:
-        The positions of each game ``(steps + 1, n_objects, 2)`` and the outcome codes.
-    """
-    n_r = game.n_runners
-    learners = [LinearQ(N_FEATURES, game.n_actions) for _ in range(n_r)]
-    if w is not None:
-        for i, learner in enumerate(learners):
-            learner.w = np.array(w[i], dtype=float)
-    frames: list[np.ndarray] = []
-    outcomes, _, _ = play_games_reference(
-        rng, game, learners, [], n_games, LearningConfig(), learn=False, record=frames
-    )
-    return frames, outcomes
-
-
 def animate_games(
     game: TagConfig,
     games: Sequence[np.ndarray],
@@ -218,7 +194,8 @@ def animate_games(
 
     Args:
         game: The game (for the arena and the players).
-        games: Per panel, positions ``(steps + 1, n_objects, 2)`` (:func:`record_games`).
+        games: Per panel, positions ``(steps + 1, n_objects, 2)``
+            (:func:`priorlab.experiments.tag.record_games`).
         titles: Panel titles.
         max_frames: Frames at most (longer games are shown every k-th step).
         interval: Milliseconds per frame.
@@ -251,113 +228,3 @@ def animate_games(
     anim = FuncAnimation(fig, draw, frames=frames, interval=interval)
     plt.close(fig)
     return anim
-
-
-#: Multiplexor periods the widget offers (learning steps per turn).
-WIDGET_PERIODS = (1, 2, 5, 10, 25, 50, 100, 250, 1000)
-
-
-def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = None):
-    """The curriculum explorer: games per increment and the multiplexor period, then "Run".
-
-    Two sliders set the games of one Runner alone and of one Runner vs the Defender; the target
-    task (two Runners vs the Defender) gets the rest of the 4,000 games, so every curriculum is
-    compared with the notebook's tabula rasa baseline of 4,000 games. A third slider sets the
-    multiplexor period. "Run curriculum" learns the curriculum on the first ``seeds`` seeds of
-    base ``seed`` (default: the reported seeds,
-    :data:`~priorlab.experiments.tag.EVALUATION_BASE_SEED`), evaluates it on
-    ``eval_games`` games per seed, and draws it seed by seed beside tabula rasa
-    (:func:`~priorlab.experiments.tag.figure_curriculum`), with the paired difference's 95% t
-    interval over those seeds. Tabula rasa and every curriculum already run are cached
-    (:func:`~priorlab.experiments.tag.compare_curriculum`): the baseline is learned once, when
-    the widget is built, with the paper's curriculum.
-
-    Args:
-        seeds: Seeds per run (the first ``seeds`` of base ``seed``).
-        eval_games: Evaluation games per method and seed.
-        seed: Base seed of the runs (default: the reported seeds'). Notebook 03 passes
-            :data:`~priorlab.experiments.tag.EXPLORATION_BASE_SEED`, so that trying curricula
-            out is not done on the reported seeds.
-
-    Returns:
-        The ipywidgets box to display.
-    """
-    import time
-
-    import ipywidgets as widgets
-    import matplotlib.pyplot as plt
-    from IPython.display import display
-
-    from priorlab.experiments.tag import (
-        EVALUATION_BASE_SEED,
-        compare_curriculum,
-        custom_curriculum,
-        figure_curriculum,
-    )
-    from priorlab.paper import paper_facts
-
-    total = int(paper_facts("tag")["tabula_rasa_games"])
-    base = EVALUATION_BASE_SEED if seed is None else int(seed)
-    which = "reported seeds" if base == EVALUATION_BASE_SEED else f"seeds of base {base}"
-    style = {"description_width": "130px"}
-    solo = widgets.IntSlider(
-        100, 0, 1000, 50, description="1 Runner alone", continuous_update=False, style=style
-    )
-    vs_defender = widgets.IntSlider(
-        1900, 0, 3000, 100, description="1 Runner vs D", continuous_update=False, style=style
-    )
-    period = widgets.SelectionSlider(
-        options=WIDGET_PERIODS,
-        value=25,
-        description="period (steps)",
-        continuous_update=False,
-        style=style,
-    )
-    rest = widgets.HTML()
-    button = widgets.Button(description="Run curriculum", button_style="primary")
-    out = widgets.Output()
-
-    def show_rest(_=None) -> None:
-        games = total - solo.value - vs_defender.value
-        rest.value = f"2 Runners vs D: <b>{games:,}</b> games (the rest of {total:,})"
-
-    def run(_=None, first: bool = False) -> None:
-        games = total - solo.value - vs_defender.value
-        with out:
-            out.clear_output(wait=True)
-            if games < 1:
-                print(
-                    f"Not run: {solo.value + vs_defender.value:,} games before the target task "
-                    f"leave none of the {total:,} for it; lower a slider."
-                )
-                return
-            start = time.perf_counter()
-            curriculum = custom_curriculum(solo.value, vs_defender.value, games)
-            rows = compare_curriculum(curriculum, period.value, seeds, eval_games, base)
-            title = (
-                f"alone {solo.value:,} / 1 vs D {vs_defender.value:,} / 2 vs D {games:,} games, "
-                f"period {period.value}: first {seeds} {which}, {eval_games} games each"
-            )
-            fig = figure_curriculum(rows, title)
-            display(fig)
-            plt.close(fig)
-            if first:
-                print(
-                    f"tabula rasa and this curriculum learned once in "
-                    f"{time.perf_counter() - start:.1f} s (tabula rasa is cached from now on); "
-                    f"move a slider and press Run curriculum"
-                )
-            else:
-                print(f"learned, evaluated and drawn in {time.perf_counter() - start:.1f} s")
-
-    for slider in (solo, vs_defender):
-        slider.observe(show_rest, names="value")
-    button.on_click(run)
-    show_rest()
-    run(first=True)
-    return widgets.VBox(
-        [
-            widgets.HBox([widgets.VBox([solo, vs_defender, period]), widgets.VBox([rest, button])]),
-            out,
-        ]
-    )

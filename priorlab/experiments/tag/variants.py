@@ -1,0 +1,163 @@
+"""The tag experiment with other curricula and settings: notebook 03's runs, the sensitivity grid.
+
+* :func:`compare_curriculum` sets a curriculum against tabula rasa with as many games, on the
+  reported seeds, each method's rows cached (notebook 03 and its curriculum widget);
+* :func:`quick_comparison` is a smaller such run, summarised;
+* :func:`sensitivity` runs both methods at other Defender speeds and step sizes.
+
+All return the rows of :func:`~priorlab.experiments.tag.run_experiment` (or their summary); they
+run agents and draw nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import lru_cache
+from typing import Any
+
+import pandas as pd
+
+from priorlab.envs.tag import TagConfig
+from priorlab.experiments.common import Progress, quiet
+from priorlab.experiments.tag.analysis import summarise
+from priorlab.experiments.tag.experiment import run_experiment, run_method
+from priorlab.experiments.tag.sweep import (
+    EVALUATION_BASE_SEED,
+    SENSITIVITY_POINTS,
+    Increment,
+    LearningConfig,
+    TagExperimentConfig,
+)
+from priorlab.paper import paper_facts
+
+__all__ = ["compare_curriculum", "quick_comparison", "sensitivity"]
+
+
+@lru_cache(maxsize=128)
+def _cached_method(
+    increments: tuple[Increment, ...],
+    method: str,
+    learning: LearningConfig,
+    seeds: int,
+    eval_games: int,
+    seed: int,
+) -> pd.DataFrame:
+    """:func:`run_method` on the default game, cached (callers must not modify the rows)."""
+    config = TagExperimentConfig(learning=learning, eval_games=eval_games, seeds=seeds)
+    return run_method(increments, method, config, seed)
+
+
+def compare_curriculum(
+    curriculum: Sequence[Increment],
+    period: int | None = None,
+    seeds: int = 10,
+    eval_games: int | None = None,
+    seed: int = EVALUATION_BASE_SEED,
+) -> pd.DataFrame:
+    """``curriculum`` against tabula rasa with as many games: the notebook's experiment, rows.
+
+    :func:`run_experiment` with :class:`TagExperimentConfig`'s defaults (our game and learners,
+    2,500 evaluation games, 10 seeds of :data:`EVALUATION_BASE_SEED`), except that
+    ``curriculum`` is the incremental method and ``Increment(2, True, games)`` is tabula rasa,
+    ``games`` being the curriculum's total. Each method's rows are cached (in this process, per
+    curriculum, period, seeds, evaluation games and base seed): asking again costs nothing, and
+    tabula rasa runs once for every curriculum of the same total (the period does not change it:
+    with no prior the multiplexor has the learner alone).
+
+    Args:
+        curriculum: The incremental method's increments (the last one two Runners).
+        period: Multiplexor period (default: :class:`LearningConfig`'s).
+        seeds: The first ``seeds`` of the reported seeds.
+        eval_games: Evaluation games per method and seed (default: the paper's 2,500).
+        seed: Base seed.
+
+    Returns:
+        The rows of :func:`run_experiment` (read them with :func:`summarise`,
+        :func:`figure_curriculum`).
+
+    Raises:
+        ValueError: If the curriculum, period or counts are not valid.
+    """
+    curriculum = tuple(curriculum)
+    if not curriculum or not all(isinstance(i, Increment) for i in curriculum):
+        raise ValueError("a curriculum is a non-empty sequence of Increment")
+    learning = LearningConfig() if period is None else LearningConfig(period=int(period))
+    if eval_games is None:
+        eval_games = paper_facts("tag")["evaluation_games"]
+    if isinstance(seeds, bool) or int(seeds) < 1 or int(eval_games) < 1:
+        raise ValueError(f"seeds and eval_games must be >= 1; got {seeds}, {eval_games}")
+    key = (int(seeds), int(eval_games), int(seed))
+    total = sum(i.games for i in curriculum)
+    baseline = _cached_method((Increment(2, True, total),), "tabula_rasa", LearningConfig(), *key)
+    mine = _cached_method(curriculum, "incremental", learning, *key)
+    return pd.concat([baseline, mine], ignore_index=True)
+
+
+def quick_comparison(
+    curriculum: Sequence[Increment],
+    period: int | None = None,
+    seeds: int = 2,
+    eval_games: int = 500,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """A smaller experiment: ``curriculum`` vs tabula rasa with as many games (for widgets).
+
+    Args:
+        curriculum: The incremental method's increments.
+        period: Multiplexor period (default: :class:`LearningConfig`'s).
+        seeds: Seeds.
+        eval_games: Evaluation games per method and seed.
+        seed: Base seed.
+
+    Returns:
+        :func:`summarise` of the run.
+    """
+    curriculum = tuple(curriculum)
+    learning = LearningConfig() if period is None else LearningConfig(period=int(period))
+    total = sum(i.games for i in curriculum)
+    config = TagExperimentConfig(
+        learning=learning,
+        curriculum=curriculum,
+        baseline=(Increment(2, True, total),),
+        eval_games=int(eval_games),
+        seeds=int(seeds),
+    )
+    return summarise(run_experiment(config, seed=seed))
+
+
+def sensitivity(
+    points: Sequence[tuple[float, float]] = SENSITIVITY_POINTS,
+    seeds: int = 4,
+    eval_games: int = 500,
+    seed: int = 1000,
+    progress: Progress = quiet,
+) -> pd.DataFrame:
+    """Both methods at other Defender speeds and step sizes: how much hangs on our choices?
+
+    Each point changes the game's ``defender_speed`` and both methods' ``alpha`` alike; the rest
+    is the default experiment, with fewer seeds and evaluation games.
+
+    Args:
+        points: ``(defender_speed, alpha)`` pairs.
+        seeds: Seeds per point.
+        eval_games: Evaluation games per method and seed.
+        seed: Base seed (default: not the main run's seeds).
+        progress: Called once per point.
+
+    Returns:
+        The rows of :func:`run_experiment` with ``defender_speed`` and ``alpha`` columns added.
+    """
+    frames = []
+    for speed, alpha in points:
+        config = TagExperimentConfig(
+            game=TagConfig(defender_speed=float(speed)),
+            learning=LearningConfig(alpha=float(alpha)),
+            eval_games=int(eval_games),
+            seeds=int(seeds),
+        )
+        rows = run_experiment(config, seed=seed)
+        rows.insert(0, "alpha", float(alpha))
+        rows.insert(0, "defender_speed", float(speed))
+        frames.append(rows)
+        progress(f"tag: sensitivity, Defender {speed} m/s, alpha {alpha} done")
+    return pd.concat(frames, ignore_index=True)
