@@ -217,3 +217,49 @@ def test_bad_arguments_are_refused():
         env.step(np.array([0]))
     with pytest.raises(ValueError, match="integers in 0..7"):
         env.step(np.array([0, 8]))
+
+
+def test_env_draws_its_arena():
+    """render draws the arena with envs.tag_draw alone: boundary, goal, tag disc, the players."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from priorlab.envs.tag_draw import draw_arena
+
+    env = _game()
+    fig = draw_arena(env.config, env.runners, env.defender, legend=True)
+    ax = fig.axes[0]
+    labels = ax.get_legend_handles_labels()[1]
+    assert labels == [
+        "10 m boundary",
+        "goal (radius 1 m)",
+        "Runner 1",
+        "Runner 2",
+        "tag disc (radius 1 m)",
+        "Defender",
+    ]
+    assert ax.get_xlim() == (-11.0, 11.0) and ax.get_aspect() == 1.0
+    plt.close(fig)
+    image = TagGame(render_mode="rgb_array").render()
+    assert image.dtype == np.uint8 and image.shape[2] == 3
+    assert TagGame().render() is None  # no render mode, no image
+
+
+def test_sensor_drawing_names_each_objects_bin():
+    """The sensor figure's legend gives each object's (ring, wedge) as the sensor reports it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from priorlab.envs.tag_draw import draw_sensor
+
+    config = TagConfig()
+    fig = draw_sensor(config, (4.0, 3.0), {"goal": (0.0, 0.0), "defender": (4.0, 4.0)})
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    goal = object_code(-4.0, -3.0, EDGES, 8)  # 5 m away, south-west
+    assert labels[1] == f"goal: ring {goal // 8}, wedge {goal % 8}" == "goal: ring 5, wedge 5"
+    assert labels[2] == "defender: ring 0, wedge 2"  # 1 m due north
+    plt.close(fig)

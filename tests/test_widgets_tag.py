@@ -1,0 +1,95 @@
+"""Tests of notebook 03's widget bodies (priorlab.widgets.tag), on hand-made rows, no learning."""
+
+import pandas as pd
+import pytest
+
+from priorlab.experiments import tag
+from priorlab.experiments.tag import Increment, paper_curriculum
+from priorlab.widgets.tag import WIDGET_PERIODS, curriculum_widget, show_quick_comparison
+
+
+def _rows() -> pd.DataFrame:
+    """Three seeds of 10 evaluation games: tabula rasa scores 3, 5, 2; incremental 6, 4, 8."""
+    return pd.DataFrame(
+        [
+            {
+                "method": method,
+                "seed": seed,
+                "p_score": k / 10,
+                "eval_scored": k,
+                "eval_games": 10,
+                "eval_tagged": 10 - k,
+                "eval_out": 0,
+                "eval_draws": 0,
+                "learning_sim_days": 1.0,
+            }
+            for seed, pair in enumerate([(3, 6), (5, 4), (2, 8)])
+            for method, k in zip(("tabula_rasa", "incremental"), pair, strict=True)
+        ]
+    )
+
+
+@pytest.fixture
+def agg():
+    """Draw off-screen."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def test_curriculum_widget_builds_and_runs_the_moved_curriculum(monkeypatch, capsys, agg):
+    """The box has three sliders, the rest of the games and a Run button; Run uses the sliders."""
+    pytest.importorskip("ipywidgets")
+    calls = []
+
+    def fake(curriculum, period, seeds, eval_games, seed):
+        calls.append((tuple(curriculum), period, seeds, eval_games, seed))
+        return _rows()
+
+    monkeypatch.setattr(tag, "compare_curriculum", fake)
+    box = curriculum_widget(seeds=3, eval_games=10, seed=tag.EXPLORATION_BASE_SEED)
+    controls, _ = box.children
+    solo, vs_defender, period = controls.children[0].children
+    rest, button = controls.children[1].children
+    assert period.options == WIDGET_PERIODS and period.value == 25
+    assert calls == [(paper_curriculum(), 25, 3, 10, tag.EXPLORATION_BASE_SEED)]
+    assert "2,000" in rest.value
+    vs_defender.value = 0
+    assert "3,900" in rest.value
+    period.value = 5
+    button.click()
+    assert calls[-1][:2] == ((Increment(1, False, 100), Increment(2, True, 3900)), 5)
+    out = capsys.readouterr().out
+    assert "learned once in" in out and "learned, evaluated and drawn in" in out
+
+
+def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(monkeypatch, capsys, agg):
+    """Sliders that leave no games for two Runners say so and run nothing."""
+    pytest.importorskip("ipywidgets")
+    calls = []
+    monkeypatch.setattr(tag, "compare_curriculum", lambda *a: calls.append(a) or _rows())
+    box = curriculum_widget(seeds=3, eval_games=10)
+    controls, _ = box.children
+    solo, vs_defender, _ = controls.children[0].children
+    _, button = controls.children[1].children
+    solo.value, vs_defender.value = 1000, 3000
+    button.click()
+    assert len(calls) == 1  # only the run on creation
+    assert "Not run" in capsys.readouterr().out
+
+
+def test_show_quick_comparison_prints_both_methods(monkeypatch, capsys):
+    """One line per method with its Wilson interval, then the seeds where incremental is better."""
+    asked = []
+
+    def fake(curriculum, period):
+        asked.append((curriculum, period))
+        return tag.summarise(_rows())
+
+    monkeypatch.setattr(tag, "quick_comparison", fake)
+    assert show_quick_comparison(0, 5, 7, period=10) is None
+    assert asked == [((Increment(1, True, 5), Increment(2, True, 7)), 10)]
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("tabula rasa") and "P(score) = 0.333" in lines[0]
+    assert lines[1].startswith("incremental") and "P(score) = 0.600" in lines[1]
+    assert lines[2].startswith("better in 2 of 3 seeds")
