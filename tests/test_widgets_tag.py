@@ -1,32 +1,28 @@
-"""Tests of notebook 03's widget bodies (priorlab.widgets.tag), on hand-made rows, no learning."""
+"""Tests of notebook 03's widget bodies (priorlab.widgets.tag), the runs replaced by a tiny one."""
 
 import pandas as pd
 import pytest
 
 from priorlab.experiments import tag
-from priorlab.experiments.tag import Increment, paper_curriculum
+from priorlab.experiments.tag import (
+    Increment,
+    TagExperimentConfig,
+    paper_curriculum,
+    tabula_rasa_curriculum,
+)
 from priorlab.widgets.tag import WIDGET_PERIODS, curriculum_widget, show_quick_comparison
 
 
-def _rows() -> pd.DataFrame:
-    """Three seeds of 10 evaluation games: tabula rasa scores 3, 5, 2; incremental 6, 4, 8."""
-    return pd.DataFrame(
-        [
-            {
-                "method": method,
-                "seed": seed,
-                "p_score": k / 10,
-                "eval_scored": k,
-                "eval_games": 10,
-                "eval_tagged": 10 - k,
-                "eval_out": 0,
-                "eval_draws": 0,
-                "learning_sim_days": 1.0,
-            }
-            for seed, pair in enumerate([(3, 6), (5, 4), (2, 8)])
-            for method, k in zip(("tabula_rasa", "incremental"), pair, strict=True)
-        ]
+@pytest.fixture(scope="module", name="rows")
+def tiny_rows() -> pd.DataFrame:
+    """A tiny real run: one learning game per increment, 3 seeds of 5 evaluation games."""
+    config = TagExperimentConfig(
+        curriculum=paper_curriculum(scale=0.0),
+        baseline=tabula_rasa_curriculum(scale=0.0),
+        eval_games=5,
+        seeds=3,
     )
+    return tag.run_experiment(config, seed=3)
 
 
 @pytest.fixture
@@ -37,14 +33,14 @@ def agg():
     matplotlib.use("Agg")
 
 
-def test_curriculum_widget_builds_and_runs_the_moved_curriculum(monkeypatch, capsys, agg):
+def test_curriculum_widget_builds_and_runs_the_moved_curriculum(monkeypatch, capsys, agg, rows):
     """The box has three sliders, the rest of the games and a Run button; Run uses the sliders."""
     pytest.importorskip("ipywidgets")
     calls = []
 
     def fake(curriculum, period, seeds, eval_games, seed):
         calls.append((tuple(curriculum), period, seeds, eval_games, seed))
-        return _rows()
+        return rows
 
     monkeypatch.setattr(tag, "compare_curriculum", fake)
     box = curriculum_widget(seeds=3, eval_games=10, seed=tag.EXPLORATION_BASE_SEED)
@@ -63,11 +59,13 @@ def test_curriculum_widget_builds_and_runs_the_moved_curriculum(monkeypatch, cap
     assert "learned once in" in out and "learned, evaluated and drawn in" in out
 
 
-def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(monkeypatch, capsys, agg):
+def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(
+    monkeypatch, capsys, agg, rows
+):
     """Sliders that leave no games for two Runners say so and run nothing."""
     pytest.importorskip("ipywidgets")
     calls = []
-    monkeypatch.setattr(tag, "compare_curriculum", lambda *a: calls.append(a) or _rows())
+    monkeypatch.setattr(tag, "compare_curriculum", lambda *a: calls.append(a) or rows)
     box = curriculum_widget(seeds=3, eval_games=10)
     controls, _ = box.children
     solo, vs_defender, _ = controls.children[0].children
@@ -78,18 +76,23 @@ def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(monkeypa
     assert "Not run" in capsys.readouterr().out
 
 
-def test_show_quick_comparison_prints_both_methods(monkeypatch, capsys):
+def test_show_quick_comparison_prints_both_methods(monkeypatch, capsys, rows):
     """One line per method with its Wilson interval, then the seeds where incremental is better."""
     asked = []
+    summary = tag.summarise(rows)
 
     def fake(curriculum, period):
         asked.append((curriculum, period))
-        return tag.summarise(_rows())
+        return summary
 
     monkeypatch.setattr(tag, "quick_comparison", fake)
     assert show_quick_comparison(0, 5, 7, period=10) is None
     assert asked == [((Increment(1, True, 5), Increment(2, True, 7)), 10)]
     lines = capsys.readouterr().out.splitlines()
-    assert lines[0].startswith("tabula rasa") and "P(score) = 0.333" in lines[0]
-    assert lines[1].startswith("incremental") and "P(score) = 0.600" in lines[1]
-    assert lines[2].startswith("better in 2 of 3 seeds")
+    for line, method in zip(lines, ("tabula rasa", "incremental"), strict=False):
+        s = summary[method.replace(" ", "_")]
+        low, high = s["ci95"]
+        assert line.startswith(method) and f"P(score) = {s['p_score']:.3f}" in line
+        assert f"[{low:.3f}, {high:.3f}]" in line
+    d = summary["difference"]
+    assert lines[2].startswith(f"better in {d['better_seeds']} of 3 seeds")
