@@ -1,8 +1,9 @@
 """The robot tag game of Sec. 4.1 (Fig. 7) as a Gymnasium environment: two Runners, one Defender.
 
 Its rules (the parameters :class:`TagConfig`, the sensor, the moves, the outcomes) are in
-:mod:`priorlab.envs.tag_rules`, its drawing in :mod:`priorlab.envs.tag_draw`; both are
-re-exported here, so ``from priorlab.envs.tag import TagConfig, advance`` reads as before.
+:mod:`priorlab.envs.tag_rules`, re-exported here, so that ``from priorlab.envs.tag import ...``
+gives the whole game; it draws itself (:meth:`TagGame.render`) with
+:func:`priorlab.envs.tag_draw.draw_arena`.
 
 Multi-agent design: one :class:`TagGame` steps *all* Runners at once. ``step(actions)`` takes one
 action per Runner (``MultiDiscrete``) and returns one observation row per Runner; each Runner's

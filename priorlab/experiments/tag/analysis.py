@@ -136,8 +136,8 @@ def figure_9(results: pd.DataFrame, paper: dict[str, Any] | None = None):
     numbers are one run with no interval given; they are drawn as red marks.
 
     Args:
-        results: Rows of :func:`run_experiment`.
-        paper: ``paper_facts("tag")`` (default: read it).
+        results: Rows of :func:`run_experiment` (their ``p_score`` is drawn).
+        paper: ``paper_facts("tag")``, for the paper's P(score) (default: read it).
 
     Returns:
         The matplotlib Figure.
@@ -215,8 +215,8 @@ def figure_10(results: pd.DataFrame, paper: dict[str, Any] | None = None):
     average, beside the paper's ratio, the comparable number.
 
     Args:
-        results: Rows of :func:`run_experiment`.
-        paper: ``paper_facts("tag")`` (default: read it).
+        results: Rows of :func:`run_experiment` (their ``learning_sim_days`` are drawn).
+        paper: ``paper_facts("tag")``, for the paper's days (default: read it).
 
     Returns:
         The matplotlib Figure.

@@ -1,4 +1,4 @@
-"""The compiled form of the tag-game learning loop (Sec. 4.1), private to :mod:`.tag`.
+"""The compiled form of the tag-game learning loop (Sec. 4.1), driven by ``experiment.play_games``.
 
 :func:`play_games` plays ``n_games`` games of :class:`priorlab.envs.tag.TagGame`, every Runner
 choosing through the multiplexor (or greedily, for evaluation) and, when learning, updating its
