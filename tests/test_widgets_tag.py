@@ -1,0 +1,98 @@
+"""Tests of notebook 03's widget bodies (priorlab.widgets.tag), the runs replaced by a tiny one."""
+
+import pandas as pd
+import pytest
+
+from priorlab.experiments import tag
+from priorlab.experiments.tag import (
+    Increment,
+    TagExperimentConfig,
+    paper_curriculum,
+    tabula_rasa_curriculum,
+)
+from priorlab.widgets.tag import WIDGET_PERIODS, curriculum_widget, show_quick_comparison
+
+
+@pytest.fixture(scope="module", name="rows")
+def tiny_rows() -> pd.DataFrame:
+    """A tiny real run: one learning game per increment, 3 seeds of 5 evaluation games."""
+    config = TagExperimentConfig(
+        curriculum=paper_curriculum(scale=0.0),
+        baseline=tabula_rasa_curriculum(scale=0.0),
+        eval_games=5,
+        seeds=3,
+    )
+    return tag.run_experiment(config, seed=3)
+
+
+@pytest.fixture
+def agg():
+    """Draw off-screen."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def test_curriculum_widget_builds_and_runs_the_moved_curriculum(monkeypatch, capsys, agg, rows):
+    """The box has three sliders, the rest of the games and a Run button; Run uses the sliders."""
+    pytest.importorskip("ipywidgets")
+    calls = []
+
+    def fake(curriculum, period, seeds, eval_games, seed):
+        calls.append((tuple(curriculum), period, seeds, eval_games, seed))
+        return rows
+
+    monkeypatch.setattr(tag, "compare_curriculum", fake)
+    box = curriculum_widget(seeds=3, eval_games=10, seed=tag.EXPLORATION_BASE_SEED)
+    controls, _ = box.children
+    solo, vs_defender, period = controls.children[0].children
+    rest, button = controls.children[1].children
+    assert period.options == WIDGET_PERIODS and period.value == 25
+    assert calls == [(paper_curriculum(), 25, 3, 10, tag.EXPLORATION_BASE_SEED)]
+    assert "2,000" in rest.value
+    vs_defender.value = 0
+    assert "3,900" in rest.value
+    period.value = 5
+    button.click()
+    assert calls[-1][:2] == ((Increment(1, False, 100), Increment(2, True, 3900)), 5)
+    out = capsys.readouterr().out
+    assert "learned once in" in out and "learned, evaluated and drawn in" in out
+
+
+def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(
+    monkeypatch, capsys, agg, rows
+):
+    """Sliders that leave no games for two Runners say so and run nothing."""
+    pytest.importorskip("ipywidgets")
+    calls = []
+    monkeypatch.setattr(tag, "compare_curriculum", lambda *a: calls.append(a) or rows)
+    box = curriculum_widget(seeds=3, eval_games=10)
+    controls, _ = box.children
+    solo, vs_defender, _ = controls.children[0].children
+    _, button = controls.children[1].children
+    solo.value, vs_defender.value = 1000, 3000
+    button.click()
+    assert len(calls) == 1  # only the run on creation
+    assert "Not run" in capsys.readouterr().out
+
+
+def test_show_quick_comparison_prints_both_methods(monkeypatch, capsys, rows):
+    """One line per method with its Wilson interval, then the seeds where incremental is better."""
+    asked = []
+    summary = tag.summarise(rows)
+
+    def fake(curriculum, period):
+        asked.append((curriculum, period))
+        return summary
+
+    monkeypatch.setattr(tag, "quick_comparison", fake)
+    assert show_quick_comparison(0, 5, 7, period=10) is None
+    assert asked == [((Increment(1, True, 5), Increment(2, True, 7)), 10)]
+    lines = capsys.readouterr().out.splitlines()
+    for line, method in zip(lines, ("tabula rasa", "incremental"), strict=False):
+        s = summary[method.replace(" ", "_")]
+        low, high = s["ci95"]
+        assert line.startswith(method) and f"P(score) = {s['p_score']:.3f}" in line
+        assert f"[{low:.3f}, {high:.3f}]" in line
+    d = summary["difference"]
+    assert lines[2].startswith(f"better in {d['better_seeds']} of 3 seeds")
