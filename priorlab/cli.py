@@ -447,10 +447,12 @@ def _run(
         progress(f"{name}: done, written to {args.out / name}")
         if name == "tag" and args.sensitivity:
             progress(f"tag sensitivity: starting ({args.sensitivity_seeds} seeds per point)")
-            load_experiment(name).reproduce_sensitivity(
+            tag = load_experiment(name)
+            rows = tag.reproduce_sensitivity(
                 args.out, seeds=args.sensitivity_seeds, progress=progress
             )
             progress(f"tag sensitivity: done, written to {args.out / 'tag_sensitivity'}")
+            print(tag.sensitivity_table(rows).round(3).to_string(index=False))
     report = write_report(args.out)
     progress(f"report written to {report}")
     _STOP.check()

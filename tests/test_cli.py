@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from priorlab.cli import main
@@ -111,7 +112,7 @@ def test_report_survives_a_stale_summary(tmp_path):
     assert "rerun `priorlab reproduce divergence`" in build_report(tmp_path)
 
 
-def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch):
+def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch, capsys):
     """``priorlab reproduce tag --sensitivity`` runs the tag experiment, then its grid."""
     import types
 
@@ -120,13 +121,17 @@ def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch):
     calls = []
     fake = types.SimpleNamespace(
         reproduce=lambda out, options, progress: calls.append(("reproduce", out)) or {},
-        reproduce_sensitivity=lambda out, seeds, progress: calls.append(("grid", out, seeds)),
+        reproduce_sensitivity=lambda out, seeds, progress: (
+            calls.append(("grid", out, seeds)) or "rows"
+        ),
+        sensitivity_table=lambda rows: pd.DataFrame({"defender_speed": [0.5], "rows": [rows]}),
     )
     monkeypatch.setattr(cli, "load_experiment", lambda name: fake)
     monkeypatch.setattr("priorlab.report.write_report", lambda out: out / "report.md")
     args = ["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "2", "--out", str(tmp_path)]
     assert main(args) == 0
     assert calls == [("reproduce", tmp_path), ("grid", tmp_path, 2)]
+    assert "defender_speed" in capsys.readouterr().out
 
 
 def _one_line_error(result, message):
