@@ -33,6 +33,7 @@ the report names the cell.
 
 from __future__ import annotations
 
+import copy
 import csv
 import io
 import json
@@ -41,6 +42,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from priorlab.experiments.common import map_in_threads
+from priorlab.io import ensure_dir, write_text
 
 __all__ = [
     "BEGIN_SOLUTION",
@@ -171,6 +175,16 @@ def questions(notebook: Any) -> list[Question]:
     return found
 
 
+def _edition(notebook: Any, edition: str, preprocessors: Sequence[Any]) -> Any:
+    """A copy of ``notebook`` run through nbgrader's ``preprocessors``, marked as ``edition``."""
+    nb = copy.deepcopy(_read(notebook))
+    resources: dict = {}
+    for preprocessor in preprocessors:
+        nb, resources = preprocessor.preprocess(nb, resources)
+    nb.metadata.setdefault("priorlab", {})["edition"] = edition
+    return nb
+
+
 def student_edition(notebook: Any) -> Any:
     """The student edition of an instructor notebook (see the module docstring).
 
@@ -180,8 +194,6 @@ def student_edition(notebook: Any) -> Any:
     Returns:
         A new notebook node.
     """
-    import copy
-
     from nbgrader.preprocessors import (
         CheckCellMetadata,
         ClearHiddenTests,
@@ -191,19 +203,15 @@ def student_edition(notebook: Any) -> Any:
         LockCells,
     )
 
-    nb = copy.deepcopy(_read(notebook))
-    resources: dict = {}
-    for preprocessor in (
+    steps = (
         CheckCellMetadata(),  # nbgrader's own check of the cells' metadata (ids, points, ...)
         ClearSolutions(code_stub={"python": STUB}),
         ClearHiddenTests(),
         ClearOutput(),
         LockCells(),
         ComputeChecksums(),
-    ):
-        nb, resources = preprocessor.preprocess(nb, resources)
-    nb.metadata.setdefault("priorlab", {})["edition"] = "student"
-    return nb
+    )
+    return _edition(notebook, "student", steps)
 
 
 def solutions_edition(notebook: Any) -> Any:
@@ -215,15 +223,12 @@ def solutions_edition(notebook: Any) -> Any:
     Returns:
         A new notebook node.
     """
-    import copy
-
     from nbgrader.preprocessors import ClearHiddenTests
 
-    nb, _ = ClearHiddenTests().preprocess(copy.deepcopy(_read(notebook)), {})
+    nb = _edition(notebook, "solutions", (ClearHiddenTests(),))
     for cell in nb.cells:
         if BEGIN_SOLUTION in cell.source:
             cell.source = strip_markers(cell.source)
-    nb.metadata.setdefault("priorlab", {})["edition"] = "solutions"
     return nb
 
 
@@ -251,8 +256,6 @@ def write_edition(
         ValueError: For an unknown edition or an ``out_dir`` that holds the instructor notebooks.
     """
     import nbformat
-
-    from priorlab.io import ensure_dir, write_text
 
     if edition not in EDITIONS:
         raise ValueError(f"unknown edition {edition!r}; expected one of {', '.join(EDITIONS)}")
@@ -473,8 +476,6 @@ def grade_notebooks(
     Raises:
         ValueError: For the first path that is not a notebook of the course.
     """
-    from priorlab.experiments.common import map_in_threads
-
     for path in paths:
         instructor_for(read_submission(Path(path)), Path(path), instructors)
     return map_in_threads(

@@ -11,6 +11,7 @@ from priorlab.course import solution_source
 from priorlab.ecm import Multiplexor
 from priorlab.ecm.multiplexor import active_source
 from priorlab.exercises import nb03
+from priorlab.exercises.nb03 import curriculum as nb03_curriculum
 from priorlab.experiments.tag import Increment, paper_curriculum
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "03-multiplexor-curriculum.ipynb"
@@ -348,7 +349,9 @@ def _summary(low: float, high: float) -> dict:
 )
 def test_q3_grades_the_prediction_against_the_measurement(monkeypatch, capsys, interval, right):
     """Each of the three outcomes accepts its own prediction and only that one."""
-    monkeypatch.setattr(nb03, "measure_curriculum", lambda curriculum: _summary(*interval))
+    monkeypatch.setattr(
+        nb03_curriculum, "measure_curriculum", lambda curriculum: _summary(*interval)
+    )
     curriculum = (Increment(1, True, 2000), Increment(2, True, 2000))
     for prediction in nb03.PREDICTIONS:
         ok = nb03.q3({"curriculum": curriculum, "prediction": prediction})
@@ -445,6 +448,8 @@ def test_q3_malformed_answers_fail_without_raising(answer, capsys):
 )
 def test_q3_curricula_just_beyond_the_rules_are_graded(monkeypatch, capsys, curriculum):
     """Past 10% of the paper's games, or with other settings, a curriculum is graded."""
-    monkeypatch.setattr(nb03, "measure_curriculum", lambda curriculum: _summary(0.02, 0.2))
+    monkeypatch.setattr(
+        nb03_curriculum, "measure_curriculum", lambda curriculum: _summary(0.02, 0.2)
+    )
     assert nb03.q3({"curriculum": curriculum, "prediction": "better"}) is True
     assert "Correct!" in verdict(capsys)

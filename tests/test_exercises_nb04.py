@@ -14,6 +14,7 @@ from priorlab.course import solution_source
 from priorlab.ecm.mixture import select_by_rule, selection_probabilities
 from priorlab.envs.gridworld import HEADINGS, GridWorld
 from priorlab.exercises import nb04
+from priorlab.exercises.nb04 import skill as nb04_skill
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "04-skill-mixing.ipynb"
 WORLD = GridWorld(map_name="gridworld-10x10")
@@ -371,7 +372,7 @@ def test_q5_skill_returning_none_is_told_to_return(capsys):
 def test_q5_slow_mixtures_fail(runs, expected, monkeypatch, capsys):
     """An aimed skill whose mixture does not converge, or is no faster than TRA, fails."""
     fake = {"TRA": [20_000] * 10, "OA": [2_000] * 10, "OA+yours": runs}
-    monkeypatch.setattr(nb04, "skill_runs", lambda *args, **kwargs: fake)
+    monkeypatch.setattr(nb04_skill, "skill_runs", lambda *args, **kwargs: fake)
     assert nb04.q5(reference_skill()) is False
     out = verdict(capsys)
     assert out.startswith("Not yet:") and expected in out

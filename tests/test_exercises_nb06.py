@@ -11,6 +11,7 @@ import pytest
 
 from priorlab.course import solution_source
 from priorlab.exercises import nb06 as check
+from priorlab.exercises.nb06 import bad_advice, cliff_walking
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 
@@ -119,7 +120,7 @@ def test_q2_and_q3_give_a_set_a_specific_hint(capsys):
 
 def test_q2_solution_agrees_with_the_library(weights_after):
     """The by-hand arithmetic of the solution is the library's rule."""
-    np.testing.assert_allclose(weights_after, check._weights_truth(), atol=1e-12)
+    np.testing.assert_allclose(weights_after, bad_advice._weights_truth(), atol=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -240,8 +241,8 @@ def test_q5_wrong_skills_fail(capsys, skill):
 
 def test_q5_accepts_numpy_actions(capsys):
     """A skill returning np.int64 or 0-d arrays is a skill."""
-    assert _ok(capsys, check.q5(lambda obs: np.array(check._edge_path(obs)))) is True
-    assert _ok(capsys, check.q5(lambda obs: np.int64(check._edge_path(obs)))) is True
+    assert _ok(capsys, check.q5(lambda obs: np.array(cliff_walking._edge_path(obs)))) is True
+    assert _ok(capsys, check.q5(lambda obs: np.int64(cliff_walking._edge_path(obs)))) is True
 
 
 @pytest.mark.parametrize("skill", [safe_path, _edge_but_jumps, _raises, None, 3, "edge"])
@@ -253,7 +254,7 @@ def test_the_edge_path_note_is_printed_unless_the_skill_is_right(capsys, skill):
 
 def test_the_edge_path_note_is_silent_for_the_edge_path(capsys):
     """Nothing is printed for a right edge_path."""
-    assert check.edge_path_note(check._edge_path) is True
+    assert check.edge_path_note(cliff_walking._edge_path) is True
     assert capsys.readouterr().out == ""
 
 
@@ -283,13 +284,13 @@ def test_q6_wrong_answers_fail(capsys, answer):
 
 def test_q6_truth_is_the_notebooks_experiment():
     """The checker's numbers are the first 10 episodes of the library's longer, full runs."""
-    frame = ab.cliff_walking_comparison(check._edge_path, episodes=20, seeds=2)
+    frame = ab.cliff_walking_comparison(cliff_walking._edge_path, episodes=20, seeds=2)
     first = frame[(frame["agent"] == "fixed 1:1") & (frame["episode"] < 10)]["return"].mean()
-    assert check._early_returns(2)["edge"] == pytest.approx(first, abs=1e-12)
+    assert cliff_walking._early_returns(2)["edge"] == pytest.approx(first, abs=1e-12)
 
 
 def test_the_reference_skills_are_what_the_questions_say(capsys):
     """The checker's safe path is the notebook's, and its edge path answers question 5."""
-    assert all(check._safe_path(s) == safe_path(s) for s in range(48))
-    assert check.q5(check._edge_path) is True
+    assert all(cliff_walking._safe_path(s) == safe_path(s) for s in range(48))
+    assert check.q5(cliff_walking._edge_path) is True
     capsys.readouterr()

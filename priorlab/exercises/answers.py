@@ -1,18 +1,35 @@
 """Reading a student's answer: the small parsers and describers the notebook checkers share.
 
-Each parser returns what it read, or ``None`` and the reason to show the student (a hint that
-names what was given and what is asked). None of them prints or raises on the answers a student
-can hand over; printing a verdict is the checkers' job (:func:`not_yet` is the common form).
+Each parser returns what it read, or ``None`` (with the reason to show the student, a hint
+that names what was given and what is asked, where the parser has one). None of them prints or
+raises on the answers a student can hand over; printing a verdict is the checkers' job
+(:func:`say`, and :func:`not_yet` for the common form), and :func:`never_raises` turns a
+checker's unexpected error into a verdict too.
 """
 
 from __future__ import annotations
 
+import functools
+import sys
+from collections.abc import Callable
 from numbers import Real
 from typing import Any
 
 import numpy as np
 
-__all__ = ["article", "describe", "finite_number", "finite_numbers", "is_real", "items", "not_yet"]
+__all__ = [
+    "article",
+    "choice",
+    "describe",
+    "finite_number",
+    "finite_numbers",
+    "is_real",
+    "items",
+    "never_raises",
+    "not_yet",
+    "say",
+    "whole_number",
+]
 
 
 def article(value: Any) -> str:
@@ -91,6 +108,39 @@ def finite_number(answer: Any) -> tuple[float | None, str]:
     return value, ""
 
 
+def whole_number(answer: Any) -> int | None:
+    """Read a whole number (``3``, ``3.0``, ``np.int64(3)``), as :func:`finite_number` reads it.
+
+    Args:
+        answer: Anything.
+
+    Returns:
+        The number as an ``int``, or ``None`` for what :func:`finite_number` refuses and for a
+        number with a fractional part.
+    """
+    value, _ = finite_number(answer)
+    if value is None or value != int(value):
+        return None
+    return int(value)
+
+
+def choice(answer: Any, options: tuple[str, ...]) -> str | None:
+    """Read one of ``options`` from a string, ignoring case and the spaces around it.
+
+    Args:
+        answer: Anything.
+        options: The answers asked for, spelled as the checker spells them.
+
+    Returns:
+        The option as spelled in ``options`` (``" gh-wrong"`` reads as ``"GH-WRONG"``), or
+        ``None`` for a string that is none of them and for anything that is not a string.
+    """
+    if not isinstance(answer, str):
+        return None
+    text = answer.strip().upper()
+    return next((o for o in options if o.upper() == text), None)
+
+
 def items(answer: Any, n: int, what: str, noun: str = "items") -> tuple[list | None, str]:
     """Read the ``n`` entries of a list, a tuple or a 1-D array.
 
@@ -142,6 +192,15 @@ def finite_numbers(answer: Any, n: int, what: str) -> tuple[np.ndarray | None, s
     return np.array(values), ""
 
 
+def say(message: str) -> None:
+    """Print ``message`` and its newline in one write (``print`` writes the newline apart).
+
+    Args:
+        message: A verdict, or a line of one.
+    """
+    sys.stdout.write(message + "\n")
+
+
 def not_yet(message: str) -> bool:
     """Print the verdict ``Not yet: <message>``.
 
@@ -151,5 +210,36 @@ def not_yet(message: str) -> bool:
     Returns:
         ``False``, the verdict, so a checker can ``return not_yet(...)``.
     """
-    print(f"Not yet: {message}")
+    say(f"Not yet: {message}")
     return False
+
+
+def never_raises(
+    hint: str = "the checker could not use this answer ({kind}).",
+) -> Callable[[Callable[..., bool]], Callable[..., bool]]:
+    """Make a checker print a ``Not yet`` verdict, not raise, on an error it did not expect.
+
+    A checker never raises in a notebook's check cell, whatever it is handed: an exception
+    (an ``Exception``; ``KeyboardInterrupt`` and ``SystemExit`` still stop the cell) becomes
+    the verdict ``Not yet: <hint>`` and the result ``False``.
+
+    Args:
+        hint: The hint, a format string that may name ``{kind}`` (the exception's type name)
+            and ``{error}`` (the exception, as ``str`` shows it); by default, that the checker
+            could not use the answer.
+
+    Returns:
+        A decorator; the checker it wraps returns ``bool(...)`` of what the checker returns.
+    """
+
+    def decorator(check: Callable[..., bool]) -> Callable[..., bool]:
+        @functools.wraps(check)
+        def wrapper(*args: Any, **kwargs: Any) -> bool:
+            try:
+                return bool(check(*args, **kwargs))
+            except Exception as error:  # a checker never raises
+                return not_yet(hint.format(kind=type(error).__name__, error=error))
+
+        return wrapper
+
+    return decorator

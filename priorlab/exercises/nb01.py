@@ -167,12 +167,6 @@ def q3_givens() -> dict[str, Any]:
     }
 
 
-def _eq1(q: np.ndarray, g: dict[str, Any], q_next_max: float) -> tuple[float, float]:
-    """``(target, new Q(s, a))`` of Eq. (1) with a given ``max_a' Q(s~, a')``."""
-    target = q_learning_target(g["r"], q_next_max, False, g["gamma"])
-    return target, (1.0 - g["alpha"]) * q[g["s"], g["a"]] + g["alpha"] * target
-
-
 def q3(answer: Any) -> bool:
     """Question 3: the target and the new ``Q-hat(s, a)`` of Eq. (1) for :func:`q3_givens`.
 
@@ -199,17 +193,21 @@ def q3(answer: Any) -> bool:
         )
         return True
     if not ok[0]:
-        mistakes = {
-            "used Q-hat(s~, a), the action taken, instead of the max over the actions in s~": _eq1(
-                q, g, q[g["s_next"], g["a"]]
-            )[0],
-            "took the max over the row of s (the road), not of s~ (home)": _eq1(
-                q, g, q[g["s"]].max()
-            )[0],
-            "left out the reward rho": g["gamma"] * q[g["s_next"]].max(),
-        }
-        for mistake, wrong in mistakes.items():
-            if abs(values[0] - wrong) <= _TOL:
+        slips = (  # Eq. (1)'s target with a slip in its arguments: what, rho, bootstrapped value
+            (
+                "used Q-hat(s~, a), the action taken, instead of the max over the actions in s~",
+                g["r"],
+                q[g["s_next"], g["a"]],
+            ),
+            (
+                "took the max over the row of s (the road), not of s~ (home)",
+                g["r"],
+                q[g["s"]].max(),
+            ),
+            ("left out the reward rho", 0.0, q[g["s_next"]].max()),
+        )
+        for mistake, rho, bootstrap in slips:
+            if abs(values[0] - q_learning_target(rho, bootstrap, False, g["gamma"])) <= _TOL:
                 return not_yet(f"the target is off: you {mistake}.")
         return not_yet("the target is off. It is rho + gamma * max over a~ of Q-hat(s~, a~).")
     swapped = g["alpha"] * q[g["s"], g["a"]] + (1.0 - g["alpha"]) * target

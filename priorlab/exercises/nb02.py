@@ -22,6 +22,7 @@ from priorlab.envs.counterexamples import (
     two_state_gamma_threshold,
 )
 from priorlab.exercises.answers import finite_number, finite_numbers, items, not_yet
+from priorlab.experiments.divergence import beta_threshold_from_eigenvalues, expected_growth_rate
 
 __all__ = [
     "EXERCISE_K",
@@ -160,8 +161,6 @@ def q5(answer: Any) -> bool:
     Returns:
         Whether the answer is right.
     """
-    from priorlab.experiments.divergence import beta_threshold_from_eigenvalues
-
     truth = beta_threshold_from_eigenvalues(baird_counterexample(EXERCISE_GAMMA))
     reference = beta_threshold_from_eigenvalues(baird_counterexample(BAIRD_GAMMA))
     return _check_threshold(
@@ -285,8 +284,6 @@ def q4(answer: Any) -> bool:
     Returns:
         Whether both predictions are right.
     """
-    from priorlab.experiments.divergence import expected_growth_rate
-
     what = "a pair of booleans (bounded at beta 0.7?, bounded at beta 0.9?)"
     entries, why = items(answer, 2, what)
     if entries is None:

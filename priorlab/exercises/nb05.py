@@ -25,6 +25,7 @@ never raises, whatever it is handed.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
@@ -32,7 +33,14 @@ import numpy as np
 
 from priorlab.ecm.mixture import Mixture, selection_probabilities
 from priorlab.envs.gridworld import ACTIONS
-from priorlab.exercises.answers import describe, is_real
+from priorlab.exercises.answers import (
+    choice,
+    describe,
+    finite_number,
+    is_real,
+    not_yet,
+    whole_number,
+)
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.skills.gridworld import softmax
@@ -118,26 +126,17 @@ def state_b() -> dict[str, Any]:
 # --- reading answers -------------------------------------------------------------------------
 
 
-def _number(value: Any) -> float | None:
-    """A finite real number, or None (strings, bools, arrays of shape != (), NaN are not).
-
-    A 0-d numpy array (``np.array(0.5)``, what some numpy reductions return) is its number.
-    """
-    if isinstance(value, np.ndarray) and value.shape == ():
-        value = value[()]
-    if not is_real(value):
-        return None
-    value = float(value)
-    return value if np.isfinite(value) else None
-
-
 def _describe(value: Any) -> str:
     """:func:`describe`, with the hint to replace a ``None`` left in an answer cell."""
     return "None (replace the None in the answer cell)" if value is None else describe(value)
 
 
-def _by_name(answer: Any, what: str) -> tuple[dict[str, Any] | None, str | None]:
-    """The answer as ``{condition name: value}``, or a hint."""
+def _probabilities(answer: Any, what: str) -> tuple[dict[str, float] | None, str | None]:
+    """The answer as ``{condition name: probability}``, or a hint.
+
+    Keys are read without spaces and case; each value must be a finite number (the hint names
+    the first condition whose value is not).
+    """
     example = "{'TRA': ..., 'OA': ..., 'GH': ..., 'OA+GH': ...}"
     if not isinstance(answer, dict):
         return None, f"give a dict {example} of {what}, not {_describe(answer)}."
@@ -148,7 +147,12 @@ def _by_name(answer: Any, what: str) -> tuple[dict[str, Any] | None, str | None]
     missing = [n for n in CONDITION_NAMES if n not in out]
     if missing:
         return None, f"the dict needs one entry per condition {CONDITION_NAMES}; missing {missing}."
-    return {n: out[n] for n in CONDITION_NAMES}, None
+    numbers = {}
+    for name in CONDITION_NAMES:
+        numbers[name], _ = finite_number(out[name])
+        if numbers[name] is None:
+            return None, f"{name}: give one probability, a number, not {_describe(out[name])}."
+    return numbers, None
 
 
 def _by_number(
@@ -175,21 +179,26 @@ def _by_number(
     return {k: out[k] for k in keys}, None
 
 
-def _action(value: Any) -> str | None:
-    if isinstance(value, str) and value.strip().upper() in ACTIONS:
-        return value.strip().upper()
-    return None
-
-
-def _actions(answer: dict[Any, Any]) -> tuple[dict[Any, str] | None, str | None]:
+def _actions(
+    answer: Any, keys: tuple[float, ...], name: str
+) -> tuple[dict[float, str] | None, str | None]:
+    """The answer as ``{number: action name}`` over ``keys`` (see :func:`_by_number`), or a hint."""
+    values, hint = _by_number(answer, keys, name)
+    if hint:
+        return None, hint
     out = {}
-    for key, value in answer.items():
-        action = _action(value)
+    for key, value in values.items():
+        action = choice(value, ACTIONS)
         if action is None:
             extra = " (the action's name, not its index)" if is_real(value) else ""
             return None, f"name each action 'FWD', 'CW' or 'CCW'{extra}; got {_describe(value)}."
         out[key] = action
     return out, None
+
+
+def _not_greedy(actions: dict[float, str], p_ecm: Callable[[float], np.ndarray]) -> list[float]:
+    """The keys whose action is not the greedy action of ``p_ecm(key)`` (the first, on a tie)."""
+    return [k for k, action in actions.items() if action != ACTIONS[int(np.argmax(p_ecm(k)))]]
 
 
 # --- the truth, from the library ---------------------------------------------------------------
@@ -235,6 +244,9 @@ def _tra_sample_converged(config: gw.GridConfig) -> tuple[int, int]:
 
 # --- the questions ------------------------------------------------------------------------------
 
+#: The hint when the second argument is not the notebook's config.
+_NO_CONFIG = "pass the notebook's `config` (a GridConfig) as the second argument."
+
 
 def q1(answer: Any, config: Any = None) -> bool:
     """Question 1: at state A, P(the executed action is FWD) per condition, epsilon-greedy rule.
@@ -248,26 +260,17 @@ def q1(answer: Any, config: Any = None) -> bool:
     """
     config = _config(config)
     if config is None:
-        print("Not yet: pass the notebook's `config` (a GridConfig) as the second argument.")
-        return False
-    values, hint = _by_name(answer, "probabilities of FWD")
+        return not_yet(_NO_CONFIG)
+    values, hint = _probabilities(answer, "probabilities of FWD")
     if hint:
-        print(f"Not yet: {hint}")
-        return False
+        return not_yet(hint)
     given, eps = state_a(), _epsilon(config)
     wrong = []
     for cond in ab.PAPER_CONDITIONS:
-        value = _number(values[cond.name])
-        if value is None:
-            print(
-                f"Not yet: {cond.name}: give one probability, a number, "
-                f"not {_describe(values[cond.name])}."
-            )
-            return False
         p_ecm = Mixture(cond.weights).distribution(_sources(given, cond.skills))
         truth = selection_probabilities(p_ecm, "epsilon_greedy", eps)[0]
-        if abs(value - truth) > TOLERANCE:
-            wrong.append((cond.name, abs(value - p_ecm[0]) <= TOLERANCE))
+        if abs(values[cond.name] - truth) > TOLERANCE:
+            wrong.append((cond.name, abs(values[cond.name] - p_ecm[0]) <= TOLERANCE))
     if not wrong:
         print(
             "Correct! Where nothing is learned yet, the condition's skills alone decide what the "
@@ -304,17 +307,14 @@ def q2(answer: Any, config: Any = None) -> bool:
     """
     config = _config(config)
     if config is None:
-        print("Not yet: pass the notebook's `config` (a GridConfig) as the second argument.")
-        return False
-    text = answer.strip().upper() if isinstance(answer, str) else None
-    if text not in ("OA", "GH"):
-        print(f'Not yet: predict "OA" or "GH", not {_describe(answer)}.')
-        return False
+        return not_yet(_NO_CONFIG)
+    text = choice(answer, ("OA", "GH"))
+    if text is None:
+        return not_yet(f'predict "OA" or "GH", not {_describe(answer)}.')
     try:
         means = _single_skill_means(config)
     except Exception as err:  # a config the runner refuses: say so, never raise
-        print(f"Not yet: the library could not run the two conditions with this config ({err}).")
-        return False
+        return not_yet(f"the library could not run the two conditions with this config ({err}).")
     best = [k for k in ("OA", "GH") if means[k] == min(means.values())]
     if text in best:
         print(
@@ -322,12 +322,11 @@ def q2(answer: Any, config: Any = None) -> bool:
             f"steps, the other skill alone {max(means.values()):,.0f}."
         )
         return True
-    print(
-        f"Not yet: {text} alone is not the one with the lower censored mean on 10x10. Run the "
-        "experiment below and compare the two rows; then look again at what each skill does "
-        "at state A, and at the median beside the mean."
+    return not_yet(
+        f"{text} alone is not the one with the lower censored mean on 10x10. Run the experiment "
+        "below and compare the two rows; then look again at what each skill does at state A, "
+        "and at the median beside the mean."
     )
-    return False
 
 
 def q3(answer: Any) -> bool:
@@ -339,33 +338,22 @@ def q3(answer: Any) -> bool:
     Returns:
         Whether every entry is right.
     """
-    values, hint = _by_number(answer, W_OA, "w_OA")
+    actions, hint = _actions(answer, W_OA, "w_OA")
     if hint:
-        print(f"Not yet: {hint}")
-        return False
-    actions, hint = _actions(values)
-    if hint:
-        print(f"Not yet: {hint}")
-        return False
-    given = state_b()
-    rows = _sources(given, ("OA", "GH"))
-    wrong = []
-    for w in W_OA:
-        p = Mixture([1.0, w, 1.0]).distribution(rows)
-        if actions[w] != ACTIONS[int(np.argmax(p))]:
-            wrong.append(w)
+        return not_yet(hint)
+    rows = _sources(state_b(), ("OA", "GH"))
+    wrong = _not_greedy(actions, lambda w: Mixture([1.0, w, 1.0]).distribution(rows))
     if not wrong:
         print(
             "Correct! Below w_0 the learner's learned turn wins; above it OA's FWD does, "
             "whatever the learner has learned; at equal weights GH breaks the tie."
         )
         return True
-    print(
-        f"Not yet: {len(wrong)} of the {len(W_OA)} weights are not right. Compare "
+    return not_yet(
+        f"{len(wrong)} of the {len(W_OA)} weights are not right. Compare "
         "w_0 p_0 + w_OA p_OA + w_GH p_GH action by action (the sum of the weights divides "
         "every entry alike, so it cannot change the order)."
     )
-    return False
 
 
 def q4(answer: Any) -> bool:
@@ -377,34 +365,27 @@ def q4(answer: Any) -> bool:
     Returns:
         Whether every entry is right.
     """
-    values, hint = _by_number(answer, TEMPERATURES, "temperature")
+    actions, hint = _actions(answer, TEMPERATURES, "temperature")
     if hint:
-        print(f"Not yet: {hint}")
-        return False
-    actions, hint = _actions(values)
-    if hint:
-        print(f"Not yet: {hint}")
-        return False
+        return not_yet(hint)
     given = state_a()
-    wrong = []
-    for t in TEMPERATURES:
+
+    def p_ecm(t: float) -> np.ndarray:
         p_gh = softmax(np.array(given["q_GH"]), t)
-        rows = np.array([given["p0"], given["OA"], p_gh])
-        p = Mixture([1.0, 1.0, 1.0]).distribution(rows)
-        if actions[t] != ACTIONS[int(np.argmax(p))]:
-            wrong.append(t)
+        return Mixture([1.0, 1.0, 1.0]).distribution(np.array([given["p0"], given["OA"], p_gh]))
+
+    wrong = _not_greedy(actions, p_ecm)
     if not wrong:
         print(
             "Correct! A sharp GH becomes as strong as a one-hot skill: at a low enough "
             "temperature it outvotes OA's split advice."
         )
         return True
-    print(
-        f"Not yet: {len(wrong)} of the {len(TEMPERATURES)} temperatures are not right. "
+    return not_yet(
+        f"{len(wrong)} of the {len(TEMPERATURES)} temperatures are not right. "
         "Recompute p_GH = softmax(Q_GH / T) at each temperature "
         "(priorlab.skills.gridworld.softmax) before mixing it with p_0 and OA."
     )
-    return False
 
 
 def q5(answer: Any) -> bool:
@@ -416,24 +397,16 @@ def q5(answer: Any) -> bool:
     Returns:
         Whether every entry is within :data:`TOLERANCE`.
     """
-    values, hint = _by_name(answer, "probabilities")
+    values, hint = _probabilities(answer, "probabilities")
     if hint:
-        print(f"Not yet: {hint}")
-        return False
+        return not_yet(hint)
     given = state_b()
     g = ACTIONS.index(given["greedy"])
     wrong = []
     for cond in ab.PAPER_CONDITIONS:
-        value = _number(values[cond.name])
-        if value is None:
-            print(
-                f"Not yet: {cond.name}: give one probability, a number, "
-                f"not {_describe(values[cond.name])}."
-            )
-            return False
         p_ecm = Mixture(cond.weights, rule="sample").distribution(_sources(given, cond.skills))
         truth = 1.0 - selection_probabilities(p_ecm, "sample", 0.0)[g]
-        if abs(value - truth) > TOLERANCE:
+        if abs(values[cond.name] - truth) > TOLERANCE:
             wrong.append(cond.name)
     if not wrong:
         print(
@@ -463,26 +436,21 @@ def q6(answer: Any, config: Any = None) -> bool:
     """
     config = _config(config)
     if config is None:
-        print("Not yet: pass the notebook's `config` (a GridConfig) as the second argument.")
-        return False
-    value = _number(answer)
-    if value is None or value != int(value):
-        print(f"Not yet: predict a whole number of runs, not {_describe(answer)}.")
-        return False
+        return not_yet(_NO_CONFIG)
+    value = whole_number(answer)
+    if value is None:
+        return not_yet(f"predict a whole number of runs, not {_describe(answer)}.")
     try:
         truth, runs = _tra_sample_converged(config)
     except Exception as err:  # a config the runner refuses: say so, never raise
-        print(f"Not yet: the library could not run the comparison with this config ({err}).")
-        return False
+        return not_yet(f"the library could not run the comparison with this config ({err}).")
     if not 0 <= value <= runs:
-        print(f"Not yet: a number of runs lies between 0 and {runs}.")
-        return False
-    if abs(int(value) - truth) <= COUNT_TOLERANCE:
+        return not_yet(f"a number of runs lies between 0 and {runs}.")
+    if abs(value - truth) <= COUNT_TOLERANCE:
         print(f"Correct! {truth} of the {runs} TRA runs converge under sampling.")
         return True
     direction = "fewer" if value > truth else "more"
-    print(
-        f"Not yet: {direction} than that (by more than {COUNT_TOLERANCE} runs). Think of "
-        "question 5: how often does the TRA leave its greedy action under sampling?"
+    return not_yet(
+        f"{direction} than that (by more than {COUNT_TOLERANCE} runs). Think of question 5: how "
+        "often does the TRA leave its greedy action under sampling?"
     )
-    return False

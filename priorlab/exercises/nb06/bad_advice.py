@@ -1,70 +1,46 @@
-"""Checkers for the graded questions of notebook 06 (bad advice, adaptive weights, rivals, Sec. 6).
+"""Questions 1-4 of notebook 06: bad advice in the grid world, and the adaptive ECM (Sec. 6).
 
-* ``q1``: predict, then run: which bad skill, mixed 1:1 with fixed weights, costs the most on
-  the 25x25 world (graded against the library's run with the notebook's ``config``);
-* ``q2``: one step of the adaptive ECM by hand: the weights ``w_j = g_j l_j(s)`` after it
+* :func:`q1`: predict, then run: which bad skill, mixed 1:1 with fixed weights, costs the most
+  on the 25x25 world (graded against the library's run with the notebook's ``config``);
+* :func:`q2`: one step of the adaptive ECM by hand: the weights ``w_j = g_j l_j(s)`` after it
   charges each source its losses at the state of :func:`adaptive_step_givens`;
-* ``q3``: the probability of driving into the obstacle there, ``p_ECM(FWD|s)``, with the
+* :func:`q3`: the probability of driving into the obstacle there, ``p_ECM(FWD|s)``, with the
   fixed weights and with the adaptive weights of ``q2``;
-* ``q4``: the length of the greedy path of the naive-shaping task's optimal Q on 25x25
-  (recomputed with :func:`~priorlab.experiments.ablations.shaped_optimal_q`);
-* ``q5``: a plain-function CliffWalking skill that takes the 13-step path along the cliff
-  (run in Gymnasium's own environment);
-* ``q6``: predict, then run: which skill, mixed 1:1 with fixed weights, gives the better first
-  10 CliffWalking episodes: the safe 17-step path or the 13-step edge path (recomputed with
-  :func:`~priorlab.experiments.ablations.cliff_walking_comparison` and the checker's own copies
-  of the two skills).
+* :func:`q4`: the length of the greedy path of the naive-shaping task's optimal Q on 25x25
+  (recomputed with :func:`~priorlab.experiments.ablations.shaped_optimal_q`).
 
-:func:`edge_path_note` prints a note where the student's ``edge_path`` is not yet the edge path,
-so that the notebook's runs labelled "edge" are not mistaken for the reference's.
-
-Givens of the by-hand questions live here (``tests/test_claims_nb06.py`` checks that its skill
-rows are the 10x10 experiment's own); each checker recomputes the truth from its own copy with
-the library. A checker prints one verdict, ``Correct! ...`` or ``Not yet: ...`` with a hint,
-returns ``True`` or ``False``, and never raises, whatever it is handed.
+The truths, and the slips the hints name (the weights before the step, ...), are the library's:
+:class:`~priorlab.ecm.adaptive.AdaptiveMixture` before and after it observes the state, and the
+ablations' runs through their memos.
 """
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Callable
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
-from priorlab.exercises.answers import describe, is_real
+from priorlab.exercises.answers import (
+    choice,
+    describe,
+    finite_number,
+    never_raises,
+    not_yet,
+    whole_number,
+)
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.learners.tabular import greedy_distribution
 from priorlab.skills.gridworld import softmax
 
-__all__ = [
-    "BAD_SKILLS",
-    "CLIFF_SKILLS",
-    "TOLERANCE",
-    "adaptive_step_givens",
-    "edge_path_note",
-    "q1",
-    "q2",
-    "q3",
-    "q4",
-    "q5",
-    "q6",
-]
+__all__ = ["BAD_SKILLS", "TOLERANCE", "adaptive_step_givens", "q1", "q2", "q3", "q4"]
 
 #: The bad-advice conditions of question 1.
 BAD_SKILLS = ("WALL", "AVOID", "GH-WRONG")
-#: The two CliffWalking skills of question 6.
-CLIFF_SKILLS = ("safe", "edge")
 #: Tolerance of the answers asked "to 3 decimals" (each entry).
 TOLERANCE = 6e-4
-#: CliffWalking: columns per row, the start and the goal state, the cliff states.
-_COLS, _START, _GOAL = 12, 36, 47
-_CLIFF = tuple(range(37, 47))
-_UP, _RIGHT, _DOWN = 0, 1, 2
 
 
 def adaptive_step_givens() -> dict[str, Any]:
@@ -109,8 +85,8 @@ def adaptive_step_givens() -> dict[str, Any]:
 # --- the truths, recomputed with the library --------------------------------------------------
 
 
-def _adaptive_after_step(givens: dict[str, Any]) -> AdaptiveMixture:
-    """An AdaptiveMixture holding the givens' weights, after it has observed the state once."""
+def _adaptive_before_step(givens: dict[str, Any]) -> AdaptiveMixture:
+    """An AdaptiveMixture holding the givens' weights ``l_j(s)`` and ``g_j``, before the step."""
     ecm = AdaptiveMixture(
         givens["fixed_weights"],
         eta=givens["eta"],
@@ -121,6 +97,12 @@ def _adaptive_after_step(givens: dict[str, Any]) -> AdaptiveMixture:
     )
     ecm.table[0] = givens["l"]
     ecm.quality[:] = givens["g"]
+    return ecm
+
+
+def _adaptive_after_step(givens: dict[str, Any]) -> AdaptiveMixture:
+    """An AdaptiveMixture holding the givens' weights, after it has observed the state once."""
+    ecm = _adaptive_before_step(givens)
     ecm.observe(0, np.array(givens["q_row"]), np.array(givens["p"]))
     return ecm
 
@@ -183,54 +165,7 @@ def _shaped_length(config: gw.GridConfig, spec: gw.WorldSpec) -> tuple[int, int,
     return len(path), int(setup.optimal), bool(reached)
 
 
-def _safe_path(obs: int) -> int:
-    """The notebook's safe CliffWalking skill: up to the top row, right, down the last column."""
-    row, col = divmod(int(obs), _COLS)
-    if col == _COLS - 1:
-        return _DOWN
-    return _UP if row > 0 else _RIGHT
-
-
-def _edge_path(obs: int) -> int:
-    """The 13-step skill: up one row, right along the cliff edge, down into G."""
-    row, col = divmod(int(obs), _COLS)
-    if col == _COLS - 1 or row < 2:
-        return _DOWN
-    return _UP if row == 3 else _RIGHT
-
-
-@lru_cache(maxsize=8)
-def _early_returns(seeds: int, episodes: int = 10) -> dict[str, float]:
-    """Mean return of the fixed 1:1 agent over the first ``episodes`` episodes, per skill.
-
-    The fixed agent of :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with
-    its defaults (seed ``k`` uses ``default_rng(k)``), run for ``episodes`` episodes only: its
-    first episodes are exactly those of the notebook's longer runs with the same seeds.
-    """
-    out = {}
-    for name, fn in (("safe", _safe_path), ("edge", _edge_path)):
-        frame = ab.cliff_walking_comparison(
-            fn, episodes=episodes, seeds=seeds, agents=("fixed 1:1",)
-        )
-        out[name] = float(frame["return"].mean())
-    return out
-
-
 # --- reading answers ---------------------------------------------------------------------------
-
-
-def _number(value: Any) -> float | None:
-    """A finite real number, or None (strings, bools, arrays, NaN are not numbers here).
-
-    A 0-d numpy array (``np.float64(x)``'s array form, ``q.max()`` of some code) counts as its
-    one value.
-    """
-    if isinstance(value, np.ndarray) and value.ndim == 0:
-        value = value.item()
-    if not is_real(value):
-        return None
-    value = float(value)
-    return value if np.isfinite(value) else None
 
 
 def _numbers(answer: Any, n: int, what: str) -> tuple[np.ndarray | None, str | None]:
@@ -247,39 +182,11 @@ def _numbers(answer: Any, n: int, what: str) -> tuple[np.ndarray | None, str | N
     items = list(answer)
     if len(items) != n:
         return None, f"give {what}: a list of {n} numbers; got {len(items)} entries."
-    values = [_number(v) for v in items]
+    values = [finite_number(v)[0] for v in items]
     for item, value in zip(items, values, strict=True):
         if value is None:
             return None, f"every entry must be a number, not {describe(item)}."
     return np.array(values), None
-
-
-def _choice(answer: Any, options: tuple[str, ...]) -> str | None:
-    if not isinstance(answer, str):
-        return None
-    text = answer.strip().upper()
-    return next((o for o in options if o.upper() == text), None)
-
-
-def _whole_number(answer: Any) -> int | None:
-    value = _number(answer)
-    if value is None or value != int(value):
-        return None
-    return int(value)
-
-
-def _never_raises(check: Callable[..., bool]) -> Callable[..., bool]:
-    """Turn any unexpected error of a checker into a ``Not yet`` verdict."""
-
-    @functools.wraps(check)
-    def wrapper(*args: Any, **kwargs: Any) -> bool:
-        try:
-            return bool(check(*args, **kwargs))
-        except Exception as error:  # noqa: BLE001 -- a checker never raises
-            print(f"Not yet: the checker could not use this answer ({type(error).__name__}).")
-            return False
-
-    return wrapper
 
 
 def _close(a: np.ndarray, b: Any) -> bool:
@@ -289,7 +196,7 @@ def _close(a: np.ndarray, b: Any) -> bool:
 # --- the questions -----------------------------------------------------------------------------
 
 
-@_never_raises
+@never_raises()
 def q1(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     """Question 1 (predict, then run): the bad skill that costs the fixed 1:1 mixture the most.
 
@@ -306,14 +213,12 @@ def q1(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     Returns:
         Whether the prediction is right.
     """
-    text = _choice(answer, BAD_SKILLS)
+    text = choice(answer, BAD_SKILLS)
     if text is None:
-        print(f"Not yet: answer one of {BAD_SKILLS}, not {describe(answer)}.")
-        return False
+        return not_yet(f"answer one of {BAD_SKILLS}, not {describe(answer)}.")
     setting = _setting(config, worlds)
     if isinstance(setting, str):
-        print(f"Not yet: {setting}")
-        return False
+        return not_yet(setting)
     config, spec = setting
     stats = _bad_advice_stats(config, spec)
     worst = max(BAD_SKILLS, key=lambda k: (stats[k][0], -stats[k][1]))
@@ -324,14 +229,13 @@ def q1(answer: Any, config: Any = None, worlds: Any = None) -> bool:
             f"of {spec.runs}: {counts}."
         )
         return True
-    print(
-        f"Not yet: {text} is not the costliest on 25x25. Compare the converged runs and "
-        "censored means of WALL, AVOID and GH-WRONG in the 25x25 rows of the table."
+    return not_yet(
+        f"{text} is not the costliest on 25x25. Compare the converged runs and censored means "
+        "of WALL, AVOID and GH-WRONG in the 25x25 rows of the table."
     )
-    return False
 
 
-@_never_raises
+@never_raises()
 def q2(answer: Any) -> bool:
     """Question 2: the weights ``w_j = g_j l_j(s)`` after one adaptive step at state A.
 
@@ -343,14 +247,13 @@ def q2(answer: Any) -> bool:
     """
     values, hint = _numbers(answer, 3, "the weights (learner, GH, WALL)")
     if hint:
-        print(f"Not yet: {hint}")
-        return False
+        return not_yet(hint)
     givens = adaptive_step_givens()
     truth = _weights_truth()
     if _close(values, truth):
         print(f"Correct! w = {np.round(truth, 3).tolist()} (learner, GH, WALL).")
         return True
-    before = np.array(givens["g"]) * np.array(givens["l"])
+    before = _adaptive_before_step(givens).weights_at(0)
     ecm = _adaptive_after_step(givens)
     local_only = ecm.table[0] * np.array(givens["g"])
     quality_only = ecm.quality * np.array(givens["l"])
@@ -368,11 +271,10 @@ def q2(answer: Any) -> bool:
             "worse_j = min(1, max(0, mean_a Q - E_j)); then l_j(s) <- l_j(s) (1 - eta regret_j), "
             "g_j <- g_j (1 - eta_quality worse_j), and w_j = g_j l_j(s)."
         )
-    print(f"Not yet: {hint}")
-    return False
+    return not_yet(hint)
 
 
-@_never_raises
+@never_raises()
 def q3(answer: Any) -> bool:
     """Question 3: ``p_ECM(FWD|s)`` at state A, fixed weights and after the adaptive step.
 
@@ -384,8 +286,7 @@ def q3(answer: Any) -> bool:
     """
     values, hint = _numbers(answer, 2, "[p_fixed, p_adaptive] of FWD")
     if hint:
-        print(f"Not yet: {hint}")
-        return False
+        return not_yet(hint)
     fixed, adaptive = _strike_truth()
     ok = np.abs(values - np.array([fixed, adaptive])) <= TOLERANCE
     if ok.all():
@@ -395,9 +296,7 @@ def q3(answer: Any) -> bool:
         )
         return True
     givens = adaptive_step_givens()
-    p = np.array(givens["p"])
-    before = np.array(givens["g"]) * np.array(givens["l"])
-    p_before = float(before @ p[:, 0] / before.sum())
+    p_before = float(_adaptive_before_step(givens).distribution(np.array(givens["p"]))[0])
     if np.allclose(values, [adaptive, fixed], atol=TOLERANCE):
         hint = "the two are swapped: fixed first, then adaptive."
     elif not ok[0]:
@@ -406,11 +305,10 @@ def q3(answer: Any) -> bool:
         hint = "that uses the weights before the step; use those of question 2."
     else:
         hint = "p_ECM(FWD) = sum_j w_j p_j(FWD|s) / sum_j w_j with question 2's weights."
-    print(f"Not yet: {hint}")
-    return False
+    return not_yet(hint)
 
 
-@_never_raises
+@never_raises()
 def q4(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     """Question 4: the greedy path length of the naive-shaping task's optimal Q on 25x25.
 
@@ -424,14 +322,12 @@ def q4(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     Returns:
         Whether the length is right.
     """
-    value = _whole_number(answer)
+    value = whole_number(answer)
     if value is None:
-        print(f"Not yet: give a whole number of steps, not {describe(answer)}.")
-        return False
+        return not_yet(f"give a whole number of steps, not {describe(answer)}.")
     setting = _setting(config, worlds)
     if isinstance(setting, str):
-        print(f"Not yet: {setting}")
-        return False
+        return not_yet(setting)
     length, optimal, reached = _shaped_length(*setting)
     if value == length and reached:
         print(
@@ -446,122 +342,4 @@ def q4(answer: Any, config: Any = None, worlds: Any = None) -> bool:
             "compute ab.shaped_optimal_q(setup, by_name['SHAPE-NAIVE'], config) for the 25x25 "
             "setup and count the actions of gw.greedy_path(q, setup.world, rng) from S."
         )
-    print(f"Not yet: {hint}")
-    return False
-
-
-def _edge_verdict(skill: Any) -> tuple[bool, str]:
-    """Whether ``skill`` is a 13-step edge path (see :func:`q5`), and the verdict to print."""
-    import gymnasium
-
-    if not callable(skill):
-        return False, f"Not yet: give a function obs -> action, not {describe(skill)}."
-    for obs in range(_START + 1):
-        try:
-            a = skill(obs)
-        except Exception as error:  # noqa: BLE001 -- the student's code may raise anything
-            return False, f"Not yet: your function raised {type(error).__name__} in state {obs}."
-        action = _whole_number(a)
-        if action is None or not 0 <= action <= 3:
-            return False, f"Not yet: in state {obs} it returned {describe(a)}, not an action 0-3."
-    env = gymnasium.make("CliffWalking-v1")
-    obs, _ = env.reset(seed=0)
-    for step in range(1, 101):
-        obs, reward, terminated, _, _ = env.step(int(_whole_number(skill(int(obs)))))
-        if reward <= -100:
-            fall = f"Not yet: followed from the start, it falls off the cliff at step {step}."
-            return False, fall
-        if terminated:
-            if step == 13:
-                right = "Correct! 13 steps to G along the cliff edge, no fall: the optimal path."
-                return True, right
-            extra = " (the safe path)" if step == 17 else ""
-            return False, (
-                f"Not yet: it reaches G in {step} steps{extra}; the shortest path takes 13."
-            )
-    return False, "Not yet: followed from the start, it does not reach G within 100 steps."
-
-
-@_never_raises
-def q5(skill: Any) -> bool:
-    """Question 5: a CliffWalking skill (a function) that takes the 13-step path along the cliff.
-
-    It must return an action 0-3 in every state the agent can be in (not the cliff, not G), and
-    followed from the start in Gymnasium's CliffWalking-v1 it must reach G in 13 steps without
-    falling.
-
-    Args:
-        skill: The function ``obs -> action``.
-
-    Returns:
-        Whether the skill is right.
-    """
-    ok, verdict = _edge_verdict(skill)
-    print(verdict)
-    return ok
-
-
-def edge_path_note(skill: Any) -> bool:
-    """Print a note unless ``skill`` is the 13-step edge path of question 5; never raises.
-
-    The notebook runs the student's ``edge_path`` and labels its rows "edge"; with the stub
-    (the safe path) or a wrong function those rows are not the edge path's, and the text after
-    question 6 describes the reference edge path's runs.
-
-    Returns:
-        Whether ``skill`` is the edge path (nothing is printed then).
-    """
-    try:
-        ok = _edge_verdict(skill)[0]
-    except Exception:  # noqa: BLE001 -- a note never raises
-        ok = False
-    if not ok:
-        print(
-            "Note: your edge_path is not yet the 13-step edge path (question 5), so the rows "
-            'and the figure labelled "edge" below show the runs of your function, and the '
-            "text after question 6 describes those of the edge path."
-        )
-    return ok
-
-
-@_never_raises
-def q6(answer: Any, seeds: Any = 4) -> bool:
-    """Question 6 (predict, then run): the skill that gives the fixed mixture the better start.
-
-    Graded against the mean return of the first 10 learning episodes of the fixed 1:1 agent of
-    :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with each skill, recomputed
-    with the notebook's seeds and the checker's own copies of the safe and the 13-step edge path
-    (not the student's ``edge_path``, which may not be right yet).
-
-    Args:
-        answer: ``"safe"`` or ``"edge"``.
-        seeds: Runs per skill: the notebook's (default 4), a whole number 1-20.
-
-    Returns:
-        Whether the prediction is right.
-    """
-    text = _choice(answer, CLIFF_SKILLS)
-    if text is None:
-        print(f"Not yet: answer 'safe' or 'edge', not {describe(answer)}.")
-        return False
-    n = _whole_number(seeds)
-    if n is None or not 1 <= n <= 20:
-        print(
-            "Not yet: pass the notebook's number of CliffWalking runs (a whole number 1-20) as "
-            f"the second argument, not {describe(seeds)}."
-        )
-        return False
-    means = _early_returns(n)
-    best = max(CLIFF_SKILLS, key=lambda k: means[k])
-    shown = ", ".join(f"{k} {means[k]:.1f}" for k in CLIFF_SKILLS)
-    if text == best:
-        print(
-            f"Correct! Recomputed with the reference safe and edge paths (fixed 1:1, {n} "
-            f"seeds), mean return of the first 10 episodes: {shown}."
-        )
-        return True
-    print(
-        "Not yet: compare the fixed 1:1 rows of the two skills in the first 10 episodes. Think "
-        "of what half the choices coming from a learner that knows nothing does on each path."
-    )
-    return False
+    return not_yet(hint)

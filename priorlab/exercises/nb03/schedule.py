@@ -1,20 +1,11 @@
-"""Checkers for the graded questions of notebook 03 (the multiplexor curriculum, Sec. 3.2, 4.1).
+"""Questions 1 and 2 of notebook 03: the multiplexor's schedule (Sec. 3.2).
 
 * :func:`q1`: which source a multiplexor hands control to at given learning steps (givens:
   :func:`q1_givens`), recomputed with :class:`priorlab.ecm.Multiplexor`;
 * :func:`q2`: a multiplexor schedule written by the student, a function ``step -> source``
-  (givens: :func:`q2_givens`), compared with :class:`~priorlab.ecm.Multiplexor` over many steps;
-* :func:`q3`: a decomposition of the 4,000 games and a prediction of how it compares with tabula
-  rasa. The checker runs the notebook's own experiment (:func:`priorlab.experiments.tag.
-  compare_curriculum`: the 10 reported seeds, 2,500 evaluation games) and grades the prediction
-  against the 95% t interval over seeds of the paired difference: ``"better"`` (above zero),
-  ``"worse"`` (below zero) or ``"unclear"`` (it includes zero). Degenerate curricula (a
-  throwaway increment, a restart of the same game, no easier sub-task) are refused with the
-  reason. A near copy of the paper's own curriculum and a curriculum that plays a game setting
-  twice are refused too. :func:`q3_run` shows the measurement after the prediction is graded.
-
-Each checker prints one verdict (``Correct! ...`` or ``Not yet: ...`` with a hint), returns
-``True`` or ``False`` and never raises, whatever it is handed.
+  (givens: :func:`q2_givens`), compared with :class:`~priorlab.ecm.Multiplexor` over many
+  steps. The student's function is refused if it asks the library's multiplexor, and each call
+  runs under a time limit (:func:`_call_with_limit`); whatever it raises is reported.
 """
 
 from __future__ import annotations
@@ -30,57 +21,14 @@ import numpy as np
 
 from priorlab.ecm.multiplexor import Multiplexor, active_source
 from priorlab.exercises.answers import describe
-from priorlab.experiments.tag import (
-    EVALUATION_BASE_SEED,
-    Increment,
-    compare_curriculum,
-    figure_curriculum,
-    paper_curriculum,
-    summarize,
-)
-from priorlab.paper import paper_facts
 
-__all__ = [
-    "q1_givens",
-    "q2_givens",
-    "q1",
-    "q2",
-    "q3",
-    "q3_run",
-    "measure_curriculum",
-    "outcome",
-    "PREDICTIONS",
-    "CHECK_SEEDS",
-    "MIN_INCREMENT_GAMES",
-    "NEAR_PAPER",
-    "Q2_SECONDS_PER_CALL",
-    "Q2_SECONDS_IN_ALL",
-]
+__all__ = ["Q2_SECONDS_IN_ALL", "Q2_SECONDS_PER_CALL", "q1", "q1_givens", "q2", "q2_givens"]
 
-#: Seeds of the curriculum checker: the notebook's ten reported seeds (base seed 100).
-CHECK_SEEDS = 10
-#: Games an increment needs at least: the paper's smallest increment (100 solo games). Fewer
-#: games cannot teach a controller worth handing on; the increment would only restart learning.
-MIN_INCREMENT_GAMES = 100
-#: A curriculum with the paper's three settings in the paper's order, each increment's games
-#: within this fraction of the paper's (100 / 1,900 / 2,000), is the paper's curriculum moved a
-#: little, not a new design (our choice of "close"): refused.
-NEAR_PAPER = 0.10
 #: Seconds a single call of the student's schedule may take in question 2 (the checked steps go
 #: up to 2**40: a schedule that steps through ``t`` one at a time would never finish).
 Q2_SECONDS_PER_CALL = 1.0
 #: Seconds all the calls of question 2's check may take together.
 Q2_SECONDS_IN_ALL = 10.0
-#: The predictions question 3 accepts.
-PREDICTIONS = ("better", "worse", "unclear")
-
-_TARGET = (2, True)
-_SETUP_NAMES = {
-    (1, False): "one Runner alone",
-    (1, True): "one Runner vs the Defender",
-    (2, False): "two Runners, no Defender",
-    (2, True): "two Runners vs the Defender (the target task)",
-}
 
 
 def _kind(x: Any) -> str:
@@ -369,191 +317,3 @@ def q2(schedule: Any) -> bool:
         f"start={g['start']}) on every step checked."
     )
     return True
-
-
-# ---------------------------------------------------------------------------------------------
-# Question 3: a decomposition and a prediction.
-
-
-def _near_paper(cur: tuple[Increment, ...]) -> bool:
-    """The paper's settings in the paper's order, each increment within NEAR_PAPER of its games."""
-    paper = paper_curriculum()
-    if len(cur) != len(paper):
-        return False
-    return all(
-        (a.n_runners, a.defender) == (b.n_runners, b.defender)
-        and abs(a.games - b.games) <= NEAR_PAPER * b.games
-        for a, b in zip(cur, paper, strict=True)
-    )
-
-
-def _problem(answer: Any) -> str | None:
-    """What stops an answer from being graded, or ``None`` if it can be run."""
-    keys = {"curriculum", "prediction"}
-    if not isinstance(answer, dict) or set(answer) != keys:
-        return (
-            'give a dict {"curriculum": (Increment, ...), "prediction": "better", "worse" or '
-            '"unclear"}' + ("" if isinstance(answer, dict) else f", not {_kind(answer)}")
-        )
-    prediction = answer["prediction"]
-    if not isinstance(prediction, str) or prediction.strip().lower() not in PREDICTIONS:
-        return (
-            f'the prediction must be one of "better", "worse", "unclear", not {_kind(prediction)}'
-        )
-    return _curriculum_problem(answer["curriculum"])
-
-
-def _curriculum_problem(cur: Any) -> str | None:
-    """What makes ``cur`` not a real decomposition of the 4,000 games, or ``None``."""
-    if not isinstance(cur, tuple | list) or not cur:
-        return "the curriculum must be a non-empty tuple of Increment(n_runners, defender, games)"
-    if not all(isinstance(i, Increment) for i in cur):
-        other = next(i for i in cur if not isinstance(i, Increment))
-        return f"every step of the curriculum must be an Increment, not {_kind(other)}"
-    cur = tuple(cur)
-    total = paper_facts("tag")["tabula_rasa_games"]
-    if sum(i.games for i in cur) != total:
-        return (
-            f"the increments must add up to {total:,} games, as many as tabula rasa plays; "
-            f"yours add up to {sum(i.games for i in cur):,}"
-        )
-    if (cur[-1].n_runners, cur[-1].defender) != _TARGET:
-        return "the last increment must be the target task: Increment(2, True, games)"
-    if len(cur) < 2:
-        return "a single increment of the target task is tabula rasa itself; decompose it"
-    if any((i.n_runners, i.defender) == _TARGET for i in cur[:-1]):
-        return (
-            "the target task comes only at the end: an earlier increment of it is not an easier "
-            "sub-task, only a restart of learning (each increment starts a fresh learner)"
-        )
-    short = [i for i in cur if i.games < MIN_INCREMENT_GAMES]
-    if short:
-        return (
-            f"every increment needs at least {MIN_INCREMENT_GAMES} games (the paper's smallest); "
-            f"{short[0]} is too short to learn a controller worth handing on: it would only "
-            f"restart the learner, which is not a decomposition"
-        )
-    setups = [(i.n_runners, i.defender) for i in cur]
-    twice = next((x for x in setups if setups.count(x) > 1), None)
-    if twice is not None:
-        return (
-            f"your curriculum plays {_SETUP_NAMES[twice]} {setups.count(twice)} times: each game "
-            f"setting may come at most once (merge them); going back to a setting only restarts "
-            f"a fresh learner on a game already learned"
-        )
-    if _near_paper(cur):
-        paper = " / ".join(f"{i.games:,}" for i in paper_curriculum())
-        return (
-            f"that is the paper's decomposition, run in Section 6, or close to it (the same "
-            f"three settings in the same order, each within {NEAR_PAPER:.0%} of the paper's "
-            f"{paper} games); moving a few games between its increments is not a new design: "
-            f"change which increments there are, or move more games"
-        )
-    return None
-
-
-def measure_curriculum(curriculum: tuple[Increment, ...]) -> dict[str, Any]:
-    """The checker's measurement: :func:`summarize` of ``curriculum`` against tabula rasa.
-
-    The notebook's experiment with ``curriculum`` in place of the paper's
-    (:func:`~priorlab.experiments.tag.compare_curriculum` with its defaults: the
-    :data:`CHECK_SEEDS` reported seeds of base seed 100, 2,500 evaluation games each; cached).
-    """
-    rows = compare_curriculum(tuple(curriculum), seeds=CHECK_SEEDS, seed=EVALUATION_BASE_SEED)
-    return summarize(rows)
-
-
-def outcome(summary: dict[str, Any]) -> str:
-    """``"better"``, ``"worse"`` or ``"unclear"``: where the paired difference's interval lies.
-
-    Args:
-        summary: :func:`summarize` of a curriculum against tabula rasa.
-
-    Returns:
-        ``"better"`` if the 95% t interval over seeds of (curriculum - tabula rasa) lies above
-        zero, ``"worse"`` if below, ``"unclear"`` if it includes zero.
-    """
-    low, high = summary["difference"]["ci95_seeds"]
-    if low > 0.0:
-        return "better"
-    if high < 0.0:
-        return "worse"
-    return "unclear"
-
-
-def _measurement_line(s: dict[str, Any]) -> str:
-    inc, tr, d = s["incremental"]["p_score"], s["tabula_rasa"]["p_score"], s["difference"]
-    low, high = d["ci95_seeds"]
-    return (
-        f"Your curriculum: P(score) = {inc:.3f}; tabula rasa: {tr:.3f} (means over "
-        f"{d['seeds']} seeds; yours better in {d['better_seeds']}). Paired difference "
-        f"{d['mean']:+.3f}, 95% t interval over seeds [{low:+.3f}, {high:+.3f}]: {outcome(s)}."
-    )
-
-
-def q3(answer: Any) -> bool:
-    """Question 3: a decomposition of the 4,000 games and a prediction of its outcome.
-
-    The curriculum is checked for shape and for being a real decomposition (see the module
-    docstring), then run with :func:`measure_curriculum`; the prediction is right when it names
-    :func:`outcome` of that run. A wrong prediction gets a hint that does not name the outcome.
-
-    Args:
-        answer: ``{"curriculum": (Increment, ...), "prediction": "better" | "worse" |
-            "unclear"}``.
-
-    Returns:
-        Whether the prediction matches the measured outcome.
-    """
-    problem = _problem(answer)
-    if problem is not None:
-        print(f"Not yet: {problem}.")
-        return False
-    try:
-        s = measure_curriculum(tuple(answer["curriculum"]))
-    except ValueError as exc:
-        print(f"Not yet: {exc}.")
-        return False
-    prediction = answer["prediction"].strip().lower()
-    if prediction == outcome(s):
-        print(_measurement_line(s))
-        print(f'Correct! You predicted "{prediction}", and so it is.')
-        return True
-    print(
-        f'Not yet: "{prediction}" is not what the measurement on the 10 reported seeds shows. '
-        "Think again before you run it: which sub-skill does each increment teach; does the "
-        "prior handed to the last increment lead the Runners round the Defender or into it; "
-        "and is the effect you expect large next to the spread over seeds (Section 6)?"
-    )
-    return False
-
-
-def q3_run(answer: Any):
-    """After the prediction: run question 3's curriculum and show what was measured.
-
-    Prints the measurement (P(score) of the curriculum and of tabula rasa, the paired
-    difference's 95% t interval over the 10 reported seeds and its outcome) and draws the
-    seeds (:func:`~priorlab.experiments.tag.figure_curriculum`). The run is the checker's,
-    cached: after :func:`q3` it costs nothing.
-
-    Args:
-        answer: Question 3's answer (only its curriculum is run).
-
-    Returns:
-        The matplotlib Figure, or ``None`` when there is nothing to run (then it says why).
-    """
-    cur = answer.get("curriculum") if isinstance(answer, dict) else None
-    problem = _curriculum_problem(cur)
-    if problem is not None:
-        print(f"Nothing to run yet: {problem}.")
-        return None
-    try:
-        rows = compare_curriculum(tuple(cur), seeds=CHECK_SEEDS, seed=EVALUATION_BASE_SEED)
-    except ValueError as exc:
-        print(f"Nothing to run: {exc}.")
-        return None
-    print(_measurement_line(summarize(rows)))
-    title = " / ".join(
-        f"{_SETUP_NAMES[(i.n_runners, i.defender)].split(' (')[0]} {i.games:,}" for i in cur
-    )
-    return figure_curriculum(rows, f"{title} (the 10 reported seeds)")

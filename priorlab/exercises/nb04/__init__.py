@@ -1,0 +1,57 @@
+"""Checkers for the graded questions of notebook 04 (skill mixing in the grid world, Sec. 4.2).
+
+* ``q1``: a goal-homing Boltzmann row ``p(a|s) = exp(Q(s,a)/T) / sum exp(Q(s,a')/T)`` from given
+  Q-values and a temperature (Sec. 4.2.2);
+* ``q2``: the same row far from G at ``T = 1``, its largest probability (why GH is nearly flat);
+* ``q3``: ``p_ECM = w^T p / sum w`` from given source rows and weights (Sec. 4.2.1);
+* ``q4``: each action's probability under the paper's two selection rules on that ``p_ECM``;
+* ``q5``: a skill of your own, "face the goal, then go", as a plain function, mixed with OA.
+
+The notebook reads ``from priorlab.exercises import nb04 as check``; the checkers live in two
+files:
+
+* ``by_hand.py``: questions 1-4 and their givens (``q1_givens()``, ...), which the notebook
+  displays; every checker recomputes the truth from its own copy with the library
+  (:class:`~priorlab.skills.gridworld.GoalHoming`, :class:`~priorlab.ecm.mixture.Mixture`,
+  :func:`~priorlab.ecm.mixture.selection_probabilities`);
+* ``skill.py``: question 5, and the runs it is graded on (:func:`skill_runs`,
+  :func:`skill_table`: the grid-world runner on the same seeds as TRA and OA alone).
+
+A checker prints one verdict, ``Correct! ...`` or ``Not yet: ...`` with a hint, returns ``True``
+or ``False``, and never raises, whatever it is handed.
+"""
+
+from __future__ import annotations
+
+from priorlab.exercises.nb04.by_hand import (
+    TOLERANCE,
+    TOLERANCE_Q2,
+    q1,
+    q1_givens,
+    q2,
+    q2_givens,
+    q3,
+    q3_givens,
+    q4,
+    q4_givens,
+)
+from priorlab.exercises.nb04.skill import BUDGET, EXTRA_STARTS, RUNS, q5, skill_runs, skill_table
+
+__all__ = [
+    "q1_givens",
+    "q2_givens",
+    "q3_givens",
+    "q4_givens",
+    "q1",
+    "q2",
+    "q3",
+    "q4",
+    "q5",
+    "skill_runs",
+    "skill_table",
+    "TOLERANCE",
+    "TOLERANCE_Q2",
+    "RUNS",
+    "BUDGET",
+    "EXTRA_STARTS",
+]

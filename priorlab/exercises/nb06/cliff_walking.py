@@ -1,0 +1,175 @@
+"""Questions 5 and 6 of notebook 06: a plain-function skill on Gymnasium's CliffWalking.
+
+* :func:`q5`: a plain-function CliffWalking skill that takes the 13-step path along the cliff
+  (run in Gymnasium's own environment);
+* :func:`q6`: predict, then run: which skill, mixed 1:1 with fixed weights, gives the better
+  first 10 CliffWalking episodes: the safe 17-step path or the 13-step edge path (recomputed
+  with :func:`~priorlab.experiments.ablations.cliff_walking_comparison` and the checker's own
+  copies of the two skills, :func:`_safe_path` and :func:`_edge_path`).
+
+:func:`edge_path_note` prints a note where the student's ``edge_path`` is not yet the edge path,
+so that the notebook's runs labelled "edge" are not mistaken for the reference's.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import gymnasium
+
+from priorlab.exercises.answers import choice, describe, never_raises, not_yet, whole_number
+from priorlab.experiments import ablations as ab
+
+__all__ = ["CLIFF_SKILLS", "edge_path_note", "q5", "q6"]
+
+#: The two CliffWalking skills of question 6.
+CLIFF_SKILLS = ("safe", "edge")
+#: CliffWalking: columns per row, and the start state (the agent is never below its row).
+_COLS, _START = 12, 36
+_UP, _RIGHT, _DOWN = 0, 1, 2
+
+
+def _safe_path(obs: int) -> int:
+    """The notebook's safe CliffWalking skill: up to the top row, right, down the last column."""
+    row, col = divmod(int(obs), _COLS)
+    if col == _COLS - 1:
+        return _DOWN
+    return _UP if row > 0 else _RIGHT
+
+
+def _edge_path(obs: int) -> int:
+    """The 13-step skill: up one row, right along the cliff edge, down into G."""
+    row, col = divmod(int(obs), _COLS)
+    if col == _COLS - 1 or row < 2:
+        return _DOWN
+    return _UP if row == 3 else _RIGHT
+
+
+@lru_cache(maxsize=8)
+def _early_returns(seeds: int, episodes: int = 10) -> dict[str, float]:
+    """Mean return of the fixed 1:1 agent over the first ``episodes`` episodes, per skill.
+
+    The fixed agent of :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with
+    its defaults (seed ``k`` uses ``default_rng(k)``), run for ``episodes`` episodes only: its
+    first episodes are exactly those of the notebook's longer runs with the same seeds.
+    """
+    out = {}
+    for name, fn in (("safe", _safe_path), ("edge", _edge_path)):
+        frame = ab.cliff_walking_comparison(
+            fn, episodes=episodes, seeds=seeds, agents=("fixed 1:1",)
+        )
+        out[name] = float(frame["return"].mean())
+    return out
+
+
+def _edge_verdict(skill: Any) -> tuple[bool, str]:
+    """Whether ``skill`` is a 13-step edge path (see :func:`q5`), and the verdict to print."""
+    if not callable(skill):
+        return False, f"Not yet: give a function obs -> action, not {describe(skill)}."
+    for obs in range(_START + 1):
+        try:
+            a = skill(obs)
+        except Exception as error:  # noqa: BLE001 -- the student's code may raise anything
+            return False, f"Not yet: your function raised {type(error).__name__} in state {obs}."
+        action = whole_number(a)
+        if action is None or not 0 <= action <= 3:
+            return False, f"Not yet: in state {obs} it returned {describe(a)}, not an action 0-3."
+    env = gymnasium.make("CliffWalking-v1")
+    obs, _ = env.reset(seed=0)
+    for step in range(1, 101):
+        obs, reward, terminated, _, _ = env.step(int(whole_number(skill(int(obs)))))
+        if reward <= -100:
+            fall = f"Not yet: followed from the start, it falls off the cliff at step {step}."
+            return False, fall
+        if terminated:
+            if step == 13:
+                right = "Correct! 13 steps to G along the cliff edge, no fall: the optimal path."
+                return True, right
+            extra = " (the safe path)" if step == 17 else ""
+            return False, (
+                f"Not yet: it reaches G in {step} steps{extra}; the shortest path takes 13."
+            )
+    return False, "Not yet: followed from the start, it does not reach G within 100 steps."
+
+
+@never_raises()
+def q5(skill: Any) -> bool:
+    """Question 5: a CliffWalking skill (a function) that takes the 13-step path along the cliff.
+
+    It must return an action 0-3 in every state the agent can be in (not the cliff, not G), and
+    followed from the start in Gymnasium's CliffWalking-v1 it must reach G in 13 steps without
+    falling.
+
+    Args:
+        skill: The function ``obs -> action``.
+
+    Returns:
+        Whether the skill is right.
+    """
+    ok, verdict = _edge_verdict(skill)
+    print(verdict)
+    return ok
+
+
+def edge_path_note(skill: Any) -> bool:
+    """Print a note unless ``skill`` is the 13-step edge path of question 5; never raises.
+
+    The notebook runs the student's ``edge_path`` and labels its rows "edge"; with the stub
+    (the safe path) or a wrong function those rows are not the edge path's, and the text after
+    question 6 describes the reference edge path's runs.
+
+    Returns:
+        Whether ``skill`` is the edge path (nothing is printed then).
+    """
+    try:
+        ok = _edge_verdict(skill)[0]
+    except Exception:  # noqa: BLE001 -- a note never raises
+        ok = False
+    if not ok:
+        print(
+            "Note: your edge_path is not yet the 13-step edge path (question 5), so the rows "
+            'and the figure labelled "edge" below show the runs of your function, and the '
+            "text after question 6 describes those of the edge path."
+        )
+    return ok
+
+
+@never_raises()
+def q6(answer: Any, seeds: Any = 4) -> bool:
+    """Question 6 (predict, then run): the skill that gives the fixed mixture the better start.
+
+    Graded against the mean return of the first 10 learning episodes of the fixed 1:1 agent of
+    :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with each skill, recomputed
+    with the notebook's seeds and the checker's own copies of the safe and the 13-step edge path
+    (not the student's ``edge_path``, which may not be right yet).
+
+    Args:
+        answer: ``"safe"`` or ``"edge"``.
+        seeds: Runs per skill: the notebook's (default 4), a whole number 1-20.
+
+    Returns:
+        Whether the prediction is right.
+    """
+    text = choice(answer, CLIFF_SKILLS)
+    if text is None:
+        return not_yet(f"answer 'safe' or 'edge', not {describe(answer)}.")
+    n = whole_number(seeds)
+    if n is None or not 1 <= n <= 20:
+        return not_yet(
+            "pass the notebook's number of CliffWalking runs (a whole number 1-20) as the "
+            f"second argument, not {describe(seeds)}."
+        )
+    means = _early_returns(n)
+    best = max(CLIFF_SKILLS, key=lambda k: means[k])
+    shown = ", ".join(f"{k} {means[k]:.1f}" for k in CLIFF_SKILLS)
+    if text == best:
+        print(
+            f"Correct! Recomputed with the reference safe and edge paths (fixed 1:1, {n} "
+            f"seeds), mean return of the first 10 episodes: {shown}."
+        )
+        return True
+    return not_yet(
+        "compare the fixed 1:1 rows of the two skills in the first 10 episodes. Think of what "
+        "half the choices coming from a learner that knows nothing does on each path."
+    )
