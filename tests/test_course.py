@@ -16,33 +16,28 @@ from priorlab import course
 from priorlab.cli import main
 
 
-def _solution(grade_id, stub, solution):
-    cell = nbformat.v4.new_code_cell(
-        f"{stub}\n{course.BEGIN_SOLUTION}\n{solution}\n{course.END_SOLUTION}"
-    )
+def _nbgrader_cell(source, grade_id, solution, **meta):
+    """A code cell with nbgrader's metadata: a solution cell, or a locked grade cell."""
+    cell = nbformat.v4.new_code_cell(source)
     cell.metadata["nbgrader"] = {
-        "grade": False,
+        "grade": not solution,
         "grade_id": grade_id,
-        "locked": False,
+        "locked": not solution,
+        **meta,
         "schema_version": 3,
-        "solution": True,
+        "solution": solution,
     }
     return cell
+
+
+def _solution(grade_id, stub, solution):
+    source = f"{stub}\n{course.BEGIN_SOLUTION}\n{solution}\n{course.END_SOLUTION}"
+    return _nbgrader_cell(source, grade_id, solution=True)
 
 
 def _grade(grade_id, points, visible, hidden):
-    cell = nbformat.v4.new_code_cell(
-        f"{visible}\n{course.BEGIN_HIDDEN}\n{hidden}\n{course.END_HIDDEN}"
-    )
-    cell.metadata["nbgrader"] = {
-        "grade": True,
-        "grade_id": grade_id,
-        "locked": True,
-        "points": points,
-        "schema_version": 3,
-        "solution": False,
-    }
-    return cell
+    source = f"{visible}\n{course.BEGIN_HIDDEN}\n{hidden}\n{course.END_HIDDEN}"
+    return _nbgrader_cell(source, grade_id, solution=False, points=points)
 
 
 def _checker(name, truth):

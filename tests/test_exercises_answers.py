@@ -7,12 +7,17 @@ import pytest
 
 from priorlab.exercises.answers import (
     article,
+    choice,
     describe,
     finite_number,
     finite_numbers,
     is_real,
     items,
+    never_raises,
     not_yet,
+    say,
+    verdict,
+    whole_number,
 )
 
 
@@ -129,3 +134,76 @@ def test_not_yet_prints_and_returns_false(capsys):
     """The verdict line is printed and the verdict is False."""
     assert not_yet("try again.") is False
     assert capsys.readouterr().out == "Not yet: try again.\n"
+
+
+@pytest.mark.parametrize(
+    ("answer", "value"),
+    [(3, 3), (3.0, 3), (np.int64(3), 3), (np.array(2.0), 2), (-1, -1), (Fraction(4, 2), 2)],
+)
+def test_whole_number_reads_whole_numbers(answer, value):
+    """Python and NumPy whole numbers, floats without a fraction and 0-d arrays read as ints."""
+    assert whole_number(answer) == value
+    assert type(whole_number(answer)) is int
+
+
+@pytest.mark.parametrize("answer", [2.5, "3", True, None, np.nan, np.inf, [3], np.array([3])])
+def test_whole_number_refuses_the_rest(answer):
+    """A fraction, what finite_number refuses, and containers are not whole numbers."""
+    assert whole_number(answer) is None
+
+
+def test_choice_reads_an_option_whatever_its_case():
+    """Case and surrounding spaces do not matter; the option comes back as spelled."""
+    options = ("WALL", "GH-WRONG", "safe")
+    assert choice(" gh-wrong ", options) == "GH-WRONG"
+    assert choice("SAFE", options) == "safe"
+    assert choice("wal", options) is None
+    assert choice(["WALL"], options) is None
+    assert choice(None, options) is None
+
+
+def test_say_writes_the_line_once(capsys):
+    """One line, ended by its newline."""
+    say("Correct! 3.")
+    assert capsys.readouterr().out == "Correct! 3.\n"
+
+
+def test_verdict_prints_the_right_line(capsys):
+    """Right: ``Correct! ...`` and True; wrong: ``Not yet: ...`` and False."""
+    assert verdict(True, "well done.", "try again.") is True
+    assert capsys.readouterr().out == "Correct! well done.\n"
+    assert verdict(False, "well done.", "try again.") is False
+    assert capsys.readouterr().out == "Not yet: try again.\n"
+
+
+def test_never_raises_turns_an_error_into_a_verdict(capsys):
+    """An unexpected error prints the hint with its type and message and scores False."""
+
+    @never_raises("checking failed with {kind}: {error}")
+    def check(answer):
+        """A checker that trusts its answer."""
+        return 1 / answer > 0
+
+    assert check(2) is True
+    assert check.__doc__ == "A checker that trusts its answer."
+    assert check(0) is False
+    assert (
+        capsys.readouterr().out
+        == "Not yet: checking failed with ZeroDivisionError: division by zero\n"
+    )
+    assert never_raises()(check.__wrapped__)(0) is False
+    assert (
+        capsys.readouterr().out
+        == "Not yet: the checker could not use this answer (ZeroDivisionError).\n"
+    )
+
+
+def test_never_raises_lets_an_interrupt_through():
+    """Ctrl-C (and SystemExit) still stop the cell."""
+
+    @never_raises()
+    def check(answer):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        check(1)

@@ -28,6 +28,7 @@ __all__ = [
     "never_raises",
     "not_yet",
     "say",
+    "verdict",
     "whole_number",
 ]
 
@@ -212,6 +213,23 @@ def not_yet(message: str) -> bool:
     """
     say(f"Not yet: {message}")
     return False
+
+
+def verdict(right: bool, correct: str, hint: str) -> bool:
+    """Print ``Correct! <correct>`` if ``right``, else the verdict ``Not yet: <hint>``.
+
+    Args:
+        right: Whether the answer is right.
+        correct: What a right answer is told.
+        hint: What a wrong answer is told.
+
+    Returns:
+        ``right``, so a checker can ``return verdict(...)``.
+    """
+    if not right:
+        return not_yet(hint)
+    say(f"Correct! {correct}")
+    return True
 
 
 def never_raises(

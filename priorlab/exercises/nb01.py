@@ -174,7 +174,7 @@ def q3(answer: Any) -> bool:
         answer: ``[target, new_q]``; right if each is within 0.001 (3 decimals), either side.
 
     Returns:
-        Whether the answer is right.
+        Whether both numbers are right.
     """
     values, why = finite_numbers(answer, 2, "a list [target, new_q]")
     if values is None:
@@ -250,7 +250,7 @@ def q4(answer: Any) -> bool:
             is within 0.001 (3 decimals), either side.
 
     Returns:
-        Whether the answer is right.
+        Whether all three probabilities are right.
     """
     values, why = finite_numbers(answer, 3, "a list of 3 probabilities")
     if values is None:

@@ -27,17 +27,6 @@ from priorlab.experiments.tag import (
 )
 from priorlab.paper import paper_facts
 
-__all__ = [
-    "CHECK_SEEDS",
-    "MIN_INCREMENT_GAMES",
-    "NEAR_PAPER",
-    "PREDICTIONS",
-    "measure_curriculum",
-    "outcome",
-    "q3",
-    "q3_run",
-]
-
 #: Seeds of the curriculum checker: the notebook's ten reported seeds (base seed 100).
 CHECK_SEEDS = 10
 #: Games an increment needs at least: the paper's smallest increment (100 solo games). Fewer
@@ -57,10 +46,6 @@ _SETUP_NAMES = {
     (2, False): "two Runners, no Defender",
     (2, True): "two Runners vs the Defender (the target task)",
 }
-
-
-# ---------------------------------------------------------------------------------------------
-# Question 3: a decomposition and a prediction.
 
 
 def _near_paper(cur: tuple[Increment, ...]) -> bool:

@@ -22,8 +22,6 @@ import numpy as np
 from priorlab.ecm.multiplexor import Multiplexor, active_source
 from priorlab.exercises.answers import describe
 
-__all__ = ["Q2_SECONDS_IN_ALL", "Q2_SECONDS_PER_CALL", "q1", "q1_givens", "q2", "q2_givens"]
-
 #: Seconds a single call of the student's schedule may take in question 2 (the checked steps go
 #: up to 2**40: a schedule that steps through ``t`` one at a time would never finish).
 Q2_SECONDS_PER_CALL = 1.0

@@ -25,19 +25,6 @@ from priorlab.envs.gridworld import ACTIONS
 from priorlab.exercises.answers import never_raises, not_yet, say
 from priorlab.skills.gridworld import GoalHoming
 
-__all__ = [
-    "TOLERANCE",
-    "TOLERANCE_Q2",
-    "q1_givens",
-    "q2_givens",
-    "q3_givens",
-    "q4_givens",
-    "q1",
-    "q2",
-    "q3",
-    "q4",
-]
-
 #: Tolerance of the answers asked "to 3 decimals" (each entry).
 TOLERANCE = 1e-3
 #: Tolerance of question 2, asked "to 4 decimals".
@@ -52,17 +39,28 @@ def q1_givens() -> dict[str, Any]:
 
     With ``alpha = 1`` and exact values, ``Q(s, a) = gamma ** (k_a - 1)`` where ``k_a`` is the
     number of actions to G when ``a`` is taken first: here 4 (FWD), 3 (CW) and 5 (CCW).
+
+    Returns:
+        ``q`` (the Q-values of FWD, CW, CCW) and ``temperature``.
     """
     return {"q": (0.729, 0.81, 0.6561), "temperature": 0.1}
 
 
 def q2_givens() -> dict[str, Any]:
-    """Question 2: a state far from G, given as actions to G after each first action."""
+    """Question 2: a state far from G, given as actions to G after each first action.
+
+    Returns:
+        ``gamma``, ``actions_to_goal`` (after FWD, CW, CCW first) and ``temperature``.
+    """
     return {"gamma": 0.9, "actions_to_goal": (20, 21, 23), "temperature": 1.0}
 
 
 def q3_givens() -> dict[str, Any]:
-    """Question 3: the three sources' rows ``p_j(.|s)`` over (FWD, CW, CCW) and the weights."""
+    """Question 3: the three sources' rows ``p_j(.|s)`` over (FWD, CW, CCW) and the weights.
+
+    Returns:
+        ``sources`` (their names), ``p_sources`` (one row per source) and ``weights``.
+    """
     return {
         "sources": ("p_0 (learner)", "OA", "GH"),
         "p_sources": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.30, 0.31, 0.39)),
@@ -71,7 +69,11 @@ def q3_givens() -> dict[str, Any]:
 
 
 def q4_givens() -> dict[str, Any]:
-    """Question 4: the epsilon of the epsilon-greedy rule (applied to question 3's ``p_ECM``)."""
+    """Question 4: the epsilon of the epsilon-greedy rule (applied to question 3's ``p_ECM``).
+
+    Returns:
+        ``epsilon``.
+    """
     return {"epsilon": 0.2}
 
 
@@ -173,10 +175,10 @@ def q1(answer: Any) -> bool:
     """Question 1: GH's Boltzmann row ``p(.|s)`` for :func:`q1_givens`, to 3 decimals.
 
     Args:
-        answer: Three probabilities, (FWD, CW, CCW).
+        answer: GH's probabilities of FWD, CW and CCW at the temperature given.
 
     Returns:
-        Whether every entry is within :data:`TOLERANCE` of the truth.
+        Whether every entry is within :data:`TOLERANCE` of the library's row.
     """
     p, hint = _vector(answer)
     if p is None:
@@ -245,10 +247,10 @@ def q3(answer: Any) -> bool:
     times ``sum w``, the plain average is the mixture with equal weights.
 
     Args:
-        answer: Three probabilities, (FWD, CW, CCW).
+        answer: The mixture's probabilities of FWD, CW and CCW.
 
     Returns:
-        Whether every entry is within :data:`TOLERANCE` of the truth.
+        Whether every entry is within :data:`TOLERANCE` of :class:`~priorlab.ecm.Mixture`'s.
     """
     p, hint = _vector(answer)
     if p is None:

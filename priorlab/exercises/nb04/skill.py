@@ -24,8 +24,6 @@ from priorlab.experiments.common import spawn_generators
 from priorlab.skills.base import FunctionSkill
 from priorlab.stats import censored_steps
 
-__all__ = ["BUDGET", "EXTRA_STARTS", "RUNS", "q5", "skill_runs", "skill_table"]
-
 #: Runs and learning steps of the skill check (small, so that it takes about a second).
 RUNS = 10
 BUDGET = 100_000

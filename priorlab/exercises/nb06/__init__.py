@@ -53,14 +53,14 @@ from priorlab.exercises.nb06.cliff_walking import _safe_path as _safe_path
 
 __all__ = [
     "BAD_SKILLS",
-    "CLIFF_SKILLS",
     "TOLERANCE",
     "adaptive_step_givens",
-    "edge_path_note",
     "q1",
     "q2",
     "q3",
     "q4",
+    "CLIFF_SKILLS",
+    "edge_path_note",
     "q5",
     "q6",
 ]

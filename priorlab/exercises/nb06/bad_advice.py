@@ -28,14 +28,13 @@ from priorlab.exercises.answers import (
     finite_number,
     never_raises,
     not_yet,
+    verdict,
     whole_number,
 )
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.learners.tabular import greedy_distribution
 from priorlab.skills.gridworld import softmax
-
-__all__ = ["BAD_SKILLS", "TOLERANCE", "adaptive_step_givens", "q1", "q2", "q3", "q4"]
 
 #: The bad-advice conditions of question 1.
 BAD_SKILLS = ("WALL", "AVOID", "GH-WRONG")
@@ -223,15 +222,12 @@ def q1(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     stats = _bad_advice_stats(config, spec)
     worst = max(BAD_SKILLS, key=lambda k: (stats[k][0], -stats[k][1]))
     counts = ", ".join(f"{k} {stats[k][1]}" for k in BAD_SKILLS)
-    if text == worst:
-        print(
-            f"Correct! {worst}: censored mean >= {stats[worst][0]:,.0f} steps; converged runs "
-            f"of {spec.runs}: {counts}."
-        )
-        return True
-    return not_yet(
+    return verdict(
+        text == worst,
+        f"{worst}: censored mean >= {stats[worst][0]:,.0f} steps; converged runs of "
+        f"{spec.runs}: {counts}.",
         f"{text} is not the costliest on 25x25. Compare the converged runs and censored means "
-        "of WALL, AVOID and GH-WRONG in the 25x25 rows of the table."
+        "of WALL, AVOID and GH-WRONG in the 25x25 rows of the table.",
     )
 
 
@@ -314,10 +310,8 @@ def q4(answer: Any, config: Any = None, worlds: Any = None) -> bool:
 
     Args:
         answer: A whole number of steps (the path from S to G).
-        config: The notebook's ``GridConfig`` (None: the experiment's; anything else that is
-            not a ``GridConfig`` gets a hint and False).
-        worlds: The notebook's worlds (its 25x25 world is used; None: the ablations'; a
-            sequence without a 25x25 world gets a hint and False).
+        config: The notebook's ``GridConfig``, as for :func:`q1`.
+        worlds: The notebook's worlds, as for :func:`q1`.
 
     Returns:
         Whether the length is right.

@@ -18,10 +18,15 @@ from typing import Any
 
 import gymnasium
 
-from priorlab.exercises.answers import choice, describe, never_raises, not_yet, whole_number
+from priorlab.exercises.answers import (
+    choice,
+    describe,
+    never_raises,
+    not_yet,
+    verdict,
+    whole_number,
+)
 from priorlab.experiments import ablations as ab
-
-__all__ = ["CLIFF_SKILLS", "edge_path_note", "q5", "q6"]
 
 #: The two CliffWalking skills of question 6.
 CLIFF_SKILLS = ("safe", "edge")
@@ -119,6 +124,9 @@ def edge_path_note(skill: Any) -> bool:
     (the safe path) or a wrong function those rows are not the edge path's, and the text after
     question 6 describes the reference edge path's runs.
 
+    Args:
+        skill: The student's ``edge_path`` (anything).
+
     Returns:
         Whether ``skill`` is the edge path (nothing is printed then).
     """
@@ -163,13 +171,10 @@ def q6(answer: Any, seeds: Any = 4) -> bool:
     means = _early_returns(n)
     best = max(CLIFF_SKILLS, key=lambda k: means[k])
     shown = ", ".join(f"{k} {means[k]:.1f}" for k in CLIFF_SKILLS)
-    if text == best:
-        print(
-            f"Correct! Recomputed with the reference safe and edge paths (fixed 1:1, {n} "
-            f"seeds), mean return of the first 10 episodes: {shown}."
-        )
-        return True
-    return not_yet(
+    return verdict(
+        text == best,
+        f"Recomputed with the reference safe and edge paths (fixed 1:1, {n} seeds), mean return "
+        f"of the first 10 episodes: {shown}.",
         "compare the fixed 1:1 rows of the two skills in the first 10 episodes. Think of what "
-        "half the choices coming from a learner that knows nothing does on each path."
+        "half the choices coming from a learner that knows nothing does on each path.",
     )
