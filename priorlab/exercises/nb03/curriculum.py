@@ -23,7 +23,7 @@ from priorlab.experiments.tag import (
     compare_curriculum,
     figure_curriculum,
     paper_curriculum,
-    summarize,
+    summarise,
 )
 from priorlab.paper import paper_facts
 
@@ -133,7 +133,7 @@ def _curriculum_rows(curriculum: Any) -> pd.DataFrame:
 
 
 def measure_curriculum(curriculum: tuple[Increment, ...]) -> dict[str, Any]:
-    """The checker's measurement: :func:`summarize` of ``curriculum`` against tabula rasa.
+    """The checker's measurement: :func:`summarise` of ``curriculum`` against tabula rasa.
 
     The notebook's experiment with ``curriculum`` in place of the paper's
     (:func:`~priorlab.experiments.tag.compare_curriculum` with its defaults: the
@@ -149,14 +149,14 @@ def measure_curriculum(curriculum: tuple[Increment, ...]) -> dict[str, Any]:
     Raises:
         ValueError: If the experiment refuses the curriculum.
     """
-    return summarize(_curriculum_rows(curriculum))
+    return summarise(_curriculum_rows(curriculum))
 
 
 def outcome(summary: dict[str, Any]) -> str:
     """``"better"``, ``"worse"`` or ``"unclear"``: where the paired difference's interval lies.
 
     Args:
-        summary: :func:`summarize` of a curriculum against tabula rasa.
+        summary: :func:`summarise` of a curriculum against tabula rasa.
 
     Returns:
         ``"better"`` if the 95% t interval over seeds of (curriculum - tabula rasa) lies above
@@ -241,7 +241,7 @@ def q3_run(answer: Any) -> Any:
     except ValueError as exc:
         print(f"Nothing to run: {exc}.")
         return None
-    print(_measurement_line(summarize(rows)))
+    print(_measurement_line(summarise(rows)))
     title = " / ".join(
         f"{_SETUP_NAMES[(i.n_runners, i.defender)].split(' (')[0]} {i.games:,}" for i in cur
     )

@@ -86,9 +86,6 @@ from priorlab.experiments.tag.sweep import (
 from priorlab.experiments.tag.variants import compare_curriculum, quick_comparison, sensitivity
 from priorlab.stats import wilson_interval
 
-#: The American spelling that :mod:`priorlab.exercises.nb03` still imports.
-summarize = summarise
-
 __all__ = [
     "Increment",
     "LearningConfig",
