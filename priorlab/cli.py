@@ -16,9 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import signal
-import stat
 import sys
-import tempfile
 import threading
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -326,57 +324,14 @@ def _out_dir(text: str) -> Path:
     return Path(text)
 
 
-def _check_input(flag: str, path: Path) -> str | None:
-    """Why ``path`` cannot be read as an input file, or ``None`` if it can."""
-    try:
-        info = path.stat()
-    except FileNotFoundError:
-        return "no such file" if not path.is_symlink() else "a dangling symbolic link"
-    except OSError as exc:
-        return exc.strerror or str(exc)  # e.g. a symbolic link loop
-    if stat.S_ISDIR(info.st_mode):
-        return "is a folder, not a file"
-    if not stat.S_ISREG(info.st_mode):
-        return "is not a regular file (a FIFO, device or socket)"
-    if not os.access(path, os.R_OK):
-        return "permission denied"
-    return None
-
-
-def _cannot_write(path: Path | str, exc: OSError) -> str:
-    """The one line for an OS error of a write."""
-    return f"cannot write {exc.filename or path}: {exc.strerror or exc}"
-
-
-def _check_outputs(out: Path, folders: list[str]) -> None:
-    """Check, before any computation, that every folder and fixed file of the run can be written.
-
-    Makes ``out`` and ``out/NAME`` for each experiment, writes and removes a probe file in each,
-    and refuses a folder where ``report.md`` or a ``summary.json`` must go.
-
-    Raises:
-        ValueError: Naming the path and the reason (the CLI prints it as one line).
-    """
-    from priorlab.io import ensure_dir
-
-    paths = [out, *(out / name for name in folders)]
-    for folder in paths:
-        try:
-            if folder.is_symlink() and not folder.exists():
-                raise ValueError(f"cannot write {folder}: a dangling symbolic link")
-            ensure_dir(folder)
-            fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
-            os.close(fd)
-            os.unlink(probe)
-        except OSError as exc:
-            raise ValueError(_cannot_write(folder, exc)) from None
-    for target in [out / "report.md", *(out / name / "summary.json" for name in folders)]:
-        if target.is_dir():
-            raise ValueError(f"cannot write {target}: it is a folder")
-
-
 def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from priorlab.io import folder_lock, remove_stale_temporaries
+    from priorlab.io import (
+        cannot_write,
+        check_outputs,
+        folder_lock,
+        input_problem,
+        remove_stale_temporaries,
+    )
 
     names = args.experiments or list(EXPERIMENTS)
     unknown = [n for n in names if n not in EXPERIMENTS]
@@ -391,7 +346,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     if args.sensitivity_seeds < 1:
         parser.error(f"--sensitivity-seeds must be >= 1; got {args.sensitivity_seeds}")
     for flag, path in (("--map", args.map_file), ("--homing-map", args.homing_map_file)):
-        problem = None if path is None else _check_input(flag, path)
+        problem = None if path is None else input_problem(path)
         if problem:
             parser.error(f"{flag} {path}: {problem}")
     if not args.out.is_absolute():
@@ -409,7 +364,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
             map_file=args.map_file,
             homing_map_file=args.homing_map_file,
         )
-        _check_outputs(args.out, folders)
+        check_outputs(args.out, folders)
     except ValueError as exc:
         parser.error(str(exc))
     try:
@@ -419,7 +374,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     except ValueError as exc:  # the folder is held by another run
         parser.error(str(exc))
     except OSError as exc:  # a disk that fills up, a folder made read-only meanwhile
-        parser.error(_cannot_write(args.out, exc))
+        parser.error(cannot_write(args.out, exc))
     return 0
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import stat
 import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -34,6 +35,9 @@ __all__ = [
     "folder_lock",
     "remove_stale_temporaries",
     "LOCK_NAME",
+    "check_outputs",
+    "input_problem",
+    "cannot_write",
 ]
 
 #: The lock file :func:`folder_lock` keeps in an output folder (it holds the owner's process id).
@@ -206,3 +210,62 @@ def remove_stale_temporaries(folder: Path) -> list[Path]:
                 entry.unlink(missing_ok=True)
                 removed.append(entry)
     return removed
+
+
+def input_problem(path: Path) -> str | None:
+    """Why ``path`` cannot be read as an input file (a map, a skill), or ``None`` if it can.
+
+    Args:
+        path: The file named by the user.
+
+    Returns:
+        A short reason ("no such file", "is a folder, not a file", "a dangling symbolic
+        link", the system's message for a symbolic-link loop, ...), or ``None``.
+    """
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        return "no such file" if not path.is_symlink() else "a dangling symbolic link"
+    except OSError as exc:
+        return exc.strerror or str(exc)  # e.g. a symbolic link loop
+    if stat.S_ISDIR(info.st_mode):
+        return "is a folder, not a file"
+    if not stat.S_ISREG(info.st_mode):
+        return "is not a regular file (a FIFO, device or socket)"
+    if not os.access(path, os.R_OK):
+        return "permission denied"
+    return None
+
+
+def cannot_write(path: Path | str, exc: OSError) -> str:
+    """The one-line message for an OS error of a write: ``cannot write PATH: reason``."""
+    return f"cannot write {exc.filename or path}: {exc.strerror or exc}"
+
+
+def check_outputs(out: Path, folders: list[str]) -> None:
+    """Check, before any computation, that every folder and fixed file of the run can be written.
+
+    Makes ``out`` and ``out/NAME`` for each experiment, writes and removes a probe file in each,
+    and refuses a folder where ``report.md`` or a ``summary.json`` must go.
+
+    Args:
+        out: The output folder.
+        folders: The sub-folders the run writes (one per experiment).
+
+    Raises:
+        ValueError: Naming the path and the reason (the CLI prints it as one line).
+    """
+    paths = [out, *(out / name for name in folders)]
+    for folder in paths:
+        try:
+            if folder.is_symlink() and not folder.exists():
+                raise ValueError(f"cannot write {folder}: a dangling symbolic link")
+            ensure_dir(folder)
+            fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
+            os.close(fd)
+            os.unlink(probe)
+        except OSError as exc:
+            raise ValueError(cannot_write(folder, exc)) from None
+    for target in [out / "report.md", *(out / name / "summary.json" for name in folders)]:
+        if target.is_dir():
+            raise ValueError(f"cannot write {target}: it is a folder")
