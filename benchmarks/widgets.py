@@ -61,8 +61,8 @@ def _moves_03() -> tuple[str, list[Callable[[], object]]]:
 def _moves_04() -> tuple[str, list[Callable[[], object]]]:
     import numpy as np
 
+    from priorlab.experiments import gridworld as draw  # its figures and SBA variants
     from priorlab.experiments import gridworld as gw
-    from priorlab.experiments import gridworld_draw as draw
 
     spec = gw.paper_world("10x10", 10, 100_000)
     setup = gw.prepare(spec.map_text, spec.homing_text, gw.GridConfig(), np.random.default_rng(0))

@@ -16,8 +16,8 @@ import pytest
 from priorlab import GridWorld, paper_facts
 from priorlab.course import solution_source
 from priorlab.exercises import nb04
+from priorlab.experiments import gridworld as draw  # its figures and SBA variants
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments import gridworld_draw as draw
 from priorlab.skills.gridworld import softmax
 
 PAPER = paper_facts("gridworld")

@@ -1,14 +1,13 @@
 """The oriented grid world of Sec. 4.2.2 (Figs. 11-13), with its tabular model as arrays.
 
-A map is text, one character a cell: ``#`` obstacle or wall, ``.`` free, ``S`` the start, ``G``
-the goal (both free cells). Rows are read top to bottom, so ``x`` is the column (growing East)
-and ``y`` the row (growing South); North is up. Everything outside the map counts as wall, so
-a map may draw its outer wall or leave it out.
+The map format (``#`` obstacle, ``.`` free, ``S``, ``G``; ``x`` the column growing East, ``y``
+the row growing South) and the paper's map files are in :mod:`priorlab.envs.gridworld_maps`;
+matplotlib pictures of a world are in :mod:`priorlab.envs.gridworld_draw`.
 
-The paper's worlds draw it inside their size: a 10x10 world has ``10 * 10 * 8 = 800`` states
-(Sec. 4.2.2) and 51 free cells (1,224 reachable state-action pairs = 51 x 8 x 3), so its 49
-blocked cells are the 36 border cells and 13 obstacles; at 25x25, 406 free cells leave the 96
-border cells and 123 obstacles.
+The paper's worlds draw their outer wall inside their size: a 10x10 world has
+``10 * 10 * 8 = 800`` states (Sec. 4.2.2) and 51 free cells (1,224 reachable state-action
+pairs = 51 x 8 x 3), so its 49 blocked cells are the 36 border cells and 13 obstacles; at
+25x25, 406 free cells leave the 96 border cells and 123 obstacles.
 """
 
 from __future__ import annotations
@@ -22,6 +21,8 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from priorlab.envs.gridworld_maps import homing_map_text, map_path, parse_map
+
 __all__ = [
     "GridWorld",
     "GridModel",
@@ -33,6 +34,7 @@ __all__ = [
     "HEADINGS",
     "parse_map",
     "homing_map_text",
+    "map_path",
 ]
 
 #: The eight orientations of Fig. 12, clockwise from North: orientation ``o`` is ORIENTATIONS[o].
@@ -44,94 +46,6 @@ FWD, CW, CCW = 0, 1, 2
 HEADINGS = ((0, -1), (1, -1), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1))
 
 _ARROWS = ("↑", "↗", "→", "↘", "↓", "↙", "←", "↖")
-_MAP_CHARS = "#.SG"
-
-
-def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
-    """Parse a map text into an obstacle grid and the start and goal cells.
-
-    Leading and trailing blank lines and trailing spaces are ignored.
-
-    Args:
-        text: The map, one row per line, characters ``#``, ``.``, ``S``, ``G``.
-
-    Returns:
-        ``(blocked, start, goal)``: a boolean array of shape ``(height, width)`` (True where
-        there is an obstacle), and the ``(x, y)`` cells of ``S`` and ``G``.
-
-    Raises:
-        ValueError: Naming the row and column of an unknown character, the first row whose
-            length differs, a missing or repeated ``S`` or ``G``, or an unreachable goal.
-    """
-    if not isinstance(text, str):
-        raise ValueError(f"a map must be text; got {type(text).__name__}")
-    lines = _map_lines(text)
-    if not lines:
-        raise ValueError("the map is empty; expected rows of '#', '.', 'S' and 'G'")
-    width = len(lines[0])
-    found: dict[str, list[tuple[int, int]]] = {"S": [], "G": []}
-    for y, line in enumerate(lines):
-        if len(line) != width:
-            raise ValueError(
-                f"map row {y} has {len(line)} characters, expected {width} like row 0 "
-                "(rows must all have the same length)"
-            )
-        for x, ch in enumerate(line):
-            if ch not in _MAP_CHARS:
-                raise ValueError(
-                    f"unknown character {ch!r} at row {y}, column {x}; expected one of "
-                    "'#' (obstacle), '.' (free), 'S' (start), 'G' (goal)"
-                )
-            if ch in found:
-                found[ch].append((x, y))
-    for ch, name in (("S", "start"), ("G", "goal")):
-        cells = found[ch]
-        if len(cells) != 1:
-            where = ", ".join(f"row {y} column {x}" for x, y in cells) or "none"
-            raise ValueError(
-                f"the map needs exactly one {ch} ({name}); found {len(cells)}: {where}"
-            )
-    blocked = np.array([[ch == "#" for ch in line] for line in lines], dtype=bool)
-    start, goal = found["S"][0], found["G"][0]
-    return blocked, start, goal
-
-
-def _map_lines(text: str) -> list[str]:
-    """The map's rows: trailing spaces and leading/trailing blank lines removed."""
-    lines = [line.rstrip() for line in text.splitlines()]
-    while lines and not lines[0]:
-        lines.pop(0)
-    while lines and not lines[-1]:
-        lines.pop()
-    return lines
-
-
-def homing_map_text(text: str) -> str:
-    """The homing world of a map (Fig. 13): same size, S and G; interior obstacles cleared.
-
-    The outer ring of cells is kept as it is (a drawn outer wall stays a wall); every obstacle
-    inside it becomes free.
-
-    Args:
-        text: A valid map text.
-
-    Returns:
-        The homing world's map text.
-
-    Raises:
-        ValueError: If ``text`` is not a valid map (see :func:`parse_map`).
-    """
-    blocked, _, _ = parse_map(text)
-    height, width = blocked.shape
-    out = []
-    for y, row in enumerate(_map_lines(text)):
-        chars = list(row)
-        for x, ch in enumerate(chars):
-            inner = 0 < x < width - 1 and 0 < y < height - 1
-            if ch == "#" and inner:
-                chars[x] = "."
-        out.append("".join(chars))
-    return "\n".join(out) + "\n"
 
 
 @dataclass(frozen=True)
@@ -497,18 +411,3 @@ def _orientation_index(value: str | int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or not 0 <= value < 8:
         raise ValueError(f"start_orientation must be 0..7 or one of {ORIENTATIONS}; got {value!r}")
     return int(value)
-
-
-def map_path(name: str) -> Path:
-    """Path of the map ``name`` (without ``.txt``) in ``data/maps/``.
-
-    Raises:
-        ValueError: If there is no such map.
-    """
-    from priorlab.paper import data_dir
-
-    path = data_dir() / "maps" / f"{name}.txt"
-    if not path.is_file():
-        known = sorted(p.stem for p in (data_dir() / "maps").glob("*.txt"))
-        raise ValueError(f"unknown map {name!r}; expected one of {known}")
-    return path

@@ -1,0 +1,300 @@
+"""The grid-world experiment's runners: world setup, goal homing learned, every run as rows.
+
+* :func:`prepare` builds a world from its map, learns goal homing on its homing world
+  (:func:`learn_homing_q`; :func:`learn_goal_homing` gives the skill itself) and tabulates the
+  skills into a :class:`~priorlab.experiments.gridworld.loop.Setup`; :func:`with_skill` adds
+  one more skill;
+* :func:`run_experiment` runs every agent on every world, each run by
+  :func:`~priorlab.experiments.gridworld.loop.run_fast` (or the readable
+  :func:`~priorlab.experiments.gridworld.loop.run_reference`), and returns one tidy row per
+  run x evaluation point (:func:`results_frame`).
+
+Running only: no figures, no files.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import asdict, replace
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from priorlab.envs.gridworld import GridWorld, homing_map_text
+from priorlab.experiments.common import map_in_threads, quiet, world_seeds
+from priorlab.experiments.gridworld import kernel
+from priorlab.experiments.gridworld.loop import Setup, optimal_values, run_fast, run_reference
+from priorlab.experiments.gridworld.sweep import AGENTS, AgentSpec, GridConfig, WorldSpec
+from priorlab.skills.base import Skill, check_distribution
+from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
+
+__all__ = [
+    "learn_homing_q",
+    "learn_goal_homing",
+    "prepare",
+    "with_skill",
+    "run_experiment",
+    "results_frame",
+]
+
+
+def learn_homing_q(
+    homing: GridWorld,
+    rng: np.random.Generator,
+    config: GridConfig,
+    max_steps: int,
+    fast: bool = True,
+) -> tuple[np.ndarray, int]:
+    """Learn goal homing on the homing world (Fig. 13) with the tabula rasa agent.
+
+    The learner is the tabular :class:`~priorlab.learners.tabular.QLearner` with replay (in the
+    compiled form unless ``fast`` is False; both give the same table). Training stops at the
+    first evaluation point where the greedy policy from S is certified optimal ("trained until
+    the agent converged upon the optimal policy from the start position", Sec. 4.2.2); to make
+    that check sound it always uses ``alpha = 1`` and ``q0 <= 0``.
+
+    Args:
+        homing: The homing world (Fig. 13).
+        rng: The generator of the training run.
+        config: Shared settings (its ``p_0``, selection rule, ``gamma`` and evaluations).
+        max_steps: Give up (``ValueError``) after this many learning steps.
+        fast: Train with the compiled loop (else the readable one; the same table).
+
+    Returns:
+        ``(q, steps)``: the Q-table and the learning steps used.
+
+    Raises:
+        ValueError: If the greedy policy is not certified optimal within ``max_steps``.
+    """
+    dist = homing.distance_to_goal()
+    v_star = optimal_values(dist, config.gamma)
+    setup = Setup(homing, homing, dist, v_star, int(dist[homing.start_state]))
+    train = GridConfig(
+        **{**asdict(config), "stop": "certified", "alpha": 1.0, "q0": min(config.q0, 0.0)}
+    )
+    _, _, q, steps = (run_fast if fast else run_reference)(setup, AGENTS[0], train, rng, max_steps)
+    if not kernel.greedy_is_optimal(
+        q, homing.model.next_state, homing.model.terminal, dist, homing.start_state, v_star, True
+    ):
+        raise ValueError(
+            f"goal homing did not reach an optimal greedy policy from S within {max_steps} "
+            "learning steps; raise gh_max_steps"
+        )
+    return q, steps
+
+
+def learn_goal_homing(
+    homing_world: GridWorld,
+    rng: np.random.Generator,
+    config: GridConfig | None = None,
+    max_steps: int = 2_000_000,
+    temperature: float = 1.0,
+) -> GoalHoming:
+    """Learn the GH skill on ``homing_world`` until the greedy policy is optimal from S.
+
+    The learner is the tabula rasa agent of the experiment: the tabular Q-learner with the
+    paper's replay, choosing actions by the config's ``p_0`` and selection rule (see
+    :class:`GridConfig`; training always uses ``alpha = 1`` and ``q0 <= 0``, which make the
+    stopping check sound). It stops at the first evaluation point where every greedy path from
+    S (every way of breaking ties) is a shortest path with exact values (:func:`learn_homing_q`).
+    The skill itself is made from the learned Q table
+    (:class:`~priorlab.skills.gridworld.GoalHoming`); learning it is this experiment's job.
+
+    Args:
+        homing_world: The homing world (Fig. 13).
+        rng: Random generator.
+        config: A ``GridConfig``; default ``GridConfig()``.
+        max_steps: Give up (``ValueError``) after this many learning steps.
+        temperature: Temperature of the resulting skill.
+
+    Returns:
+        The learned skill; ``metadata`` records the world, the config and the steps used.
+
+    Raises:
+        ValueError: If the greedy policy is not optimal from S within ``max_steps``.
+    """
+    config = GridConfig() if config is None else config
+    q, steps = learn_homing_q(homing_world, rng, config, max_steps)
+    meta = {
+        "skill": "GoalHoming",
+        "homing_map": homing_world.map_text,
+        "start_orientation": homing_world.start_orientation,
+        "learning_steps": int(steps),
+        "alpha": config.alpha,
+        "gamma": config.gamma,
+        "q0": config.q0,
+    }
+    return GoalHoming(q, temperature=temperature, metadata=meta)
+
+
+def prepare(
+    map_text: str,
+    homing_text: str | None,
+    config: GridConfig,
+    rng: np.random.Generator,
+    extra_skills: dict[str, Skill] | None = None,
+) -> Setup:
+    """Build the world, learn goal homing on its homing world, tabulate the skills.
+
+    Args:
+        map_text: The target world.
+        homing_text: Its homing world; ``None`` derives it (interior obstacles cleared).
+        config: Shared settings (GH is trained with them).
+        rng: Generator for goal-homing training.
+        extra_skills: More skills by name (any :class:`~priorlab.skills.base.Skill` over the
+            world's state index), usable in an :class:`AgentSpec`.
+
+    Returns:
+        The setup.
+
+    Raises:
+        ValueError: If a map is bad, or the homing world differs in size, S or G.
+    """
+    world = GridWorld.from_text(map_text)
+    homing = GridWorld.from_text(
+        homing_text if homing_text is not None else homing_map_text(map_text)
+    )
+    if (homing.width, homing.height) != (world.width, world.height):
+        raise ValueError(
+            f"the homing world is {homing.width}x{homing.height}, the target world "
+            f"{world.width}x{world.height}; they must have the same size"
+        )
+    if (homing.start_cell, homing.goal_cell) != (world.start_cell, world.goal_cell):
+        raise ValueError("the homing world must have the same S and G as the target world")
+    dist = world.distance_to_goal()
+    v_star = optimal_values(dist, config.gamma)
+    setup = Setup(world, homing, dist, v_star, int(dist[world.start_state]))
+    q, steps = learn_homing_q(homing, rng, config, config.gh_max_steps)
+    gh = GoalHoming(q, temperature=config.gh_temperature, metadata={"learning_steps": int(steps)})
+    oa = ObstacleAvoidance(world)
+    setup.skills = {"OA": oa, "GH": gh}
+    setup.tables = {"OA": np.ascontiguousarray(oa.table()), "GH": np.ascontiguousarray(gh.table())}
+    for name, skill in (extra_skills or {}).items():
+        setup = with_skill(setup, name, skill)
+    setup.gh_steps = int(steps)
+    return setup
+
+
+def with_skill(setup: Setup, name: str, skill: Skill) -> Setup:
+    """A copy of ``setup`` with one more skill, tabulated over the world's states.
+
+    Args:
+        setup: A prepared world.
+        name: The skill's name, for an :class:`AgentSpec`.
+        skill: Any skill over the world's state index (e.g. a
+            :class:`~priorlab.skills.base.FunctionSkill`).
+
+    Returns:
+        The new setup (``setup`` itself is unchanged).
+
+    Raises:
+        ValueError: If the skill does not give a distribution over 3 actions in a free state
+            (the goal's states, never acted in, are skipped).
+    """
+    world = setup.world
+    table = np.full((world.n_states, 3), 1.0 / 3.0)
+    for s in range(world.n_states):
+        if world.model.free[s] and world.decode(s)[:2] != world.goal_cell:
+            table[s] = check_distribution(skill(s), 3, f"skill {name!r} at state {s}")
+    return replace(
+        setup,
+        skills={**setup.skills, name: skill},
+        tables={**setup.tables, name: np.ascontiguousarray(table)},
+    )
+
+
+def run_experiment(
+    worlds: tuple[WorldSpec, ...] | list[WorldSpec],
+    config: GridConfig | None = None,
+    agents: tuple[AgentSpec, ...] = AGENTS,
+    seed: int = 0,
+    fast: bool = True,
+    progress: Any = quiet,
+    extra_skills: dict[str, Skill] | None = None,
+) -> tuple[pd.DataFrame, dict[str, Setup]]:
+    """Run every agent on every world; one tidy row per run x evaluation point.
+
+    Each world gets its own seed stream from ``SeedSequence([seed, world index])``: one child
+    trains goal homing, the other is spawned into one stream per run; run ``r`` of every agent
+    starts from the same stream (common random numbers).
+
+    Args:
+        worlds: The worlds.
+        config: Shared settings (default ``GridConfig()``).
+        agents: The agents (default TRA and SBA).
+        seed: Base seed.
+        fast: Use the compiled kernel (else the reference loop; identical numbers, slower).
+        progress: Called with a message per world and agent.
+        extra_skills: More skills by name for the agents to use.
+
+    Returns:
+        ``(results, setups)``: columns ``world, agent, run, t, steps, optimal, certified``
+        (``certified`` marks a run stopped by the certificate) and the setup of each world.
+    """
+    config = GridConfig() if config is None else config
+    frames = []
+    setups: dict[str, Setup] = {}
+    workers = config.workers or min(os.cpu_count() or 2, 8)
+    runner = run_fast if fast else run_reference
+    for index, spec in enumerate(worlds):
+        gh_seed, runs_seed = world_seeds(seed, index)
+        setup = prepare(
+            spec.map_text, spec.homing_text, config, np.random.default_rng(gh_seed), extra_skills
+        )
+        setups[spec.key] = setup
+        run_seeds = runs_seed.spawn(spec.runs)
+        for agent in agents:
+            progress(f"{spec.key} {agent.name}: {spec.runs} runs, up to {spec.budget:,} steps each")
+
+            def one(
+                r: int,
+                agent: AgentSpec = agent,
+                spec: WorldSpec = spec,
+                run_seeds: list[np.random.SeedSequence] = run_seeds,
+            ) -> pd.DataFrame:
+                rng = np.random.default_rng(run_seeds[r])
+                setup = setups[spec.key]
+                run = runner(setup, agent, config, rng, spec.budget)
+                return results_frame(spec.key, agent.name, r, run, setup.optimal, spec.budget)
+
+            if fast and workers > 1:
+                frames.extend(map_in_threads(one, range(spec.runs), workers))
+            else:
+                frames.extend(one(r) for r in range(spec.runs))
+    return pd.concat(frames, ignore_index=True), setups
+
+
+def results_frame(
+    world: str,
+    agent: str,
+    run: int,
+    result: tuple[np.ndarray, np.ndarray, np.ndarray, int],
+    optimal: int,
+    budget: int,
+) -> pd.DataFrame:
+    """The tidy rows of one run: one per evaluation point.
+
+    Args:
+        world: The world's key.
+        agent: The agent's name.
+        run: The run's index.
+        result: What :func:`run_fast` or :func:`run_reference` returned.
+        optimal: The optimal path length from S.
+        budget: The run's learning steps; a run that took fewer stopped at the certificate.
+
+    Returns:
+        Columns ``world, agent, run, t, steps, optimal, certified``.
+    """
+    eval_t, eval_steps, _, steps = result
+    return pd.DataFrame(
+        {
+            "world": world,
+            "agent": agent,
+            "run": run,
+            "t": eval_t.astype(np.int64),
+            "steps": eval_steps.astype(np.int64),
+            "optimal": optimal,
+            "certified": bool(steps < budget),
+        }
+    )

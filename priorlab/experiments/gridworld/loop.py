@@ -1,0 +1,316 @@
+"""One run of the grid-world experiment, in two forms that give the same numbers (Sec. 4.2).
+
+* :func:`run_reference` -- the readable loop, the algorithm's story top to bottom: a Gymnasium
+  env, a :class:`~priorlab.learners.tabular.QLearner` with the paper's replay (Eq. (1)), a
+  :class:`~priorlab.ecm.Mixture` (Sec. 4.2.1) over the learner's own ``p_0`` and the skills;
+* :func:`run_fast` -- the same run through the compiled loop,
+  :func:`priorlab.experiments.gridworld.kernel.run_agent`: the skills stacked into one array,
+  the settings turned into the kernel's codes, nothing more per run.
+
+Both consume the run's generator in the same order, so for the same seed they return the same
+evaluations and Q-table. Around them: the evaluation of Sec. 4.2.3 (:func:`evaluate_greedy`,
+:func:`greedy_path`), the early-stopping certificate (:func:`certified`) and ``V*``
+(:func:`optimal_values`), and :class:`Setup`, the prepared world a run reads.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from priorlab.ecm.mixture import Mixture
+from priorlab.envs.gridworld import GridWorld
+from priorlab.experiments.gridworld import kernel
+from priorlab.experiments.gridworld.sweep import AgentSpec, GridConfig
+from priorlab.learners.tabular import QLearner
+from priorlab.sampling import uniform_argmax
+from priorlab.skills.base import Skill
+from priorlab.skills.gridworld import softmax
+
+__all__ = [
+    "Setup",
+    "optimal_values",
+    "certified",
+    "evaluate_greedy",
+    "greedy_path",
+    "run_reference",
+    "run_fast",
+]
+
+
+@dataclass
+class Setup:
+    """A world made ready for learning: its model, distances, optimal values and skills.
+
+    Attributes:
+        world: The target world.
+        homing: The homing world.
+        dist: Distance to G of every state (BFS on the model).
+        v_star: Optimal value ``gamma ** (dist - 1)`` of every state.
+        optimal: Optimal path length from S.
+        skills: Skill name -> skill (``"OA"``, ``"GH"`` and any extra).
+        tables: Skill name -> table ``p[s, a]`` over the world's states.
+        gh_steps: Learning steps goal homing took.
+    """
+
+    world: GridWorld
+    homing: GridWorld
+    dist: np.ndarray
+    v_star: np.ndarray
+    optimal: int
+    skills: dict[str, Skill] = field(default_factory=dict)
+    tables: dict[str, np.ndarray] = field(default_factory=dict)
+    gh_steps: int = 0
+
+
+def optimal_values(dist: np.ndarray, gamma: float) -> np.ndarray:
+    """``V*(s) = gamma ** (dist(s) - 1)`` (0 at G and where G is unreachable).
+
+    Computed by repeated multiplication, ``gamma * (gamma * ... 1.0)``, the same operations an
+    ``alpha = 1`` backup of Eq. (1) performs, so that learned values can be compared exactly.
+
+    Args:
+        dist: Fewest actions from each state to enter G (``-1`` where impossible, 0 at G).
+        gamma: The discount factor.
+
+    Returns:
+        ``V*`` of every state.
+    """
+    top = int(dist.max()) if dist.size else 0
+    level = np.zeros(top + 2)
+    if top >= 1:
+        level[1] = 1.0
+    for d in range(2, top + 1):
+        level[d] = gamma * level[d - 1]
+    v = np.zeros(dist.shape[0])
+    ok = dist > 0
+    v[ok] = level[dist[ok]]
+    return v
+
+
+def certified(q: np.ndarray, world: GridWorld, dist: np.ndarray, v_star: np.ndarray) -> bool:
+    """Whether every greedy path from S is shortest with exact values (the stopping certificate).
+
+    Reference form of :func:`priorlab.experiments.gridworld.kernel.greedy_is_optimal`.
+
+    Args:
+        q: The Q-table.
+        world: The world.
+        dist: Distance to G of every state.
+        v_star: ``V*`` of every state (:func:`optimal_values`).
+
+    Returns:
+        True if every greedy action on every greedy path from S (every way of breaking ties)
+        keeps to a shortest path and every value along it equals ``V*``.
+    """
+    m = world.model
+    seen = {m.start}
+    todo = [m.start]
+    while todo:
+        s = todo.pop()
+        best = q[s].max()
+        if best != v_star[s]:
+            return False
+        for a in np.flatnonzero(q[s] == best):
+            if m.terminal[s, a]:
+                if dist[s] != 1:
+                    return False
+                continue
+            s2 = int(m.next_state[s, a])
+            if dist[s2] != dist[s] - 1:
+                return False
+            if s2 not in seen:
+                seen.add(s2)
+                todo.append(s2)
+    return True
+
+
+def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int) -> int:
+    """Run the greedy policy from S (ties uniformly at random), no learning (Sec. 4.2.3).
+
+    Args:
+        q: The Q-table.
+        world: The world.
+        rng: The generator that breaks ties.
+        cap: The most steps to take.
+
+    Returns:
+        Steps taken to enter G, or ``cap`` if it did not within ``cap`` steps.
+    """
+    m = world.model
+    s = m.start
+    for step in range(1, cap + 1):
+        a = uniform_argmax(rng, q[s])
+        if m.terminal[s, a]:
+            return step
+        s = int(m.next_state[s, a])
+    return cap
+
+
+def greedy_path(
+    q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int = 200
+) -> tuple[list[int], bool]:
+    """The states an evaluation run visits: the greedy policy from S, ties at random, no learning.
+
+    Args:
+        q: The Q-table.
+        world: The world.
+        rng: The generator that breaks ties.
+        cap: The most actions to take.
+
+    Returns:
+        ``(states, reached)``: the states in which an action was taken, S first (so
+        ``len(states)`` actions were taken), and whether the last action entered G.
+    """
+    m = world.model
+    s = m.start
+    path = []
+    for _ in range(cap):
+        path.append(s)
+        a = uniform_argmax(rng, q[s])
+        if m.terminal[s, a]:
+            return path, True
+        s = int(m.next_state[s, a])
+    return path, False
+
+
+def run_reference(
+    setup: Setup,
+    agent: AgentSpec,
+    config: GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+    world: GridWorld | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One run, readable form: the algorithm's story top to bottom.
+
+    Args:
+        setup: The prepared world (its skills are used by name).
+        agent: Which skills and weights the ECM uses.
+        config: Shared settings.
+        rng: The run's generator; every random choice draws from it.
+        budget: Learning steps (actions taken).
+        world: The world to act in (default ``setup.world``).
+
+    Returns:
+        ``(eval_t, eval_steps, q, steps_taken)`` as :func:`run_fast`.
+    """
+    env = world or setup.world
+    learner = QLearner(
+        env.n_states, 3, alpha=config.alpha, gamma=config.gamma, q0=config.q0, replay=True
+    )
+    ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.epsilon)
+    skills = [setup.skills[name] for name in agent.skills]
+    episode_cap = config.episode_cap or budget
+    eval_t: list[int] = []
+    eval_steps: list[int] = []
+    s, _ = env.reset()
+    t = ep_len = 0
+    while True:
+        if t % config.eval_every == 0:  # evaluate the greedy policy, no learning
+            eval_t.append(t)
+            eval_steps.append(evaluate_greedy(learner.q, env, rng, config.eval_cap))
+            if config.stops_early and certified(learner.q, env, setup.dist, setup.v_star):
+                break
+        if t >= budget:
+            break
+        # the ECM mixes the learner's own distribution with the skills' (Sec. 4.2.1)
+        p_sources = np.array([_p0_distribution(learner, s, config)] + [k(s) for k in skills])
+        a = ecm.select(rng, p_sources)
+        s_next, r, terminated, _, _ = env.step(a)
+        learner.update(s, a, r, s_next, terminated)  # Eq. (1), remembered for replay
+        t += 1
+        ep_len += 1
+        if terminated or ep_len >= episode_cap:
+            learner.end_episode()  # replay the whole episode in reverse order
+            s, _ = env.reset()
+            ep_len = 0
+        else:
+            s = s_next
+    return np.array(eval_t), np.array(eval_steps), learner.q, t
+
+
+def _p0_distribution(learner: QLearner, s: int, config: GridConfig) -> np.ndarray:
+    """The learner's own distribution ``p_0^t(.|s)`` chosen by ``config.p0``."""
+    if config.p0 == "boltzmann":
+        return softmax(learner.q[s], config.p0_temperature)
+    return learner.distribution(s, config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0)
+
+
+def _codes(config: GridConfig) -> dict[str, Any]:
+    """The kernel's codes and numbers for ``config``'s ``p_0``, selection rule and stop rule."""
+    p0_kind = {
+        "greedy": kernel.P0_GREEDY,
+        "epsilon_greedy": kernel.P0_EPSILON_GREEDY,
+        "boltzmann": kernel.P0_BOLTZMANN,
+    }
+    return {
+        "p0_kind": p0_kind[config.p0],
+        "p0_parameter": config.p0_temperature if config.p0 == "boltzmann" else config.p0_epsilon,
+        "rule": kernel.RULE_SAMPLE if config.rule == "sample" else kernel.RULE_EPSILON_GREEDY,
+        "stop_rule": kernel.STOP_CERTIFIED if config.stops_early else kernel.STOP_NEVER,
+    }
+
+
+def _skill_stack(setup: Setup, agent: AgentSpec) -> np.ndarray:
+    """The agent's skill tables stacked as ``(K, S, 3)`` (``K = 0`` for the tabula rasa agent)."""
+    n = setup.world.n_states
+    if not agent.skills:
+        return np.zeros((0, n, 3))
+    return np.ascontiguousarray(np.stack([setup.tables[name] for name in agent.skills]))
+
+
+def run_fast(
+    setup: Setup,
+    agent: AgentSpec,
+    config: GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+    world: GridWorld | None = None,
+    dist: np.ndarray | None = None,
+    v_star: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One run, compiled form: exactly :func:`run_reference`, about 100x faster.
+
+    Args:
+        setup: The prepared world (its skill tables are used by name).
+        agent: Which skills and weights the ECM uses.
+        config: Shared settings.
+        rng: The run's generator; every random choice draws from it.
+        budget: Learning steps (actions taken).
+        world: The world to act in (default ``setup.world``).
+        dist: Distance to G of every state for the certificate (default ``setup.dist``).
+        v_star: ``V*`` for the certificate (default ``setup.v_star``).
+
+    Returns:
+        ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, steps to
+        G there, the final Q-table, and the learning steps taken.
+    """
+    env = world or setup.world
+    m = env.model
+    codes = _codes(config)
+    return kernel.run_agent(
+        rng,
+        m.next_state,
+        m.reward,
+        m.terminal,
+        m.start,
+        _skill_stack(setup, agent),
+        np.asarray(agent.weights, dtype=float),
+        float(config.alpha),
+        float(config.gamma),
+        float(config.q0),
+        codes["p0_kind"],
+        float(codes["p0_parameter"]),
+        codes["rule"],
+        float(config.epsilon),
+        int(budget),
+        int(config.eval_every),
+        int(config.eval_cap),
+        int(config.episode_cap or 0),
+        setup.dist if dist is None else dist,
+        setup.v_star if v_star is None else v_star,
+        codes["stop_rule"],
+    )

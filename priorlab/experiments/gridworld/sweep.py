@@ -1,0 +1,197 @@
+"""The grid-world experiment's settings as data: our config, the paper's agents and worlds.
+
+:class:`GridConfig` holds every setting the paper leaves open (our choices, shared by both
+agents); :data:`AGENTS` the paper's two agents (Sec. 4.2.1); :data:`PAPER_WORLDS` the sizes,
+runs (Sec. 4.2.3) and budgets (ours) of its two worlds, which :func:`paper_world` reads from
+``data/maps/``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from priorlab.ecm.mixture import SELECTION_RULES, check_weights
+from priorlab.envs.gridworld import map_path
+
+__all__ = [
+    "P0_KINDS",
+    "STOP_RULES",
+    "GridConfig",
+    "AgentSpec",
+    "AGENTS",
+    "WorldSpec",
+    "PAPER_WORLDS",
+    "paper_world",
+]
+
+#: The learner's own distributions ``p_0`` a config may choose.
+P0_KINDS = ("greedy", "epsilon_greedy", "boltzmann")
+#: When a run stops: at the certificate of an optimal greedy policy, or never.
+STOP_RULES = ("certified", "never")
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    """Every setting of the grid-world experiment the paper leaves open, shared by TRA and SBA.
+
+    Attributes:
+        alpha: Step size of Eq. (1). 1 (our choice): the world is deterministic, so the newest
+            target is exact; it also makes early stopping provably safe (package docstring).
+        gamma: Discount factor; below 1 so that shorter paths are worth more (rewards are only
+            +1 at G, -1 for a strike, 0 otherwise). With ``alpha = 1`` and ``q0 = 0`` every
+            learned value is ``gamma ** k`` or a strike's ``-1 + gamma ** k``, whose order does
+            not depend on ``gamma``: the learner's choices are the same for any ``gamma`` in
+            ``(0, 1)``; only goal homing's Boltzmann probabilities change with it.
+        q0: Initial Q-value. 0: nothing is known (the paper's "random walk" at first).
+        p0: The learner's own distribution ``p_0^t(.|s)``: ``"greedy"`` (uniform over the
+            actions of highest Q, so an unexplored state gives a uniform ``p_0``),
+            ``"epsilon_greedy"`` (with ``p0_epsilon``) or ``"boltzmann"`` (GH's formula of
+            Sec. 4.2.2 on the learner's own Q, temperature ``p0_temperature``).
+        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``; unused otherwise.
+        p0_temperature: Temperature of a Boltzmann ``p_0``; unused otherwise.
+        rule: Selection rule of the ECM (Sec. 4.2.1): ``"epsilon_greedy"`` (the paper's
+            epsilon-greedy on ``p_ECM``: the greedy action of ``p_ECM``, ties uniform, except
+            with probability ``epsilon`` a uniformly random action) or ``"sample"``.
+        epsilon: Epsilon of the epsilon-greedy rule. 0.5 (our choice, see the notebook): less
+            leaves the tabula rasa agent stuck for millions of steps on a slightly longer path.
+        eval_every: Learning steps between evaluations (the paper's 250).
+        eval_cap: Step cap of one evaluation run; a run that does not reach G records the cap.
+        episode_cap: Step cap of a learning episode (then replay, and restart at S), or
+            ``None`` for none: an episode lasts until G.
+        stop: ``"certified"`` stops a run once its greedy policy is certified optimal (safe
+            with ``alpha = 1`` and ``q0 <= 0`` only; otherwise treated as ``"never"``);
+            ``"never"`` runs the whole budget.
+        gh_temperature: Temperature of the goal-homing skill (the paper's 1).
+        gh_max_steps: Learning-step limit of goal-homing training.
+        workers: Threads running independent runs at once (``None``: one per core, at most 8).
+
+    Raises:
+        ValueError: Naming the field that is out of range or not one of its choices.
+    """
+
+    alpha: float = 1.0
+    gamma: float = 0.9
+    q0: float = 0.0
+    p0: str = "greedy"
+    p0_epsilon: float = 0.0
+    p0_temperature: float = 1.0
+    rule: str = "epsilon_greedy"
+    epsilon: float = 0.5
+    eval_every: int = 250
+    eval_cap: int = 1000
+    episode_cap: int | None = None
+    stop: str = "certified"
+    gh_temperature: float = 1.0
+    gh_max_steps: int = 5_000_000
+    workers: int | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("alpha", "gamma"):
+            value = getattr(self, name)
+            if not 0.0 < value <= 1.0:
+                raise ValueError(f"{name} must lie in (0, 1]; got {value}")
+        for name in ("epsilon", "p0_epsilon"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"{name} must lie in [0, 1]; got {value}")
+        if not np.isfinite(self.q0):
+            raise ValueError(f"q0 must be finite; got {self.q0}")
+        if self.p0 not in P0_KINDS:
+            raise ValueError(f"p0 must be one of {P0_KINDS}; got {self.p0!r}")
+        if self.rule not in SELECTION_RULES:
+            raise ValueError(f"rule must be one of {SELECTION_RULES}; got {self.rule!r}")
+        if self.stop not in STOP_RULES:
+            raise ValueError(f"stop must be one of {STOP_RULES}; got {self.stop!r}")
+        for name in ("eval_every", "eval_cap", "gh_max_steps"):
+            if int(getattr(self, name)) < 1:
+                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+        if self.episode_cap is not None and int(self.episode_cap) < 1:
+            raise ValueError(f"episode_cap must be >= 1 or None; got {self.episode_cap}")
+        if not self.p0_temperature > 0:
+            raise ValueError(f"p0_temperature must be > 0; got {self.p0_temperature}")
+        if not self.gh_temperature > 0:
+            raise ValueError(f"gh_temperature must be > 0; got {self.gh_temperature}")
+        if self.workers is not None and int(self.workers) < 1:
+            raise ValueError(f"workers must be >= 1 or None; got {self.workers}")
+
+    @property
+    def stops_early(self) -> bool:
+        """Whether runs stop at the certificate (only where it is provably safe)."""
+        return self.stop == "certified" and self.alpha == 1.0 and self.q0 <= 0.0
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    """One agent: which skills its ECM mixes and with which weights.
+
+    Attributes:
+        name: Display name (``"TRA"``, ``"SBA"``, ...).
+        skills: Names of the skills, sources 1..N (``"OA"``, ``"GH"``, or any name in the
+            ``extra_skills`` given to :func:`~priorlab.experiments.gridworld.run_experiment`).
+        weights: ``w_0..w_N``; ``w_0`` is the learner's own distribution's weight.
+
+    Raises:
+        ValueError: If the weights are not one per source, negative, or all zero.
+    """
+
+    name: str
+    skills: tuple[str, ...] = ()
+    weights: tuple[float, ...] = (1.0,)
+
+    def __post_init__(self) -> None:
+        check_weights(self.weights, len(self.skills) + 1)
+
+
+#: The paper's two agents: identical but for the ECM's skills (equal weights, our choice).
+AGENTS = (
+    AgentSpec("TRA", (), (1.0,)),
+    AgentSpec("SBA", ("OA", "GH"), (1.0, 1.0, 1.0)),
+)
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    """One world of the experiment.
+
+    Attributes:
+        key: Name in the summary (``"10x10"``).
+        map_text: The target world's map.
+        homing_text: The homing world's map (Fig. 13), or ``None`` to derive it.
+        runs: Independent runs per agent.
+        budget: Learning steps per run, the same for every agent.
+    """
+
+    key: str
+    map_text: str
+    homing_text: str | None
+    runs: int
+    budget: int
+
+
+#: Sizes, runs and budgets of the paper's two worlds (runs from Sec. 4.2.3; budgets ours).
+PAPER_WORLDS = (("10x10", 30, 1_000_000), ("25x25", 20, 3_000_000))
+
+
+def paper_world(size: str, runs: int, budget: int) -> WorldSpec:
+    """The paper's world of ``size`` from ``data/maps/``, with its homing world (Fig. 13).
+
+    Args:
+        size: ``"10x10"`` or ``"25x25"``.
+        runs: Independent runs per agent.
+        budget: Learning steps per run.
+
+    Returns:
+        The world's spec.
+
+    Raises:
+        ValueError: If there is no map of that size.
+    """
+    return WorldSpec(
+        size,
+        map_path(f"gridworld-{size}").read_text(encoding="utf-8"),
+        map_path(f"homing-{size}").read_text(encoding="utf-8"),
+        runs,
+        budget,
+    )
