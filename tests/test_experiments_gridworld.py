@@ -11,6 +11,7 @@ from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import ReproduceOptions
 from priorlab.paper import paper_facts
 from priorlab.skills import FunctionSkill
+from priorlab.stats import Z95
 
 SMALL = "#######\n#S..#.#\n#..#..#\n#....G#\n#######\n"
 CORRIDOR = "######\n#S..G#\n######\n"
@@ -113,6 +114,8 @@ def test_learning_curves_and_summary_keys(small):
             assert key in entry
         assert entry["runs"] == 3
     assert "ratio_mean" in summary["7x5"]
+    table = gw.summary_table(summary)
+    assert table.loc["TRA converged", "7x5"] == summary["7x5"]["TRA"]["converged_runs"]
     again, _ = gw.run_experiment([spec], gw.GridConfig(), seed=1)
     pd.testing.assert_frame_equal(results, again)
 
@@ -204,3 +207,73 @@ def test_learner_choices_do_not_depend_on_gamma(small):
     for t, steps, _, _ in runs[1:]:
         np.testing.assert_array_equal(t, runs[0][0])
         np.testing.assert_array_equal(steps, runs[0][1])
+
+
+def test_evaluation_counts_the_greedy_path():
+    """A corridor facing E, Q preferring FWD: 3 steps to G; turning on the spot hits the cap."""
+    world = gw.GridWorld.from_text(CORRIDOR, start_orientation="E")
+    forward = np.tile([1.0, 0.0, 0.0], (world.n_states, 1))
+    states, reached = gw.greedy_path(forward, world, np.random.default_rng(0))
+    assert reached and [world.decode(s) for s in states] == [(1, 1, 2), (2, 1, 2), (3, 1, 2)]
+    assert gw.evaluate_greedy(forward, world, np.random.default_rng(0), 10) == 3
+    turning = np.tile([0.0, 1.0, 0.0], (world.n_states, 1))
+    states, reached = gw.greedy_path(turning, world, np.random.default_rng(0), 10)
+    assert not reached and [world.decode(s)[2] for s in states] == [o % 8 for o in range(2, 12)]
+    assert gw.evaluate_greedy(turning, world, np.random.default_rng(0), 10) == 10
+
+
+def test_learning_band_is_the_normal_one():
+    """The curves' band is mean -+ Z95 sd / sqrt(runs) (priorlab.stats), here over 2 runs."""
+    rows = [
+        ("TRA", r, t, s)
+        for r, series in enumerate(([9, 7], [5, 7]))
+        for t, s in zip((0, 250), series, strict=True)
+    ]
+    results = pd.DataFrame(rows, columns=["agent", "run", "t", "steps"]).assign(
+        world="w", optimal=7, certified=False
+    )
+    curves = gw.learning_curves(results, "w")
+    half = Z95 * np.sqrt(8.0) / np.sqrt(2.0)  # sd of (9, 5) is sqrt(8)
+    np.testing.assert_allclose(curves["mean"], [7.0, 7.0])
+    np.testing.assert_allclose(curves["low"], [7.0 - half, 7.0])
+    np.testing.assert_allclose(curves["high"], [7.0 + half, 7.0])
+
+
+def test_variant_without_skills_is_the_tabula_rasa_agent(small):
+    """run_variant with both skills off runs the TRA on the r-th spawned stream, run by run."""
+    variant = gw.run_variant(small, (1.0, 1.0, 1.0), 1.0, False, False, runs=2, budget=5_000)
+    assert set(variant["agent"]) == {"SBA*"} and set(variant["world"]) == {"variant"}
+    for r, ss in enumerate(np.random.SeedSequence(0).spawn(2)):
+        t, steps, _, _ = gw.run_fast(
+            small, gw.AGENTS[0], gw.GridConfig(), np.random.default_rng(ss), 5_000
+        )
+        run = variant[variant["run"] == r]
+        np.testing.assert_array_equal(run["t"], t)
+        np.testing.assert_array_equal(run["steps"], steps)
+    table = gw.variants_table(small, {"no skill": {"use_oa": False, "use_gh": False}}, 2, 5_000)
+    conv = gw.convergence_table(variant)
+    assert table.loc["no skill", "converged"] == conv["converged"].sum()
+    text = gw.variant_text(variant, variant.assign(agent="TRA"))
+    assert text.splitlines()[1].startswith("TRA") and text.splitlines()[2].startswith("SBA*")
+
+
+def test_pictures_on_the_map(small):
+    """A FWD-only skill: an arrow per drawn cell in both pictures, a uniform one 3; a path."""
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    world = small.world
+    cells = world.free_cells - 1  # every free cell but G
+    ahead = FunctionSkill(lambda s: 0, 3, "ahead")
+    uniform = FunctionSkill(lambda s: [1 / 3, 1 / 3, 1 / 3], 3, "uniform")
+    assert len(gw.figure_skill(world, ahead).axes[0].patches) == cells
+    assert len(gw.figure_skill_likely(world, ahead, "E").axes[0].patches) == cells
+    assert len(gw.figure_skill_likely(world, uniform).axes[0].patches) == 3 * cells
+    q = np.zeros((world.n_states, 3))
+    path = gw.greedy_path(q, world, np.random.default_rng(0), cap=5)
+    (line,) = gw.figure_paths(world, {"untrained": path}).axes[0].lines
+    assert line.get_label() == "untrained: G not reached" and len(line.get_xdata()) == 5
+    plt.close("all")

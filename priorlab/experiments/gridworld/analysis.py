@@ -25,18 +25,6 @@ import pandas as pd
 from priorlab.experiments.gridworld.loop import Setup
 from priorlab.stats import censored_steps, normal_band
 
-__all__ = [
-    "AGENT_COLOURS",
-    "convergence_step",
-    "convergence_table",
-    "learning_curves",
-    "summarise",
-    "summary_table",
-    "variant_text",
-    "figure_14",
-    "figure_converged",
-]
-
 #: Each agent's colour in every figure; ``SBA*`` is a variant of the SBA with other weights,
 #: temperature or skills (notebook 04's widget).
 AGENT_COLOURS = {"TRA": "tab:red", "SBA": "tab:blue", "SBA*": "tab:green"}

@@ -29,15 +29,6 @@ from priorlab.experiments.gridworld.sweep import AGENTS, AgentSpec, GridConfig, 
 from priorlab.skills.base import Skill, check_distribution
 from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
 
-__all__ = [
-    "learn_homing_q",
-    "learn_goal_homing",
-    "prepare",
-    "with_skill",
-    "run_experiment",
-    "results_frame",
-]
-
 
 def learn_homing_q(
     homing: GridWorld,

@@ -25,32 +25,33 @@ from priorlab.experiments.gridworld.analysis import (
 from priorlab.skills.base import Skill
 from priorlab.stats import censored_steps
 
-__all__ = [
-    "figure_skill",
-    "figure_skill_likely",
-    "figure_paths",
-    "figure_run_spread",
-    "figure_variant_curves",
-]
-
 #: Each action's colour in the skill pictures, in the order of ``ACTIONS`` (FWD, CW, CCW).
 _ACTION_COLOURS = ("black", "tab:blue", "tab:orange")
 
 
-def _facing(orientation: str | int) -> tuple[int, tuple[int, int, int]]:
-    """Orientation index ``o`` and where each action leaves the agent facing (FWD, CW, CCW)."""
+def _skill_map(
+    world: GridWorld, skill: Skill, orientation: str | int, extra_height: float
+) -> tuple[Any, Any, int, list[tuple[int, int, tuple[int, int, int], np.ndarray]]]:
+    """A map drawn on a new figure, and the skill in every cell it is drawn in.
+
+    Returns:
+        ``(fig, ax, o, cells)``: the orientation's index, and per free cell but G
+        ``(x, y, after, p)``: where each action (FWD, CW, CCW) leaves the agent facing and the
+        skill's distribution there, facing ``o``.
+    """
+    import matplotlib.pyplot as plt
+
     o = ORIENTATIONS.index(orientation) if isinstance(orientation, str) else int(orientation)
-    return o, (o, (o + 1) % 8, (o - 1) % 8)
-
-
-def _skill_cells(world: GridWorld) -> list[tuple[int, int]]:
-    """The cells a skill is drawn in: every free cell but G."""
-    return [
-        (x, y)
+    after = (o, (o + 1) % 8, (o - 1) % 8)
+    fig, ax = plt.subplots(figsize=(5.2, 5.2 * world.height / world.width + extra_height))
+    draw_world(ax, world)
+    cells = [
+        (x, y, after, np.asarray(skill.probabilities(world.encode(x, y, o)), dtype=float))
         for y in range(world.height)
         for x in range(world.width)
         if not world.blocked[y, x] and (x, y) != world.goal_cell
     ]
+    return fig, ax, o, cells
 
 
 def figure_skill(world: GridWorld, skill: Skill, orientation: str | int = "N") -> Any:
@@ -68,13 +69,8 @@ def figure_skill(world: GridWorld, skill: Skill, orientation: str | int = "N") -
     Returns:
         The matplotlib Figure.
     """
-    import matplotlib.pyplot as plt
-
-    o, after = _facing(orientation)
-    fig, ax = plt.subplots(figsize=(5.2, 5.2 * world.height / world.width + 0.4))
-    draw_world(ax, world)
-    for x, y in _skill_cells(world):
-        p = skill.probabilities(world.encode(x, y, o))
+    fig, ax, o, cells = _skill_map(world, skill, orientation, 0.4)
+    for x, y, after, p in cells:
         for a, heading in enumerate(after):
             length = 0.8 * float(p[a])
             if length >= 0.02:
@@ -94,28 +90,24 @@ def figure_skill_likely(world: GridWorld, skill: Skill, orientation: str | int =
     The arrow points where the action leaves the agent facing (ahead for FWD, 45 degrees
     clockwise for CW, counter-clockwise for CCW), coloured by action; tied actions get an
     arrow each. The title gives the range of that largest probability over the cells, which
-    says how strong the preference is (1/3 is no preference at all).
+    says how strong the preference is (1/3 is no preference at all). Arguments as
+    :func:`figure_skill`'s.
 
     Args:
         world: The world.
-        skill: A skill over the world's state index.
-        orientation: The orientation the agent faces in every cell (name or index).
+        skill: The skill.
+        orientation: Name or index of the orientation faced.
 
     Returns:
         The matplotlib Figure.
     """
-    import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
 
-    o, after = _facing(orientation)
-    fig, ax = plt.subplots(figsize=(5.2, 5.2 * world.height / world.width + 0.6))
-    draw_world(ax, world)
-    largest = []
-    for x, y in _skill_cells(world):
-        p = np.asarray(skill.probabilities(world.encode(x, y, o)), dtype=float)
-        largest.append(float(p.max()))
+    fig, ax, o, cells = _skill_map(world, skill, orientation, 0.6)
+    for x, y, after, p in cells:
         for a in np.flatnonzero(p >= p.max() - 1e-12):
             draw_heading(ax, x, y, after[a], 0.7, _ACTION_COLOURS[a], head_width=0.18, centred=True)
+    largest = [float(p.max()) for *_, p in cells]
     handles = [
         Line2D([], [], color=colour, lw=2, label=name)
         for name, colour in zip(ACTIONS, _ACTION_COLOURS, strict=True)

@@ -29,16 +29,6 @@ from priorlab.sampling import uniform_argmax
 from priorlab.skills.base import Skill
 from priorlab.skills.gridworld import softmax
 
-__all__ = [
-    "Setup",
-    "optimal_values",
-    "certified",
-    "evaluate_greedy",
-    "greedy_path",
-    "run_reference",
-    "run_fast",
-]
-
 
 @dataclass
 class Setup:
@@ -130,6 +120,8 @@ def certified(q: np.ndarray, world: GridWorld, dist: np.ndarray, v_star: np.ndar
 def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int) -> int:
     """Run the greedy policy from S (ties uniformly at random), no learning (Sec. 4.2.3).
 
+    The run is :func:`greedy_path`'s; its length is what an evaluation records.
+
     Args:
         q: The Q-table.
         world: The world.
@@ -139,14 +131,8 @@ def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, c
     Returns:
         Steps taken to enter G, or ``cap`` if it did not within ``cap`` steps.
     """
-    m = world.model
-    s = m.start
-    for step in range(1, cap + 1):
-        a = uniform_argmax(rng, q[s])
-        if m.terminal[s, a]:
-            return step
-        s = int(m.next_state[s, a])
-    return cap
+    states, _ = greedy_path(q, world, rng, cap)
+    return len(states)
 
 
 def greedy_path(
@@ -155,9 +141,9 @@ def greedy_path(
     """The states an evaluation run visits: the greedy policy from S, ties at random, no learning.
 
     Args:
-        q: The Q-table.
-        world: The world.
-        rng: The generator that breaks ties.
+        q: The Q-table whose greedy actions are taken.
+        world: The world to walk in.
+        rng: The generator that breaks ties between equal Q-values.
         cap: The most actions to take.
 
     Returns:

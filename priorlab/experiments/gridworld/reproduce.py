@@ -26,8 +26,6 @@ from priorlab.experiments.gridworld.sweep import (
 from priorlab.io import ensure_dir, write_csv, write_figure, write_json
 from priorlab.paper import format_fact
 
-__all__ = ["NAME", "reproduce", "report_section"]
-
 #: The experiment's name: ``priorlab reproduce NAME`` and the folder it writes.
 NAME = "gridworld"
 

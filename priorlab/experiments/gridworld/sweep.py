@@ -15,17 +15,6 @@ import numpy as np
 from priorlab.ecm.mixture import SELECTION_RULES, check_weights
 from priorlab.envs.gridworld import map_path
 
-__all__ = [
-    "P0_KINDS",
-    "STOP_RULES",
-    "GridConfig",
-    "AgentSpec",
-    "AGENTS",
-    "WorldSpec",
-    "PAPER_WORLDS",
-    "paper_world",
-]
-
 #: The learner's own distributions ``p_0`` a config may choose.
 P0_KINDS = ("greedy", "epsilon_greedy", "boltzmann")
 #: When a run stops: at the certificate of an optimal greedy policy, or never.

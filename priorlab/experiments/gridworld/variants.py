@@ -24,8 +24,6 @@ from priorlab.experiments.gridworld.loop import Setup, run_fast
 from priorlab.experiments.gridworld.sweep import AgentSpec, GridConfig
 from priorlab.stats import censored_steps
 
-__all__ = ["run_variant", "variants_table"]
-
 
 def run_variant(
     setup: Setup,
