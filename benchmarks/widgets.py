@@ -25,7 +25,7 @@ from IPython.utils.capture import capture_output  # noqa: E402
 
 
 def _moves_01() -> tuple[str, list[Callable[[], object]]]:
-    from priorlab.experiments.mdp import show_q_learning
+    from priorlab.widgets.mdp import show_q_learning
 
     return "01 Q-learning (gamma, alpha, decay)", [
         lambda g=g: show_q_learning(gamma=g, alpha=1.0, alpha_decay=0.6)
@@ -34,10 +34,10 @@ def _moves_01() -> tuple[str, list[Callable[[], object]]]:
 
 
 def _moves_02() -> tuple[str, list[Callable[[], object]]]:
-    from priorlab.experiments import divergence as dv
+    from priorlab.widgets.divergence import show_weight_trajectories
 
     return "02 Baird (beta, alpha, gamma, steps)", [
-        lambda b=b: dv.show_weight_trajectories(beta=b, alpha=0.01, gamma=0.99, steps=1000)
+        lambda b=b: show_weight_trajectories(beta=b, alpha=0.01, gamma=0.99, steps=1000)
         for b in (0.0, 0.01, 0.02, 0.5, 0.85, 0.9)
     ]
 
@@ -48,7 +48,7 @@ def _moves_03() -> tuple[str, list[Callable[[], object]]]:
     total = 4000
 
     def move(solo: int) -> None:
-        # What "Run curriculum" does: learn and evaluate on 4 seeds of base 200, then draw.
+        # What "Run curriculum" does: learn and evaluate on 4 seeds of base 200, then gw.
         curriculum = tag.custom_curriculum(solo, 1900, total - solo - 1900)
         rows = tag.compare_curriculum(curriculum, 25, 4, 300, tag.EXPLORATION_BASE_SEED)
         plt.close(tag.figure_curriculum(rows, "variant"))
@@ -61,17 +61,16 @@ def _moves_03() -> tuple[str, list[Callable[[], object]]]:
 def _moves_04() -> tuple[str, list[Callable[[], object]]]:
     import numpy as np
 
-    from priorlab.experiments import gridworld as draw  # its figures and SBA variants
     from priorlab.experiments import gridworld as gw
 
     spec = gw.paper_world("10x10", 10, 100_000)
     setup = gw.prepare(spec.map_text, spec.homing_text, gw.GridConfig(), np.random.default_rng(0))
-    base = draw.run_variant(setup, (1.0, 1.0, 1.0), 1.0, True, True, 10, 100_000, 0)
+    base = gw.run_variant(setup, (1.0, 1.0, 1.0), 1.0, True, True, 10, 100_000, 0)
 
     def move(w0: float) -> None:
-        variant = draw.run_variant(setup, (w0, 1.0, 1.0), 1.0, True, True, 10, 100_000, 0)
-        plt.close(draw.figure_variant_curves(variant, base, "variant"))
-        draw.variant_text(variant, base)
+        variant = gw.run_variant(setup, (w0, 1.0, 1.0), 1.0, True, True, 10, 100_000, 0)
+        plt.close(gw.figure_variant_curves(variant, base, "variant"))
+        gw.variant_text(variant, base)
 
     return "04 skill mixing (weights, temperature)", [
         lambda w=w: move(w) for w in (1.0, 1.25, 1.5, 0.75, 0.5, 2.0)

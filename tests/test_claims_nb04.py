@@ -16,7 +16,6 @@ import pytest
 from priorlab import GridWorld, paper_facts
 from priorlab.course import solution_source
 from priorlab.exercises import nb04
-from priorlab.experiments import gridworld as draw  # its figures and SBA variants
 from priorlab.experiments import gridworld as gw
 from priorlab.skills.gridworld import softmax
 
@@ -194,7 +193,7 @@ def test_run_spread_sentences(experiment):
 def test_run_spread_figure(experiment):
     """Sec. 5: the run-by-run figure has one panel per world with the standard colours."""
     results, _, _ = experiment
-    fig = draw.figure_run_spread(results)
+    fig = gw.figure_run_spread(results)
     assert len(fig.axes) == 2 and fig.legends
     colours = {tuple(c.get_facecolor()[0][:3]) for ax in fig.axes for c in ax.collections[:1]}
     assert colours  # drawn
@@ -242,7 +241,7 @@ def test_variants_table(experiment):
         "GH only": dict(use_oa=False, use_gh=True),
         "no skill (TRA)": dict(use_oa=False, use_gh=False),
     }
-    t = draw.variants_table(setups["10x10"], variants, runs=10, budget=100_000)
+    t = gw.variants_table(setups["10x10"], variants, runs=10, budget=100_000)
     assert t.loc["OA + GH (default)", "converged"] == 10
     assert t.loc["no skill (TRA)", "converged"] == 9
     assert round(t.loc["no skill (TRA)", "censored mean"], -2) == 15_800
@@ -261,18 +260,18 @@ def test_widget_redraw_is_quick_and_distinct(experiment):
     setup = setups["10x10"]
     base = pd.concat(
         [
-            draw.run_variant(setup, (1.0, 1.0, 1.0), 1.0, False, False).assign(agent="TRA"),
-            draw.run_variant(setup, (1.0, 1.0, 1.0), 1.0, True, True).assign(agent="SBA"),
+            gw.run_variant(setup, (1.0, 1.0, 1.0), 1.0, False, False).assign(agent="TRA"),
+            gw.run_variant(setup, (1.0, 1.0, 1.0), 1.0, True, True).assign(agent="SBA"),
         ],
         ignore_index=True,
     )
-    draw.figure_variant_curves(base.query("agent == 'SBA'").assign(agent="SBA*"), base, "warm-up")
+    gw.figure_variant_curves(base.query("agent == 'SBA'").assign(agent="SBA*"), base, "warm-up")
     plt.close("all")
     start = time.process_time()  # CPU time: the machine may be shared; wall time would vary
-    variant = draw.run_variant(setup, (1.25, 1.0, 1.0), 1.0, True, True)
-    fig = draw.figure_variant_curves(variant, base, "w_0 1.25")
+    variant = gw.run_variant(setup, (1.25, 1.0, 1.0), 1.0, True, True)
+    fig = gw.figure_variant_curves(variant, base, "w_0 1.25")
     fig.savefig(io.BytesIO(), format="png")  # what the notebook's display does
-    text = draw.variant_text(variant, base)
+    text = gw.variant_text(variant, base)
     assert time.process_time() - start < 1.0
     lines = {line.get_label(): line for line in fig.axes[0].get_lines()}
     star = next(v for k, v in lines.items() if k.startswith("SBA*"))
