@@ -277,3 +277,44 @@ def test_pictures_on_the_map(small):
     (line,) = gw.figure_paths(world, {"untrained": path}).axes[0].lines
     assert line.get_label() == "untrained: G not reached" and len(line.get_xdata()) == 5
     plt.close("all")
+
+
+def test_convergence_table_equals_convergence_step_run_by_run():
+    """The all-runs-at-once table is convergence_step applied to each run, in first-seen order."""
+    import pandas as pd
+
+    rng = np.random.default_rng(4)
+    frames = []
+    for world, agent, run in [
+        ("10x10", "SBA", 1),
+        ("10x10", "TRA", 0),
+        ("25x25", "SBA", 0),
+        ("10x10", "SBA", 0),
+    ]:
+        k = int(rng.integers(1, 6))
+        steps = rng.choice([18, 18, 25], size=k)
+        frames.append(
+            pd.DataFrame(
+                {
+                    "world": world,
+                    "agent": agent,
+                    "run": run,
+                    "t": rng.permutation(np.arange(1, k + 1) * 250),
+                    "steps": steps,
+                    "optimal": 18,
+                }
+            )
+        )
+    results = pd.concat(frames, ignore_index=True)
+    table = gw.convergence_table(results)
+    for i, ((world, agent, run), g) in enumerate(
+        results.groupby(["world", "agent", "run"], sort=False)
+    ):
+        g = g.sort_values("t")
+        c = gw.convergence_step(g["t"].to_numpy(), g["steps"].to_numpy(), 18)
+        row = table.iloc[i]
+        assert (row["world"], row["agent"], row["run"]) == (world, agent, run)
+        assert row["converged"] == (c is not None)
+        assert np.isnan(row["convergence_step"]) if c is None else row["convergence_step"] == c
+        assert row["steps_taken"] == g["t"].max()
+    assert gw.convergence_table(results.iloc[:0]).empty

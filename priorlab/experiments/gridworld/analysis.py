@@ -54,30 +54,41 @@ def convergence_step(t: np.ndarray, steps: np.ndarray, optimal: int) -> int | No
 
 
 def convergence_table(results: pd.DataFrame) -> pd.DataFrame:
-    """Apply :func:`convergence_step` to every run.
+    """Apply :func:`convergence_step` to every run (all runs at once, tested equal to a loop).
 
     Args:
         results: Tidy results (columns ``world, agent, run, t, steps, optimal``).
 
     Returns:
-        One row per world x agent x run: ``converged``, ``convergence_step`` (``NaN`` if the
-        run did not converge) and ``steps_taken`` (the learning step of its last evaluation).
+        One row per world x agent x run, in the order the runs first appear:
+        ``converged``, ``convergence_step`` (``NaN`` if the run did not converge) and
+        ``steps_taken`` (the learning step of its last evaluation).
     """
-    rows = []
-    for (world, agent, run), g in results.groupby(["world", "agent", "run"], sort=False):
-        g = g.sort_values("t")
-        c = convergence_step(g["t"].to_numpy(), g["steps"].to_numpy(), int(g["optimal"].iloc[0]))
-        rows.append(
-            {
-                "world": world,
-                "agent": agent,
-                "run": run,
-                "converged": c is not None,
-                "convergence_step": np.nan if c is None else float(c),
-                "steps_taken": int(g["t"].iloc[-1]),
-            }
-        )
-    return pd.DataFrame(rows)
+    keys = ["world", "agent", "run"]
+    group = results.groupby(keys, sort=False).ngroup().to_numpy()
+    t_all = results["t"].to_numpy()
+    order = np.lexsort((t_all, group))  # by run, then by learning step
+    g, t = group[order], t_all[order]
+    ok = results["steps"].to_numpy()[order] == results["optimal"].to_numpy()[order]
+    n = len(order)
+    starts = np.flatnonzero(np.r_[True, g[1:] != g[:-1]]) if n else np.zeros(0, dtype=int)
+    ends = np.r_[starts[1:], n] if n else starts
+    # The last evaluation that was not optimal, per run (-1 if every one was).
+    last_bad = np.maximum.reduceat(np.where(ok, -1, np.arange(n)), starts) if n else starts
+    converged = ok[ends - 1] if n else np.zeros(0, dtype=bool)
+    first_good = np.where(last_bad < starts, starts, last_bad + 1)
+    step = np.where(converged, t[np.minimum(first_good, np.maximum(ends - 1, 0))], 0)
+    first_rows = results.iloc[order[starts]] if n else results.iloc[:0]
+    return pd.DataFrame(
+        {
+            "world": first_rows["world"].to_numpy(),
+            "agent": first_rows["agent"].to_numpy(),
+            "run": first_rows["run"].to_numpy(),
+            "converged": converged.astype(bool),
+            "convergence_step": np.where(converged, step.astype(float), np.nan),
+            "steps_taken": t[ends - 1].astype(int) if n else np.zeros(0, dtype=int),
+        }
+    )
 
 
 def learning_curves(results: pd.DataFrame, world: str, every: int = 250) -> pd.DataFrame:
