@@ -5,6 +5,8 @@ action from the learner's own distribution (source 0) and any prior-knowledge sk
 1..N). This loop speaks only the Gymnasium API (``reset``/``step``), so it runs on priorlab's
 environments and on Gymnasium's own (FrozenLake, CliffWalking, Taxi) alike. The grid-world
 experiment has its own array-based reference loop and compiled fast form for speed.
+:class:`AdaptiveECMAgent` is the agent whose ECM adapts its weights from the learner's ``Q``
+(:class:`~priorlab.ecm.adaptive.AdaptiveMixture`, the paper's future work of Sec. 6).
 """
 
 from __future__ import annotations
@@ -16,11 +18,12 @@ import gymnasium
 import numpy as np
 import pandas as pd
 
+from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.base import ECM
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.base import Skill, check_distribution
 
-__all__ = ["ECMAgent", "run_episodes"]
+__all__ = ["ECMAgent", "AdaptiveECMAgent", "run_episodes"]
 
 
 @dataclass
@@ -70,6 +73,34 @@ class ECMAgent:
     def act(self, rng: np.random.Generator, observation: int) -> int:
         """Choose the executed action by the ECM at the current learning step."""
         return self.ecm.select(rng, self.sources(observation), self.t, check=False)
+
+
+class AdaptiveECMAgent(ECMAgent):
+    """:class:`ECMAgent` with an adaptive ECM, fed the learner's evidence before each action.
+
+    Before choosing each action it calls ``ecm.observe(observation, Q(observation, .), p)``, so
+    the adaptive ECM (Sec. 6's future work) works on any discrete Gymnasium environment through
+    :func:`run_episodes`.
+
+    Attributes:
+        ecm: An :class:`~priorlab.ecm.adaptive.AdaptiveMixture`.
+
+    Raises:
+        ValueError: If ``ecm`` is not an :class:`~priorlab.ecm.adaptive.AdaptiveMixture` (and
+            as ``ECMAgent``).
+    """
+
+    def __post_init__(self) -> None:
+        """Check the ECM, then as :class:`ECMAgent`."""
+        if not isinstance(self.ecm, AdaptiveMixture):
+            raise ValueError(f"ecm must be an AdaptiveMixture; got {type(self.ecm).__name__}")
+        super().__post_init__()
+
+    def act(self, rng: np.random.Generator, observation: int) -> int:
+        """Update the ECM's weights from the learner's Q in ``observation``, then choose."""
+        p = self.sources(observation)
+        self.ecm.observe(observation, self.learner.q[int(observation)], p)
+        return self.ecm.select(rng, p, self.t, check=False)
 
 
 def _discrete_size(space: gymnasium.Space, what: str) -> int:

@@ -1,8 +1,10 @@
 """Drawing actions from distributions, one uniform number at a time.
 
-Every random choice in priorlab is made from ``rng.random()`` draws through these two functions,
-so that a compiled fast form (which sees the same generator) can reproduce a reference run bit
-for bit: inverse-CDF sampling with one uniform draw, and uniform tie-breaking with one draw.
+Every random choice in priorlab is made from ``rng.random()`` draws through these functions, so
+that a compiled fast form (which sees the same generator) can reproduce a reference run bit for
+bit: inverse-CDF sampling with one uniform draw, and uniform tie-breaking with one draw. All
+three are plain loops over arrays, so a compiled loop calls their compiled twins
+(:func:`priorlab.jit.compiled`) rather than a rewritten copy.
 """
 
 from __future__ import annotations
@@ -50,6 +52,9 @@ def categorical(rng: np.random.Generator, p: np.ndarray) -> int:
 def uniform_argmax(rng: np.random.Generator, values: np.ndarray) -> int:
     """Return an index of the largest value, ties broken uniformly with one ``rng.random()`` draw.
 
+    The ``k``-th of the ``n`` tied indices (in index order) is taken, ``k = int(u n)``. Written
+    with plain loops so that compiled loops use this very function (``priorlab.jit.compiled``).
+
     Args:
         rng: The random generator (drawn from only when there is a tie).
         values: A 1-D array.
@@ -57,8 +62,23 @@ def uniform_argmax(rng: np.random.Generator, values: np.ndarray) -> int:
     Returns:
         The chosen index.
     """
-    best = values.max()
-    ties = np.flatnonzero(values == best)
-    if len(ties) == 1:
-        return int(ties[0])
-    return int(ties[int(rng.random() * len(ties))])
+    best = values[0]
+    for i in range(1, values.shape[0]):
+        if values[i] > best:
+            best = values[i]
+    n_ties = 0
+    first = 0
+    for i in range(values.shape[0]):
+        if values[i] == best:
+            if n_ties == 0:
+                first = i
+            n_ties += 1
+    if n_ties == 1:
+        return first
+    k = int(rng.random() * n_ties)
+    for i in range(values.shape[0]):
+        if values[i] == best:
+            if k == 0:
+                return i
+            k -= 1
+    return first

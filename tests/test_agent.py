@@ -4,8 +4,8 @@ import gymnasium
 import numpy as np
 import pytest
 
-from priorlab.agent import ECMAgent, run_episodes
-from priorlab.ecm import Mixture
+from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
+from priorlab.ecm import AdaptiveMixture, Mixture
 from priorlab.learners import QLearner
 from priorlab.skills import FunctionSkill
 
@@ -71,3 +71,17 @@ def test_mismatches_are_value_errors():
             1,
             np.random.default_rng(0),
         )
+
+
+def test_adaptive_agent_runs_on_gymnasium_and_down_weights_a_cliff_diver():
+    """On CliffWalking, a skill that always steps DOWN (into the cliff) loses its weight."""
+    env = gymnasium.make("CliffWalking-v1", max_episode_steps=100)
+    ecm = AdaptiveMixture([1.0, 1.0], n_states=48)
+    agent = AdaptiveECMAgent(
+        QLearner(48, 4, alpha=0.5, gamma=0.95), ecm, [FunctionSkill(lambda obs: DOWN, 4, "down")]
+    )
+    frame = run_episodes(env, agent, 5, np.random.default_rng(0))
+    assert len(frame) == 5
+    assert ecm.quality[1] < 0.5 * ecm.quality[0]
+    with pytest.raises(ValueError, match="AdaptiveMixture"):
+        AdaptiveECMAgent(QLearner(48, 4), object(), [])

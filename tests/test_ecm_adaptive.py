@@ -93,24 +93,3 @@ def test_reset_forgets():
     ecm.observe(0, np.array([-1.0, 0.0, 0.0]), np.array([[0, 0.5, 0.5], [1.0, 0, 0]]))
     ecm.reset()
     np.testing.assert_allclose(ecm.weights_at(0), [1.0, 1.0])
-
-
-def test_adaptive_agent_runs_on_gymnasium_and_down_weights_a_cliff_diver():
-    """On CliffWalking, a skill that always steps DOWN (into the cliff) loses its weight."""
-    import gymnasium
-
-    from priorlab.agent import run_episodes
-    from priorlab.ecm.adaptive import AdaptiveECMAgent
-    from priorlab.learners.tabular import QLearner
-    from priorlab.skills.base import FunctionSkill
-
-    env = gymnasium.make("CliffWalking-v1", max_episode_steps=100)
-    ecm = AdaptiveMixture([1.0, 1.0], n_states=48)
-    agent = AdaptiveECMAgent(
-        QLearner(48, 4, alpha=0.5, gamma=0.95), ecm, [FunctionSkill(lambda obs: 2, 4, "down")]
-    )
-    frame = run_episodes(env, agent, 5, np.random.default_rng(0))
-    assert len(frame) == 5
-    assert ecm.quality[1] < 0.5 * ecm.quality[0]
-    with pytest.raises(ValueError, match="AdaptiveMixture"):
-        AdaptiveECMAgent(QLearner(48, 4), object(), [])

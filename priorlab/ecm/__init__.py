@@ -5,11 +5,11 @@ from priorlab._lazy import lazy_exports
 _EXPORTS = {
     "ECM": ".base",
     "check_source_distributions": ".base",
+    "mixture_distribution": ".base",
     "Mixture": ".mixture",
     "check_weights": ".mixture",
     "Multiplexor": ".multiplexor",
     "AdaptiveMixture": ".adaptive",
-    "AdaptiveECMAgent": ".adaptive",
     "PolicyReuse": ".rivals",
     "RollIn": ".rivals",
     "ProductMixture": ".rivals",

@@ -32,8 +32,11 @@ prior weights rule, so early exploration is the paper's; a skill that drives int
 everywhere; the greedy ``p_0`` is never charged, so as the learner's ``Q`` sharpens ``p_ECM``
 moves toward the learner's own distribution -- the behaviour Sec. 3.2 asks of an ECM.
 
-Only multiplications, divisions and comparisons are used (no ``exp``), so the compiled form in
-:mod:`priorlab.experiments.ablations.kernel` reproduces it bit for bit.
+The rule is four plain functions over arrays -- :func:`source_losses`, :func:`adapt_weights`,
+:func:`normalise_by_max`, :func:`adaptive_weights` -- which :class:`AdaptiveMixture` calls and
+which the compiled loop of :mod:`priorlab.experiments.ablations.kernel` runs compiled
+(:func:`priorlab.jit.compiled`), so both forms give the same bits. The agent that feeds the ECM
+before each action on any Gymnasium environment is :class:`priorlab.agent.AdaptiveECMAgent`.
 """
 
 from __future__ import annotations
@@ -42,19 +45,27 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from priorlab.agent import ECMAgent
-from priorlab.ecm.base import ECM, check_source_distributions
-from priorlab.ecm.mixture import SELECTION_RULES, check_weights, select_by_rule
+from priorlab.ecm.base import ECM
+from priorlab.ecm.mixture import check_rule, check_weights, select_by_rule
 
-__all__ = ["AdaptiveMixture", "AdaptiveECMAgent", "source_losses"]
+__all__ = [
+    "AdaptiveMixture",
+    "source_losses",
+    "adapt_weights",
+    "adaptive_weights",
+    "normalise_by_max",
+]
 
 
 def source_losses(
-    q_row: np.ndarray, p_sources: np.ndarray, loss_scale: float = 1.0
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    loss_scale: float = 1.0,
+    out: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Both losses of each source in one state, under the learner's ``Q``, clipped to ``[0, 1]``.
 
-    With ``E_j = sum_a p_j(a|s) Q(s,a)`` (summed over the actions in order, so that a compiled
+    With ``E_j = sum_a p_j(a|s) Q(s,a)`` (summed over the actions in order, so that the compiled
     form gives the same number):
 
     * regret ``= min(1, max(0, max_a Q(s,a) - E_j) / loss_scale)``: what following ``j`` gives
@@ -67,31 +78,95 @@ def source_losses(
         q_row: ``Q(s, .)``, shape ``(A,)``.
         p_sources: Shape ``(n_sources, A)``.
         loss_scale: The value counted as a full loss of 1 (default 1, the reward of a strike).
+        out: Array of shape ``(2, n_sources)`` to write the regrets (row 0) and the
+            worse-than-random losses (row 1) into, in place (as a compiled loop does, so that
+            nothing is allocated or returned); ``None`` for new arrays.
 
     Returns:
-        ``(regret, worse)``, each of shape ``(n_sources,)``.
+        ``(regret, worse)``, each of shape ``(n_sources,)``; ``None`` when written into ``out``.
     """
+    losses = np.empty((2, p_sources.shape[0])) if out is None else out
     n = q_row.shape[0]
-    best = float(np.max(q_row))
+    best = q_row[0]
     mean = 0.0
     for a in range(n):
+        if q_row[a] > best:
+            best = q_row[a]
         mean += q_row[a]
     mean = mean / n
-    regret = np.empty(p_sources.shape[0])
-    worse = np.empty(p_sources.shape[0])
     for j in range(p_sources.shape[0]):
         expected = 0.0
         for a in range(n):
             expected += p_sources[j, a] * q_row[a]
-        regret[j] = min(1.0, max(0.0, (best - expected) / loss_scale))
-        worse[j] = min(1.0, max(0.0, (mean - expected) / loss_scale))
-    return regret, worse
+        losses[0, j] = min(1.0, max(0.0, (best - expected) / loss_scale))
+        losses[1, j] = min(1.0, max(0.0, (mean - expected) / loss_scale))
+    if out is None:
+        return losses[0], losses[1]
+    return None
 
 
-def _normalise_by_max(w: np.ndarray) -> None:
-    top = w.max()
+def normalise_by_max(w: np.ndarray) -> None:
+    """Divide every weight by the largest, in place (``w / max_j w_j``).
+
+    Args:
+        w: Positive weights, updated in place.
+    """
+    top = w[0]
+    for j in range(1, w.shape[0]):
+        if w[j] > top:
+            top = w[j]
     for j in range(w.shape[0]):
         w[j] = w[j] / top
+
+
+def adapt_weights(
+    local: np.ndarray,
+    quality: np.ndarray,
+    regret: np.ndarray,
+    worse: np.ndarray,
+    eta: float,
+    eta_quality: float,
+) -> None:
+    """One multiplicative-weights step, in place (see the module docstring).
+
+    ``l_j(s) <- l_j(s) (1 - eta regret_j)`` and ``g_j <- g_j (1 - eta_quality worse_j)``, then
+    each of ``l(s)`` and ``g`` divided by its largest entry (:func:`normalise_by_max`).
+
+    Args:
+        local: The weights ``l_j(s)`` of the current state (a row of the weight table).
+        quality: The quality factors ``g_j``.
+        regret: Each source's regret (:func:`source_losses`).
+        worse: Each source's worse-than-random loss (:func:`source_losses`).
+        eta: Learning rate of ``l``.
+        eta_quality: Learning rate of ``g``.
+    """
+    for j in range(local.shape[0]):
+        local[j] = local[j] * (1.0 - eta * regret[j])
+        quality[j] = quality[j] * (1.0 - eta_quality * worse[j])
+    normalise_by_max(local)
+    normalise_by_max(quality)
+
+
+def adaptive_weights(
+    local: np.ndarray, quality: np.ndarray, out: np.ndarray | None = None
+) -> np.ndarray:
+    """The mixture weights ``w_j = g_j l_j(s)`` of the adaptive ECM.
+
+    Args:
+        local: The weights ``l_j(s)`` of the current state.
+        quality: The quality factors ``g_j``.
+        out: Array of shape ``(n_sources,)`` to write into, in place (as a compiled loop does,
+            so that nothing is allocated or returned); ``None`` for a new array.
+
+    Returns:
+        ``w``, shape ``(n_sources,)``; ``None`` when written into ``out``.
+    """
+    w = np.empty(local.shape[0]) if out is None else out
+    for j in range(local.shape[0]):
+        w[j] = quality[j] * local[j]
+    if out is None:
+        return w
+    return None
 
 
 class AdaptiveMixture(ECM):
@@ -99,7 +174,7 @@ class AdaptiveMixture(ECM):
 
     Call :meth:`observe` with the current state, ``Q(s, .)`` and the sources' distributions
     before each :meth:`select`; the agent loop of :mod:`priorlab.experiments.ablations` and
-    :class:`AdaptiveECMAgent` do. See the module docstring for the rule.
+    :class:`priorlab.agent.AdaptiveECMAgent` do. See the module docstring for the rule.
 
     Args:
         weights: Prior weights ``w_0..w_N`` (``w_0`` on the learner): the weights before any
@@ -139,14 +214,10 @@ class AdaptiveMixture(ECM):
         loss_scale = float(loss_scale)
         if not (np.isfinite(loss_scale) and loss_scale > 0.0):
             raise ValueError(f"loss_scale must be a finite number > 0; got {loss_scale}")
-        if rule not in SELECTION_RULES:
-            raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
-        epsilon = float(epsilon)
-        if not 0.0 <= epsilon <= 1.0:
-            raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
+        epsilon = check_rule(rule, epsilon)
         if per_state and (n_states is None or int(n_states) < 1):
             raise ValueError("per_state weights need n_states >= 1")
-        _normalise_by_max(prior)
+        normalise_by_max(prior)
         self.prior = prior
         self.n_sources = prior.size
         self.eta = eta
@@ -180,41 +251,12 @@ class AdaptiveMixture(ECM):
         self._row = int(state) if self.per_state else 0
         regret, worse = source_losses(np.asarray(q_row, dtype=float), p_sources, self.loss_scale)
         local = self.table[self._row]
-        for j in range(self.n_sources):
-            local[j] = local[j] * (1.0 - self.eta * regret[j])
-            self.quality[j] = self.quality[j] * (1.0 - self.eta_quality * worse[j])
-        _normalise_by_max(local)
-        _normalise_by_max(self.quality)
+        adapt_weights(local, self.quality, regret, worse, self.eta, self.eta_quality)
         return regret
 
     def weights_at(self, t: int) -> np.ndarray:
         """``w_j = g_j l_j(s)`` in the state last observed (``t`` is unused: evidence is)."""
-        local = self.table[self._row]
-        return np.array([self.quality[j] * local[j] for j in range(self.n_sources)])
-
-    def distribution(self, p_sources: np.ndarray, t: int = 0, check: bool = True) -> np.ndarray:
-        """``p_ECM = w^T p / sum_j w_j`` with the current weights, summed in source order.
-
-        Args:
-            p_sources: Shape ``(n_sources, n_actions)``.
-            t: Learning step (unused).
-            check: Check ``p_sources`` first.
-
-        Returns:
-            ``p_ECM(.|s)``.
-        """
-        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        w = self.weights_at(t)
-        w_sum = 0.0
-        for j in range(self.n_sources):
-            w_sum += w[j]
-        out = np.zeros(p.shape[1])
-        for a in range(p.shape[1]):
-            acc = 0.0
-            for j in range(self.n_sources):
-                acc += w[j] * p[j, a]
-            out[a] = acc / w_sum
-        return out
+        return adaptive_weights(self.table[self._row], self.quality)
 
     def select(
         self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
@@ -227,27 +269,3 @@ class AdaptiveMixture(ECM):
             f"AdaptiveMixture(prior={self.prior.tolist()}, eta={self.eta}, "
             f"eta_quality={self.eta_quality}, per_state={self.per_state}, rule={self.rule!r})"
         )
-
-
-class AdaptiveECMAgent(ECMAgent):
-    """:class:`priorlab.agent.ECMAgent` with an :class:`AdaptiveMixture`, fed before each action.
-
-    Before choosing each action it calls ``ecm.observe(observation, Q(observation, .), p)``, so
-    the adaptive ECM works on any discrete Gymnasium environment through
-    :func:`priorlab.agent.run_episodes`.
-
-    Raises:
-        ValueError: If ``ecm`` is not an :class:`AdaptiveMixture` (and as ``ECMAgent``).
-    """
-
-    def __post_init__(self) -> None:
-        """Check the ECM, then as :class:`~priorlab.agent.ECMAgent`."""
-        if not isinstance(self.ecm, AdaptiveMixture):
-            raise ValueError(f"ecm must be an AdaptiveMixture; got {type(self.ecm).__name__}")
-        super().__post_init__()
-
-    def act(self, rng: np.random.Generator, observation: int) -> int:
-        """Update the ECM's weights from the learner's Q in ``observation``, then choose."""
-        p = self.sources(observation)
-        self.ecm.observe(observation, self.learner.q[int(observation)], p)
-        return self.ecm.select(rng, p, self.t, check=False)

@@ -11,7 +11,43 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ECM", "check_source_distributions"]
+__all__ = ["ECM", "check_source_distributions", "mixture_distribution"]
+
+
+def mixture_distribution(
+    weights: np.ndarray, p_sources: np.ndarray, out: np.ndarray | None = None
+) -> np.ndarray:
+    """The paper's mixing formula ``p_ECM(.|s) = w^T p / sum_j w_j`` (Sec. 4.2.1).
+
+    The one place of the formula: every ECM's :meth:`ECM.distribution` (the multiplexor is the
+    case of one-hot weights), the skills' mixture of the rivals, and, compiled
+    (:func:`priorlab.jit.compiled`), the grid-world and ablation kernels. Both sums run over the
+    sources in order, ``((w_0 p_0 + w_1 p_1) + w_2 p_2) + ...``, so the compiled form gives the
+    same bits (numpy's ``w @ p`` may add in another order from four sources on).
+
+    Args:
+        weights: ``w_0..w_N``, non-negative, not all zero (not checked here: see
+            :func:`priorlab.ecm.mixture.check_weights`).
+        p_sources: Shape ``(N + 1, A)``; row ``j`` is ``p_j(.|s)``. Any number of columns is
+            mixed column by column (e.g. whole tables, reshaped to ``(N + 1, S * A)``).
+        out: Array of shape ``(A,)`` to write into, in place (as a compiled loop does, so that
+            nothing is allocated or returned); ``None`` for a new array.
+
+    Returns:
+        ``p_ECM``, shape ``(A,)``; ``None`` when written into ``out``.
+    """
+    p_ecm = np.empty(p_sources.shape[1]) if out is None else out
+    w_sum = 0.0
+    for j in range(weights.shape[0]):
+        w_sum += weights[j]
+    for a in range(p_sources.shape[1]):
+        acc = 0.0
+        for j in range(weights.shape[0]):
+            acc += weights[j] * p_sources[j, a]
+        p_ecm[a] = acc / w_sum
+    if out is None:
+        return p_ecm
+    return None
 
 
 def check_source_distributions(p_sources: np.ndarray, n_sources: int) -> np.ndarray:
@@ -59,8 +95,8 @@ class ECM:
     def distribution(self, p_sources: np.ndarray, t: int = 0, check: bool = True) -> np.ndarray:
         """``p_ECM(.|s) = w^T p / sum_j w_j`` at learning step ``t`` (Sec. 4.2.1).
 
-        This is the one place of the paper's mixing formula; the multiplexor is the case of
-        one-hot weights.
+        The weights of step ``t`` in the paper's mixing formula, :func:`mixture_distribution`;
+        the multiplexor is the case of one-hot weights.
 
         Args:
             p_sources: Shape ``(n_sources, n_actions)``: ``p_0^t(.|s)`` then each skill's.
@@ -74,8 +110,7 @@ class ECM:
             ValueError: If ``check`` and ``p_sources`` is not a stack of distributions.
         """
         p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        w = self.weights_at(t)
-        return w @ p / w.sum()
+        return mixture_distribution(self.weights_at(t), p)
 
     def select(
         self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True

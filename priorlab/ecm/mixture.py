@@ -11,17 +11,27 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from priorlab.ecm.base import ECM
+from priorlab.learners.tabular import epsilon_greedy_distribution
 from priorlab.sampling import categorical, uniform_argmax
 
 __all__ = [
     "Mixture",
     "check_weights",
+    "check_rule",
+    "select_action",
     "select_by_rule",
     "selection_probabilities",
     "SELECTION_RULES",
+    "RULE_SAMPLE",
+    "RULE_EPSILON_GREEDY",
 ]
 
+#: The paper's two selection rules (Sec. 4.2.1), by name; a rule's code is its index here.
 SELECTION_RULES = ("sample", "epsilon_greedy")
+#: Code of the rule that samples the action from ``p_ECM``.
+RULE_SAMPLE = 0
+#: Code of the epsilon-greedy rule on ``p_ECM``.
+RULE_EPSILON_GREEDY = 1
 
 
 def check_weights(
@@ -55,12 +65,56 @@ def check_weights(
     return w
 
 
-def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: float) -> int:
-    """The paper's two selection rules on a distribution ``p`` (Sec. 4.2.1).
+def check_rule(rule: str, epsilon: float) -> float:
+    """Check a selection rule and its epsilon at the door.
 
-    ``"sample"`` draws from ``p`` (one draw); ``"epsilon_greedy"`` takes, w.p. ``epsilon``, a
-    uniform action (two draws), otherwise the greedy action of ``p`` (ties by one draw). The one
-    place of these rules: :meth:`Mixture.select` and the other ECMs call it.
+    Args:
+        rule: One of :data:`SELECTION_RULES`.
+        epsilon: Epsilon of the epsilon-greedy rule.
+
+    Returns:
+        ``epsilon`` as a float.
+
+    Raises:
+        ValueError: If the rule is unknown or ``epsilon`` lies outside ``[0, 1]``.
+    """
+    if rule not in SELECTION_RULES:
+        raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
+    epsilon = float(epsilon)
+    if not 0.0 <= epsilon <= 1.0:
+        raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
+    return epsilon
+
+
+def select_action(rng: np.random.Generator, p: np.ndarray, rule: int, epsilon: float) -> int:
+    """The paper's two selection rules on a distribution ``p``, by code (Sec. 4.2.1).
+
+    :data:`RULE_SAMPLE` draws from ``p`` (one draw); :data:`RULE_EPSILON_GREEDY` takes, w.p.
+    ``epsilon``, a uniform action (two draws), otherwise the greedy action of ``p`` (ties by one
+    draw), which makes the greedy action's probability the paper's ``(N - epsilon (N - 1)) / N``
+    for ``N`` actions. The one place of these rules: :func:`select_by_rule` names them, and the
+    compiled loops run this very function (:func:`priorlab.jit.compiled`).
+
+    Args:
+        rng: Random generator.
+        p: A distribution over the actions.
+        rule: :data:`RULE_SAMPLE` or :data:`RULE_EPSILON_GREEDY`.
+        epsilon: Epsilon of the epsilon-greedy rule.
+
+    Returns:
+        The action index.
+    """
+    if rule == RULE_SAMPLE:
+        return categorical(rng, p)
+    if rng.random() < epsilon:
+        return int(rng.random() * p.shape[0])
+    return uniform_argmax(rng, p)
+
+
+def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: float) -> int:
+    """The selection rule named ``rule`` on a distribution ``p``: :func:`select_action`.
+
+    :meth:`Mixture.select` and the other ECMs call it.
 
     Args:
         rng: Random generator.
@@ -70,12 +124,11 @@ def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: 
 
     Returns:
         The action index.
+
+    Raises:
+        ValueError: If ``rule`` is not one of :data:`SELECTION_RULES`.
     """
-    if rule == "sample":
-        return categorical(rng, p)
-    if rng.random() < epsilon:
-        return int(rng.random() * p.size)
-    return uniform_argmax(rng, p)
+    return select_action(rng, p, SELECTION_RULES.index(rule), epsilon)
 
 
 def selection_probabilities(p: np.ndarray, rule: str, epsilon: float) -> np.ndarray:
@@ -84,6 +137,8 @@ def selection_probabilities(p: np.ndarray, rule: str, epsilon: float) -> np.ndar
     ``"sample"``: ``p`` itself. ``"epsilon_greedy"`` with ``N`` actions: the greedy action gets
     ``(N - epsilon (N - 1)) / N`` and every other action ``epsilon / N`` (the paper's formula);
     tied greedy actions share the greedy part equally, as :func:`select_by_rule` breaks ties.
+    That is the epsilon-greedy distribution of ``p``'s values,
+    :func:`priorlab.learners.tabular.epsilon_greedy_distribution`.
 
     Args:
         p: A distribution over the actions (``p_ECM``).
@@ -100,15 +155,10 @@ def selection_probabilities(p: np.ndarray, rule: str, epsilon: float) -> np.ndar
     q = np.asarray(p, dtype=float)
     if q.ndim != 1 or q.size == 0 or not np.all(np.isfinite(q)):
         raise ValueError(f"p must be a 1-D array of finite numbers; got {p!r}")
-    if rule not in SELECTION_RULES:
-        raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
-    epsilon = float(epsilon)
-    if not 0.0 <= epsilon <= 1.0:
-        raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
+    epsilon = check_rule(rule, epsilon)
     if rule == "sample":
         return q.copy()
-    greedy = q == q.max()
-    return epsilon / q.size + (1.0 - epsilon) * greedy / greedy.sum()
+    return epsilon_greedy_distribution(q, epsilon)
 
 
 class Mixture(ECM):
@@ -137,11 +187,7 @@ class Mixture(ECM):
         epsilon: float = 0.1,
         n_sources: int | None = None,
     ) -> None:
-        if rule not in SELECTION_RULES:
-            raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
-        epsilon = float(epsilon)
-        if not 0.0 <= epsilon <= 1.0:
-            raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
+        epsilon = check_rule(rule, epsilon)
         if callable(weights):
             if n_sources is None:
                 raise ValueError("a weight schedule needs n_sources")

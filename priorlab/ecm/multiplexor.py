@@ -120,7 +120,9 @@ class Multiplexor(ECM):
         w[self.active(t)] = 1.0
         return w
 
-    def select(self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0) -> int:
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
         """Sample the executed action from the active source's distribution (one draw).
 
         Args:
@@ -128,11 +130,12 @@ class Multiplexor(ECM):
             p_sources: Shape ``(n_sources, n_actions)``: the learner's ``p_0(.|s)``, then each
                 prior controller's.
             t: Learning step.
+            check: Check ``p_sources`` first (see :meth:`ECM.distribution`).
 
         Returns:
             The action index.
         """
-        return categorical(rng, self.distribution(p_sources, t))
+        return categorical(rng, self.distribution(p_sources, t, check))
 
     def __repr__(self) -> str:
         return f"Multiplexor(periods={self.periods.tolist()}, start={self.start})"

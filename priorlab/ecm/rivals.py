@@ -26,34 +26,70 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from priorlab.ecm.base import ECM, check_source_distributions
-from priorlab.ecm.mixture import SELECTION_RULES, check_weights, select_by_rule
+from priorlab.ecm.base import ECM, check_source_distributions, mixture_distribution
+from priorlab.ecm.mixture import check_rule, check_weights, select_by_rule
 from priorlab.sampling import categorical
 
-__all__ = ["EpisodicECM", "PolicyReuse", "RollIn", "ProductMixture", "select_by_rule"]
+__all__ = [
+    "EpisodicECM",
+    "PolicyReuse",
+    "RollIn",
+    "ProductMixture",
+    "product_distribution",
+    "roll_in_steps",
+    "select_by_rule",
+]
 
 
-def _check_rule(rule: str, epsilon: float) -> float:
-    if rule not in SELECTION_RULES:
-        raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
-    epsilon = float(epsilon)
-    if not 0.0 <= epsilon <= 1.0:
-        raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
-    return epsilon
+def roll_in_steps(h0: int, anneal_steps: int, t: int) -> int:
+    """Guide steps of a roll-in episode beginning at learning step ``t``.
+
+    ``h = (h0 * max(0, anneal_steps - t)) // anneal_steps`` (integer arithmetic): ``h0`` at
+    ``t = 0``, shrinking linearly to 0 at ``anneal_steps`` (see :class:`RollIn`).
+
+    Args:
+        h0: Guide steps in the first episode, ``>= 0``.
+        anneal_steps: Learning steps over which ``h`` shrinks to 0, ``>= 1``.
+        t: Learning step at which the episode begins.
+
+    Returns:
+        The episode's guide steps ``h``.
+    """
+    return (h0 * max(0, anneal_steps - t)) // anneal_steps
 
 
-def _skill_mixture(p: np.ndarray, skill_weights: np.ndarray) -> np.ndarray:
-    """``sum_j w_j p_j / sum_j w_j`` over the skills (rows 1..N), summed in source order."""
-    w_sum = 0.0
-    for w in skill_weights:
-        w_sum += w
-    out = np.zeros(p.shape[1])
-    for a in range(p.shape[1]):
-        acc = 0.0
-        for j, w in enumerate(skill_weights):
-            acc += w * p[j + 1, a]
-        out[a] = acc / w_sum
-    return out
+def product_distribution(
+    weights: np.ndarray, p_sources: np.ndarray, out: np.ndarray | None = None
+) -> np.ndarray:
+    """``p(a) ∝ prod_j p_j(a)^{w_j}``, normalised; ``p_0`` if the product vanishes everywhere.
+
+    The combination of :class:`ProductMixture` (Griffith et al. 2013); a source with ``w_j = 0``
+    is left out. ``math.pow`` is the C library's, as in the compiled form.
+
+    Args:
+        weights: Exponents ``w_0..w_N``.
+        p_sources: Shape ``(N + 1, A)``; row ``j`` is ``p_j(.|s)``.
+        out: Array of shape ``(A,)`` to write into, in place (as a compiled loop does, so that
+            nothing is allocated or returned); ``None`` for a new array.
+
+    Returns:
+        The combined distribution, shape ``(A,)``; ``None`` when written into ``out``.
+    """
+    n_actions = p_sources.shape[1]
+    p = np.empty(n_actions) if out is None else out
+    for a in range(n_actions):
+        p[a] = 1.0
+        for j in range(weights.shape[0]):
+            if weights[j] > 0.0:
+                p[a] = p[a] * math.pow(p_sources[j, a], weights[j])
+    total = 0.0
+    for a in range(n_actions):
+        total += p[a]
+    for a in range(n_actions):
+        p[a] = p_sources[0, a] if total <= 0.0 else p[a] / total
+    if out is None:
+        return p
+    return None
 
 
 class EpisodicECM(ECM):
@@ -81,7 +117,7 @@ class EpisodicECM(ECM):
     def _guide_or_learner(self, rng: np.random.Generator, p: np.ndarray, guide: bool) -> int:
         """The guide samples its mixture, or the learner applies its rule to ``p_0``."""
         if guide:
-            a = categorical(rng, _skill_mixture(p, self.skill_weights))
+            a = categorical(rng, mixture_distribution(self.skill_weights, p[1:]))
         else:
             a = select_by_rule(rng, p[0], self.rule, self.epsilon)
         self.h += 1
@@ -126,7 +162,7 @@ class PolicyReuse(EpisodicECM):
         self.psi = float(psi)
         self.upsilon = float(upsilon)
         self.rule = rule
-        self.epsilon = _check_rule(rule, epsilon)
+        self.epsilon = check_rule(rule, epsilon)
         self.psi_h = self.psi
 
     def begin_episode(self, t: int) -> None:
@@ -189,12 +225,12 @@ class RollIn(EpisodicECM):
         self.h0 = int(h0)
         self.anneal_steps = int(anneal_steps)
         self.rule = rule
-        self.epsilon = _check_rule(rule, epsilon)
+        self.epsilon = check_rule(rule, epsilon)
         self.horizon = self.h0
 
     def guide_steps(self, t: int) -> int:
         """Guide steps ``h`` of an episode beginning at learning step ``t``."""
-        return (self.h0 * max(0, self.anneal_steps - int(t))) // self.anneal_steps
+        return roll_in_steps(self.h0, self.anneal_steps, int(t))
 
     def begin_episode(self, t: int) -> None:
         """Start an episode at learning step ``t``: fix its roll-in length."""
@@ -240,7 +276,7 @@ class ProductMixture(ECM):
         self.weights = check_weights(weights)
         self.n_sources = self.weights.size
         self.rule = rule
-        self.epsilon = _check_rule(rule, epsilon)
+        self.epsilon = check_rule(rule, epsilon)
 
     def weights_at(self, t: int) -> np.ndarray:
         """The exponents ``w_j`` (fixed)."""
@@ -258,18 +294,7 @@ class ProductMixture(ECM):
             The combined distribution.
         """
         p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        out = np.ones(p.shape[1])
-        for a in range(p.shape[1]):
-            for j in range(self.n_sources):
-                w = self.weights[j]
-                if w > 0.0:
-                    out[a] = out[a] * math.pow(p[j, a], w)
-        total = 0.0
-        for a in range(p.shape[1]):
-            total += out[a]
-        if total <= 0.0:
-            return np.array(p[0], dtype=float)
-        return out / total
+        return product_distribution(self.weights, p)
 
     def select(
         self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True

@@ -1,7 +1,9 @@
 """Tabular Q-learning, Eq. (1) of the paper, with the paper's experience replay (Sec. 4.2.2).
 
-This is the readable reference form. The fast grid-world kernel in
-:mod:`priorlab.experiments` computes exactly the same updates and is tested against it.
+Each formula is one plain function over arrays and scalars: the readable reference form, and,
+compiled by :func:`priorlab.jit.compiled`, the form the fast loops of
+:mod:`priorlab.experiments` run (the grid world's and the tag game's kernels), so both compute
+exactly the same numbers.
 """
 
 from __future__ import annotations
@@ -54,7 +56,9 @@ def q_learning_update(
     """Apply Eq. (1) in place: ``Q(s,a) <- (1 - alpha) Q(s,a) + alpha (r + gamma max_a' Q(s',a'))``.
 
     The paper's ``rho`` is ``r`` and its ``s~`` is ``s_next``. On a terminal transition there is
-    no future, so the target is ``r`` alone.
+    no future, so the target is ``r`` alone. ``max_a' Q(s~, a')`` is taken by a loop: the
+    compiled grid-world loop runs this very function, and a compiled ``q[s_next].max()`` costs
+    several times the rest of the update.
 
     Args:
         q: Q-table, shape ``(S, A)``, updated in place.
@@ -69,26 +73,50 @@ def q_learning_update(
     Returns:
         The new value ``Q(s, a)``.
     """
-    target = q_learning_target(r, q[s_next].max(), terminal, gamma)
+    q_next_max = q[s_next, 0]
+    for a_next in range(1, q.shape[1]):
+        if q[s_next, a_next] > q_next_max:
+            q_next_max = q[s_next, a_next]
+    target = q_learning_target(r, q_next_max, terminal, gamma)
     q[s, a] = (1.0 - alpha) * q[s, a] + alpha * target
     return q[s, a]
 
 
-def greedy_distribution(q_row: np.ndarray) -> np.ndarray:
+def greedy_distribution(q_row: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """The learner's greedy distribution: uniform over the actions of highest value.
+
+    ``p(a|s) = 1 / n`` for each of the ``n`` actions tied at ``max_a' Q(s, a')``, else 0.
 
     Args:
         q_row: ``Q(s, .)``, shape ``(A,)``.
+        out: Array of shape ``(A,)`` to write into, in place (as a compiled loop does, so that
+            nothing is allocated or returned); ``None`` for a new array.
 
     Returns:
-        ``p(a|s)``, shape ``(A,)``.
+        ``p(a|s)``, shape ``(A,)``; ``None`` when written into ``out``.
     """
-    best = q_row == q_row.max()
-    return best / best.sum()
+    p = np.empty(q_row.shape[0]) if out is None else out
+    best = q_row[0]
+    for i in range(1, q_row.shape[0]):
+        if q_row[i] > best:
+            best = q_row[i]
+    n_best = 0
+    for i in range(q_row.shape[0]):
+        if q_row[i] == best:
+            n_best += 1
+    for i in range(q_row.shape[0]):
+        p[i] = 1.0 / n_best if q_row[i] == best else 0.0
+    if out is None:
+        return p
+    return None
 
 
 def epsilon_greedy_distribution(q_row: np.ndarray, epsilon: float) -> np.ndarray:
     """Epsilon-greedy: the greedy distribution w.p. ``1 - epsilon``, uniform w.p. ``epsilon``.
+
+    ``p(a|s) = (1 - epsilon) g(a|s) + epsilon / A`` with ``g`` the :func:`greedy_distribution`.
+    The same formula gives the exact probabilities of the ECM's epsilon-greedy selection rule on
+    ``p_ECM`` (Sec. 4.2.1; :func:`priorlab.ecm.mixture.selection_probabilities`).
 
     Args:
         q_row: ``Q(s, .)``, shape ``(A,)``.
@@ -97,8 +125,11 @@ def epsilon_greedy_distribution(q_row: np.ndarray, epsilon: float) -> np.ndarray
     Returns:
         ``p(a|s)``, shape ``(A,)``.
     """
-    n = len(q_row)
-    return (1.0 - epsilon) * greedy_distribution(q_row) + epsilon / n
+    p = greedy_distribution(q_row)
+    n = q_row.shape[0]
+    for i in range(n):
+        p[i] = (1.0 - epsilon) * p[i] + epsilon / n
+    return p
 
 
 def _check_unit(name: str, value: float, low_open: bool) -> float:

@@ -24,7 +24,14 @@ import numpy as np
 from priorlab.envs.gridworld import CCW, CW, FWD, HEADINGS, GridWorld
 from priorlab.skills.base import Skill
 
-__all__ = ["ObstacleAvoidance", "GoalHoming", "oa_rule", "load_skill", "softmax"]
+__all__ = [
+    "ObstacleAvoidance",
+    "GoalHoming",
+    "oa_rule",
+    "boltzmann_distribution",
+    "softmax",
+    "load_skill",
+]
 
 _FORMAT = "priorlab-skill"
 _FORMAT_VERSION = 1
@@ -46,6 +53,9 @@ def oa_rule(occupied: Any) -> np.ndarray:
       one behind (``k = 4``), or (our choice, the paper is silent) no neighbour is free -- gives
       CW and CCW 1/2 each.
 
+    Plain loops over an array, so the rule compiles (``priorlab.jit.compiled(oa_rule)``) and its
+    test runs on both forms.
+
     Args:
         occupied: Eight booleans, relative to the heading as above.
 
@@ -55,7 +65,7 @@ def oa_rule(occupied: Any) -> np.ndarray:
     Raises:
         ValueError: If ``occupied`` does not hold eight values.
     """
-    occ = np.asarray(occupied, dtype=bool)
+    occ = np.asarray(occupied, dtype=np.bool_)
     if occ.shape != (8,):
         raise ValueError(f"occupied must hold 8 neighbour readings; got shape {occ.shape}")
     p = np.zeros(3)
@@ -75,7 +85,8 @@ def oa_rule(occupied: Any) -> np.ndarray:
             return p
         if cw_free and ccw_free:
             break
-    p[CW] = p[CCW] = 0.5
+    p[CW] = 0.5
+    p[CCW] = 0.5
     return p
 
 
@@ -116,8 +127,44 @@ class ObstacleAvoidance(Skill):
         return np.array([self.probabilities(s) for s in range(self.world.n_states)])
 
 
+def boltzmann_distribution(
+    q_row: np.ndarray, temperature: float, out: np.ndarray | None = None
+) -> np.ndarray:
+    """The Boltzmann row of Sec. 4.2.2: ``p(a|s) = exp(Q(s,a)/T) / sum_a' exp(Q(s,a')/T)``.
+
+    GH's distribution, and the learner's own Boltzmann ``p_0`` of the grid-world experiment.
+    ``max_a Q(s,a)/T`` is subtracted before ``exp`` (the same distribution, without overflow).
+    ``math.exp`` is the C library's scalar ``exp``, the one the compiled form calls too
+    (numpy's vectorised ``exp`` may differ from it in the last bit on some processors), so the
+    readable and the compiled form agree bit for bit.
+
+    Args:
+        q_row: ``Q(s, .)``, shape ``(A,)``.
+        temperature: ``T > 0``.
+        out: Array of shape ``(A,)`` to write into, in place (as a compiled loop does, so that
+            nothing is allocated or returned); ``None`` for a new array.
+
+    Returns:
+        ``p(.|s)``, shape ``(A,)``; ``None`` when written into ``out``.
+    """
+    p = np.empty(q_row.shape[0]) if out is None else out
+    z_max = q_row[0] / temperature
+    for i in range(1, q_row.shape[0]):
+        if q_row[i] / temperature > z_max:
+            z_max = q_row[i] / temperature
+    total = 0.0
+    for i in range(q_row.shape[0]):
+        p[i] = math.exp(q_row[i] / temperature - z_max)
+        total += p[i]
+    for i in range(q_row.shape[0]):
+        p[i] = p[i] / total
+    if out is None:
+        return p
+    return None
+
+
 def softmax(q_rows: np.ndarray, temperature: float) -> np.ndarray:
-    """Boltzmann distribution ``exp(Q/T) / sum exp(Q/T)`` over the last axis (Sec. 4.2.2).
+    """:func:`boltzmann_distribution` over the last axis (Sec. 4.2.2), e.g. a whole Q-table.
 
     Args:
         q_rows: Q-values, shape ``(..., A)``.
@@ -126,13 +173,12 @@ def softmax(q_rows: np.ndarray, temperature: float) -> np.ndarray:
     Returns:
         Probabilities of the same shape.
     """
-    z = np.asarray(q_rows, dtype=float) / temperature
-    z = z - z.max(axis=-1, keepdims=True)
-    # Scalar exp (the C library's), not numpy's vectorised one: the two may differ in the last
-    # bit on some processors, and the compiled learner's Boltzmann p_0 uses the scalar one, so
-    # this keeps fast == reference bit for bit.
-    e = np.fromiter((math.exp(x) for x in z.ravel()), dtype=float, count=z.size).reshape(z.shape)
-    return e / e.sum(axis=-1, keepdims=True)
+    q = np.asarray(q_rows, dtype=float)
+    p = np.empty(q.shape)
+    rows, p_rows = q.reshape(-1, q.shape[-1]), p.reshape(-1, q.shape[-1])
+    for i in range(rows.shape[0]):
+        boltzmann_distribution(rows[i], temperature, p_rows[i])
+    return p
 
 
 def _check_temperature(temperature: float) -> float:

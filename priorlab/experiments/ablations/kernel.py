@@ -20,14 +20,16 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from priorlab.ecm import adaptive, rivals
 from priorlab.experiments.gridworld.kernel import (
+    categorical,
     evaluate_point,
-    index_from_uniform,
     learn_and_replay,
-    mix_sources,
+    mixture_distribution,
     p0_row,
     select_action,
 )
+from priorlab.jit import compiled
 
 __all__ = [
     "METHOD_MIXTURE",
@@ -49,67 +51,13 @@ METHOD_ROLL_IN = 3
 #: :class:`priorlab.ecm.rivals.ProductMixture`.
 METHOD_PRODUCT = 4
 
-
-@njit(cache=True, nogil=True)
-def _normalise_by_max(w: np.ndarray) -> None:
-    """Divide every weight by the largest (``w / max_j w_j``)."""
-    top = w[0]
-    for j in range(1, w.shape[0]):
-        if w[j] > top:
-            top = w[j]
-    for j in range(w.shape[0]):
-        w[j] = w[j] / top
-
-
-@njit(cache=True, nogil=True)
-def adapt_weights(
-    local: np.ndarray,
-    quality: np.ndarray,
-    q_row: np.ndarray,
-    p_sources: np.ndarray,
-    eta: float,
-    eta_quality: float,
-    loss_scale: float,
-) -> None:
-    """Multiplicative-weights step of :meth:`priorlab.ecm.adaptive.AdaptiveMixture.observe`."""
-    n = q_row.shape[0]
-    best = q_row[0]
-    mean = 0.0
-    for i in range(n):
-        if q_row[i] > best:
-            best = q_row[i]
-        mean += q_row[i]
-    mean = mean / n
-    for j in range(local.shape[0]):
-        expected = 0.0
-        for a in range(n):
-            expected += p_sources[j, a] * q_row[a]
-        regret = min(1.0, max(0.0, (best - expected) / loss_scale))
-        worse = min(1.0, max(0.0, (mean - expected) / loss_scale))
-        local[j] = local[j] * (1.0 - eta * regret)
-        quality[j] = quality[j] * (1.0 - eta_quality * worse)
-    _normalise_by_max(local)
-    _normalise_by_max(quality)
-
-
-@njit(cache=True, nogil=True)
-def product_row(p_sources: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
-    """``prod_j p_j^{w_j}`` normalised, else ``p_0``: as ``ProductMixture.distribution``."""
-    n_actions = p_sources.shape[1]
-    for a in range(n_actions):
-        out[a] = 1.0
-        for j in range(weights.shape[0]):
-            if weights[j] > 0.0:
-                out[a] = out[a] * p_sources[j, a] ** weights[j]
-    total = 0.0
-    for a in range(n_actions):
-        total += out[a]
-    if total <= 0.0:
-        for a in range(n_actions):
-            out[a] = p_sources[0, a]
-    else:
-        for a in range(n_actions):
-            out[a] = out[a] / total
+# The rules' own functions, compiled from their source (priorlab.jit.compiled), not rewritten.
+normalise_by_max = compiled(adaptive.normalise_by_max)
+source_losses = compiled(adaptive.source_losses)
+adapt_weights = compiled(adaptive.adapt_weights, "ablations", normalise_by_max=normalise_by_max)
+adaptive_weights = compiled(adaptive.adaptive_weights)
+product_distribution = compiled(rivals.product_distribution)
+roll_in_steps = compiled(rivals.roll_in_steps)
 
 
 @njit(cache=True, nogil=True)
@@ -195,9 +143,10 @@ def run_rule(
     w_table = np.ones((rows, n_skills + 1))
     quality = np.ones(n_skills + 1)
     w_row = np.empty(n_skills + 1)
+    losses = np.empty((2, n_skills + 1))
     if method == METHOD_ADAPTIVE:
         prior = weights.copy()
-        _normalise_by_max(prior)
+        normalise_by_max(prior)
         for r in range(rows):
             for j in range(n_skills + 1):
                 w_table[r, j] = prior[j]
@@ -223,36 +172,36 @@ def run_rule(
         if ep_len == 0:
             h = 0
             psi_h = psi
-            horizon = (h0 * max(0, anneal - t)) // anneal
+            horizon = roll_in_steps(h0, anneal, t)
         p0_row(q[s], p0_kind, p0_epsilon, p_sources[0])
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]
         if method == METHOD_MIXTURE:
-            mix_sources(p_sources, weights, p_ecm)
+            mixture_distribution(weights, p_sources, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         elif method == METHOD_ADAPTIVE:
             row = s if per_state else 0
-            adapt_weights(w_table[row], quality, q[s], p_sources, eta, eta_quality, loss_scale)
-            for j in range(n_skills + 1):
-                w_row[j] = quality[j] * w_table[row, j]
-            mix_sources(p_sources, w_row, p_ecm)
+            source_losses(q[s], p_sources, loss_scale, losses)
+            adapt_weights(w_table[row], quality, losses[0], losses[1], eta, eta_quality)
+            adaptive_weights(w_table[row], quality, w_row)
+            mixture_distribution(w_row, p_sources, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         elif method == METHOD_POLICY_REUSE:
             if gen.random() < psi_h:
-                mix_sources(p_sources[1:], skill_w, p_ecm)
-                a = index_from_uniform(p_ecm, gen.random())
+                mixture_distribution(skill_w, p_sources[1:], p_ecm)
+                a = categorical(gen, p_ecm)
             else:
                 a = select_action(gen, p_sources[0], rule, epsilon)
             psi_h = psi_h * upsilon
         elif method == METHOD_ROLL_IN:
             if h < horizon:
-                mix_sources(p_sources[1:], skill_w, p_ecm)
-                a = index_from_uniform(p_ecm, gen.random())
+                mixture_distribution(skill_w, p_sources[1:], p_ecm)
+                a = categorical(gen, p_ecm)
             else:
                 a = select_action(gen, p_sources[0], rule, epsilon)
         else:
-            product_row(p_sources, weights, p_ecm)
+            product_distribution(weights, p_sources, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         h += 1
         ep_len = learn_and_replay(

@@ -30,8 +30,10 @@ import numpy as np
 from numba import njit
 
 from priorlab import sampling
+from priorlab.ecm import base, mixture
 from priorlab.jit import compiled
-from priorlab.learners.tabular import q_learning_target
+from priorlab.learners import tabular
+from priorlab.skills import gridworld as skills
 
 __all__ = [
     "P0_GREEDY",
@@ -53,122 +55,50 @@ __all__ = [
 P0_GREEDY = 0
 P0_EPSILON_GREEDY = 1
 P0_BOLTZMANN = 2
-#: Codes of the ECM's selection rule.
-RULE_SAMPLE = 0
-RULE_EPSILON_GREEDY = 1
+#: Codes of the ECM's selection rule (:data:`priorlab.ecm.mixture.RULE_SAMPLE`, ...).
+RULE_SAMPLE = mixture.RULE_SAMPLE
+RULE_EPSILON_GREEDY = mixture.RULE_EPSILON_GREEDY
 #: Codes of the early-stopping rule of a run.
 STOP_NEVER = 0
 STOP_OPTIMAL = 1
 STOP_CERTIFIED = 2
 
-
-#: Inverse-CDF sampling with one draw: the library's own
-#: :func:`priorlab.sampling.index_from_uniform`, compiled.
+# The library's formulas, compiled from their own source (priorlab.jit.compiled), not rewritten.
 index_from_uniform = compiled(sampling.index_from_uniform)
-
-#: The target of Eq. (1), the library's own :func:`priorlab.learners.tabular.q_learning_target`.
-_target = compiled(q_learning_target)
-
-
-@njit(cache=True, nogil=True)
-def uniform_argmax(gen: np.random.Generator, values: np.ndarray) -> int:
-    """Index of the largest value, ties by one draw: :func:`priorlab.sampling.uniform_argmax`."""
-    best = values[0]
-    for i in range(1, values.shape[0]):
-        if values[i] > best:
-            best = values[i]
-    n_ties = 0
-    first = 0
-    for i in range(values.shape[0]):
-        if values[i] == best:
-            if n_ties == 0:
-                first = i
-            n_ties += 1
-    if n_ties == 1:
-        return first
-    k = int(gen.random() * n_ties)
-    for i in range(values.shape[0]):
-        if values[i] == best:
-            if k == 0:
-                return i
-            k -= 1
-    return first
+categorical = compiled(sampling.categorical, "gridworld", index_from_uniform=index_from_uniform)
+uniform_argmax = compiled(sampling.uniform_argmax)
+greedy_distribution = compiled(tabular.greedy_distribution)
+epsilon_greedy_distribution = compiled(
+    tabular.epsilon_greedy_distribution, "gridworld", greedy_distribution=greedy_distribution
+)
+boltzmann_distribution = compiled(skills.boltzmann_distribution)
+mixture_distribution = compiled(base.mixture_distribution)
+select_action = compiled(
+    mixture.select_action, "gridworld", categorical=categorical, uniform_argmax=uniform_argmax
+)
+q_learning_target = compiled(tabular.q_learning_target)
+q_learning_update = compiled(
+    tabular.q_learning_update, "gridworld", q_learning_target=q_learning_target
+)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def p0_row(q_row: np.ndarray, kind: int, epsilon: float, out: np.ndarray) -> None:
-    """Write the learner's own distribution ``p_0(.|s)`` into ``out``.
+    """Write the learner's own distribution ``p_0(.|s)`` of code ``kind`` into ``out``.
 
-    ``epsilon`` is the epsilon of :data:`P0_EPSILON_GREEDY` or the temperature of
-    :data:`P0_BOLTZMANN` (exactly :func:`priorlab.skills.gridworld.softmax`).
+    Args:
+        q_row: ``Q(s, .)``.
+        kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
+        epsilon: The epsilon of :data:`P0_EPSILON_GREEDY`, or the temperature of
+            :data:`P0_BOLTZMANN`.
+        out: ``p_0(.|s)``, written.
     """
     if kind == P0_BOLTZMANN:
-        z_max = q_row[0] / epsilon
-        for i in range(1, q_row.shape[0]):
-            if q_row[i] / epsilon > z_max:
-                z_max = q_row[i] / epsilon
-        total = 0.0
-        for i in range(q_row.shape[0]):
-            out[i] = np.exp(q_row[i] / epsilon - z_max)
-            total += out[i]
-        for i in range(q_row.shape[0]):
-            out[i] = out[i] / total
-        return
-    best = q_row[0]
-    for i in range(1, q_row.shape[0]):
-        if q_row[i] > best:
-            best = q_row[i]
-    n_best = 0
-    for i in range(q_row.shape[0]):
-        if q_row[i] == best:
-            n_best += 1
-    n = q_row.shape[0]
-    for i in range(n):
-        g = 1.0 / n_best if q_row[i] == best else 0.0
-        if kind == P0_EPSILON_GREEDY:
-            out[i] = (1.0 - epsilon) * g + epsilon / n
-        else:
-            out[i] = g
-
-
-@njit(cache=True, nogil=True)
-def mix_sources(p_sources: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
-    """``p_ECM = w^T p / sum_j w_j`` (Sec. 4.2.1) into ``out``; ``p_sources[j]`` is ``p_j``."""
-    w_sum = 0.0
-    for j in range(weights.shape[0]):
-        w_sum += weights[j]
-    for a in range(p_sources.shape[1]):
-        acc = 0.0
-        for j in range(weights.shape[0]):
-            acc += weights[j] * p_sources[j, a]
-        out[a] = acc / w_sum
-
-
-@njit(cache=True, nogil=True)
-def select_action(gen: np.random.Generator, p_ecm: np.ndarray, rule: int, epsilon: float) -> int:
-    """The ECM's selection rule, exactly :meth:`priorlab.ecm.Mixture.select`."""
-    if rule == RULE_SAMPLE:
-        return index_from_uniform(p_ecm, gen.random())
-    if gen.random() < epsilon:
-        return int(gen.random() * p_ecm.shape[0])
-    return uniform_argmax(gen, p_ecm)
-
-
-@njit(cache=True, nogil=True)
-def q_update(
-    q: np.ndarray, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float, gamma: float
-) -> None:
-    """Eq. (1) in place, as :func:`priorlab.learners.tabular.q_learning_update` does it.
-
-    The target is the library's compiled ``q_learning_target``; ``max_a' Q(s', a')`` is taken
-    by a loop because numba's ``q[s_next].max()`` costs ten times more than the whole update
-    (compiling ``q_learning_update`` itself halved the kernel's speed). Tested equal.
-    """
-    m = q[s_next, 0]
-    for i in range(1, q.shape[1]):
-        if q[s_next, i] > m:
-            m = q[s_next, i]
-    q[s, a] = (1.0 - alpha) * q[s, a] + alpha * _target(r, m, terminal, gamma)
+        boltzmann_distribution(q_row, epsilon, out)
+    elif kind == P0_EPSILON_GREEDY:
+        out[:] = epsilon_greedy_distribution(q_row, epsilon)
+    else:
+        greedy_distribution(q_row, out)
 
 
 @njit(cache=True, nogil=True)
@@ -265,7 +195,7 @@ def learn_and_replay(
         The new episode length: 0 when the episode has just ended (restart at the start).
     """
     s2 = next_state[s, a]
-    q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
+    q_learning_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
     ep_s[ep_len] = s
     ep_a[ep_len] = a
     ep_len += 1
@@ -273,7 +203,9 @@ def learn_and_replay(
         for i in range(ep_len - 1, -1, -1):
             si = ep_s[i]
             ai = ep_a[i]
-            q_update(q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma)
+            q_learning_update(
+                q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma
+            )
         return 0
     return ep_len
 
@@ -390,7 +322,7 @@ def run_agent(
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]
-        mix_sources(p_sources, weights, p_ecm)
+        mixture_distribution(weights, p_sources, p_ecm)
         a = select_action(gen, p_ecm, rule, epsilon)
         ep_len = learn_and_replay(
             q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
