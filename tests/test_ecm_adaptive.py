@@ -5,8 +5,29 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from priorlab.ecm.adaptive import AdaptiveMixture, source_losses
+from priorlab.ecm.adaptive import (
+    AdaptiveMixture,
+    adapt_weights,
+    adaptive_weights,
+    normalise_by_max,
+    source_losses,
+)
 from priorlab.ecm.rivals import PolicyReuse, ProductMixture, RollIn
+from priorlab.jit import compiled
+
+# The rule's functions on both forms: the readable function and its compiled twin.
+FORMS = {"ids": ["readable", "compiled"]}
+_NORMALISE = compiled(normalise_by_max)
+LOSSES = pytest.mark.parametrize("losses", [source_losses, compiled(source_losses)], **FORMS)
+NORMALISE = pytest.mark.parametrize("normalise", [normalise_by_max, _NORMALISE], **FORMS)
+ADAPT = pytest.mark.parametrize(
+    "adapt",
+    [adapt_weights, compiled(adapt_weights, "test", normalise_by_max=_NORMALISE)],
+    **FORMS,
+)
+WEIGHTS = pytest.mark.parametrize(
+    "weights", [adaptive_weights, compiled(adaptive_weights)], **FORMS
+)
 
 FWD, CW, CCW = 0, 1, 2
 
@@ -39,13 +60,43 @@ def test_every_new_rule_yields_a_distribution(raw, q, h):
             assert dist.sum() == pytest.approx(1.0)
 
 
-def test_losses_by_hand():
+@LOSSES
+def test_losses_by_hand(losses):
     """Q = (-1, 0.5, 0.2), mean -0.1: FWD-always has regret 1 (1.5 clipped), worse 0.9."""
     q = np.array([-1.0, 0.5, 0.2])
     p = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.5, 0.5]])
-    regret, worse = source_losses(q, p)
+    regret, worse = losses(q, p, 1.0)
     np.testing.assert_allclose(regret, [0.0, 1.0, 0.15])
     np.testing.assert_allclose(worse, [0.0, 0.9, 0.0])
+    out = np.full((2, 3), np.nan)
+    assert losses(q, p, 2.0, out) is None  # written in place; a loss scale of 2 halves them
+    np.testing.assert_allclose(out, [[0.0, 0.75, 0.075], [0.0, 0.45, 0.0]])
+
+
+@NORMALISE
+def test_normalise_by_max_by_hand(normalise):
+    """(2, 4, 1) / 4 = (0.5, 1, 0.25), in place."""
+    w = np.array([2.0, 4.0, 1.0])
+    normalise(w)
+    np.testing.assert_array_equal(w, [0.5, 1.0, 0.25])
+
+
+@ADAPT
+def test_adapt_weights_by_hand(adapt):
+    """eta = 0.5, eta_quality = 0.25: l = (1, 1 - 0.5 * 0.4) = (1, 0.8); g = (1 - 0.25, 1) / 1."""
+    local, quality = np.ones(2), np.ones(2)
+    adapt(local, quality, np.array([0.0, 0.4]), np.array([1.0, 0.0]), 0.5, 0.25)
+    np.testing.assert_allclose(local, [1.0, 0.8])
+    np.testing.assert_allclose(quality, [0.75, 1.0])
+
+
+@WEIGHTS
+def test_adaptive_weights_by_hand(weights):
+    """w_j = g_j l_j(s): (0.5, 1) * (1, 0.8) = (0.5, 0.8)."""
+    np.testing.assert_allclose(weights(np.array([1.0, 0.8]), np.array([0.5, 1.0])), [0.5, 0.8])
+    out = np.empty(2)
+    assert weights(np.array([1.0, 0.8]), np.array([0.5, 1.0]), out) is None
+    np.testing.assert_allclose(out, [0.5, 0.8])
 
 
 def test_flat_q_charges_nobody():

@@ -2,9 +2,43 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
-from priorlab.ecm.base import check_source_distributions
+from priorlab.ecm.base import check_source_distributions, mixture_distribution
 from priorlab.ecm.mixture import Mixture, check_weights
+from priorlab.jit import compiled
+
+# p_ECM on both forms: the readable function and its compiled twin (priorlab.jit).
+_MIXTURE = compiled(mixture_distribution)
+MIXTURE = pytest.mark.parametrize(
+    "mix", [mixture_distribution, _MIXTURE], ids=["readable", "compiled"]
+)
+
+
+@MIXTURE
+def test_p_ecm_by_hand(mix):
+    """p_ECM = w^T p / sum w: w = (1, 3) on (1, 0), (0.5, 0.5) gives (0.625, 0.375)."""
+    p = np.array([[1.0, 0.0], [0.5, 0.5]])
+    np.testing.assert_allclose(mix(np.array([1.0, 3.0]), p), [0.625, 0.375])
+    three = np.array([[1 / 3, 1 / 3, 1 / 3], [1.0, 0.0, 0.0], [0.2, 0.3, 0.5]])
+    np.testing.assert_allclose(
+        mix(np.array([1.0, 1.0, 2.0]), three),
+        [(1 / 3 + 1 + 0.4) / 4, (1 / 3 + 0.6) / 4, (1 / 3 + 1.0) / 4],
+    )
+    out = np.full(2, np.nan)
+    assert mix(np.array([0.0, 1.0]), p, out) is None  # one-hot weights: the source itself
+    np.testing.assert_array_equal(out, p[1])
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(1, 6).flatmap(lambda n: arrays(float, (n, 4), elements=st.floats(0.0, 1.0))))
+def test_p_ecm_forms_agree_bit_for_bit(raw):
+    """The compiled twin sums in the same order as the readable form: the same bits."""
+    p = (raw + 1e-3) / (raw + 1e-3).sum(axis=1, keepdims=True)
+    w = raw[:, 0] + 0.5
+    np.testing.assert_array_equal(mixture_distribution(w, p), _MIXTURE(w, p))
 
 
 def test_mixture_formula_by_hand():

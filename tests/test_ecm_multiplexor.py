@@ -5,6 +5,20 @@ import pytest
 
 from priorlab.ecm import ECM, Mixture, Multiplexor
 from priorlab.ecm.multiplexor import active_source
+from priorlab.jit import compiled
+
+ACTIVE = pytest.mark.parametrize(
+    "active", [active_source, compiled(active_source)], ids=["readable", "compiled"]
+)
+
+
+@ACTIVE
+def test_switching_rule_by_hand(active):
+    """Periods (2, 3) from source 1: 1, 1, 1, 0, 0, ...; (1, 2, 3) from 2: 2, 2, 2, 0, 1, 1."""
+    two = np.array([2, 3], dtype=np.int64)
+    assert [active(t, two, 1) for t in range(7)] == [1, 1, 1, 0, 0, 1, 1]
+    three = np.array([1, 2, 3], dtype=np.int64)
+    assert [active(t, three, 2) for t in range(7)] == [2, 2, 2, 0, 1, 1, 2]
 
 
 def test_two_sources_prior_first():

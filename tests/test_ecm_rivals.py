@@ -3,10 +3,18 @@
 import numpy as np
 import pytest
 
-from priorlab.ecm.rivals import PolicyReuse, ProductMixture, RollIn, select_by_rule
+from priorlab.ecm.rivals import (
+    PolicyReuse,
+    ProductMixture,
+    RollIn,
+    product_distribution,
+    roll_in_steps,
+    select_by_rule,
+)
 from priorlab.envs.gridworld import GridWorld
 from priorlab.experiments import ablations as ab
 from priorlab.experiments.gridworld import GridConfig, Setup, optimal_values
+from priorlab.jit import compiled
 from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
 
 TINY = """
@@ -17,6 +25,11 @@ TINY = """
 ######
 """
 P = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])  # learner says FWD, the skill says CW
+FORMS = {"ids": ["readable", "compiled"]}
+PRODUCT = pytest.mark.parametrize(
+    "product", [product_distribution, compiled(product_distribution)], **FORMS
+)
+ROLL_IN = pytest.mark.parametrize("steps", [roll_in_steps, compiled(roll_in_steps)], **FORMS)
 
 
 class _Draws:
@@ -48,6 +61,23 @@ def test_roll_in_guides_the_first_h_steps_and_h_shrinks():
     ecm.begin_episode(50)
     actions = [ecm.select(_Draws([0.0]), P) for _ in range(4)]
     assert actions == [1, 1, 0, 0]
+
+
+@PRODUCT
+def test_product_distribution_by_hand(product):
+    """(0.5, 0.5, 0) x (0, 0.5, 0.5) -> (0, 1, 0); (0.5, 0.25, 0.25)^2 -> (4, 1, 1) / 6."""
+    p = np.array([[0.5, 0.5, 0.0], [0.0, 0.5, 0.5]])
+    np.testing.assert_allclose(product(np.array([1.0, 1.0]), p), [0.0, 1.0, 0.0])
+    np.testing.assert_array_equal(product(np.array([1.0, 1.0]), P), P[0])  # disjoint: p_0
+    out = np.empty(3)
+    assert product(np.array([2.0]), np.array([[0.5, 0.25, 0.25]]), out) is None
+    np.testing.assert_allclose(out, [4 / 6, 1 / 6, 1 / 6])
+
+
+@ROLL_IN
+def test_roll_in_steps_by_hand(steps):
+    """h = h0 (anneal - t) // anneal with h0 = 4, anneal = 100: 4, 2, 0, 0, 0."""
+    assert [steps(4, 100, t) for t in (0, 50, 99, 100, 500)] == [4, 2, 0, 0, 0]
 
 
 def test_product_rules_out_what_either_source_rules_out():

@@ -3,34 +3,84 @@
 import numpy as np
 import pytest
 
+from priorlab.jit import compiled
 from priorlab.learners.tabular import (
     QLearner,
     epsilon_greedy_distribution,
     greedy_distribution,
+    q_learning_target,
     q_learning_update,
 )
 
+# Each formula on both forms: the readable function and its compiled twin (priorlab.jit).
+_TARGET = compiled(q_learning_target)
+_UPDATE = compiled(q_learning_update, "test", q_learning_target=_TARGET)
+_GREEDY = compiled(greedy_distribution)
+_EPSILON_GREEDY = compiled(epsilon_greedy_distribution, "test", greedy_distribution=_GREEDY)
+FORMS = {"ids": ["readable", "compiled"]}
+TARGET = pytest.mark.parametrize("target", [q_learning_target, _TARGET], **FORMS)
+UPDATE = pytest.mark.parametrize("update", [q_learning_update, _UPDATE], **FORMS)
+GREEDY = pytest.mark.parametrize("greedy", [greedy_distribution, _GREEDY], **FORMS)
+EPSILON_GREEDY = pytest.mark.parametrize(
+    "epsilon_greedy", [epsilon_greedy_distribution, _EPSILON_GREEDY], **FORMS
+)
 
-def test_eq1_by_hand():
+
+@TARGET
+def test_eq1_target_by_hand(target):
+    """rho + gamma max Q(s~, .) = 1 + 0.9 * 4 = 4.6; on a terminal step the reward alone."""
+    assert target(1.0, 4.0, False, 0.9) == pytest.approx(4.6)
+    assert target(1.0, 4.0, True, 0.9) == 1.0
+
+
+@UPDATE
+def test_eq1_by_hand(update):
     """Q = (1 - 0.5) * 2 + 0.5 * (1 + 0.9 * max(3, 4)) = 1 + 0.5 * 4.6 = 3.3."""
     q = np.array([[2.0, 0.0], [3.0, 4.0]])
-    assert q_learning_update(q, 0, 0, 1.0, 1, False, alpha=0.5, gamma=0.9) == pytest.approx(3.3)
+    assert update(q, 0, 0, 1.0, 1, False, 0.5, 0.9) == pytest.approx(3.3)
     assert q[0, 0] == pytest.approx(3.3)
+    np.testing.assert_array_equal(q[1], [3.0, 4.0])  # only Q(s, a) moves
 
 
-def test_eq1_terminal_has_no_future():
-    """On a terminal transition the target is the reward alone."""
+@UPDATE
+def test_eq1_terminal_has_no_future(update):
+    """On a terminal transition the target is the reward alone: 0.5 * 2 + 0.5 * 1 = 1.5."""
     q = np.array([[2.0, 0.0], [3.0, 4.0]])
-    q_learning_update(q, 0, 0, 1.0, 1, True, alpha=0.5, gamma=0.9)
+    update(q, 0, 0, 1.0, 1, True, 0.5, 0.9)
     assert q[0, 0] == pytest.approx(1.5)
 
 
-def test_greedy_and_epsilon_greedy_distributions():
-    """Greedy splits evenly over ties; epsilon-greedy adds epsilon / A everywhere."""
-    np.testing.assert_allclose(greedy_distribution(np.array([1.0, 3.0, 3.0])), [0, 0.5, 0.5])
-    np.testing.assert_allclose(
-        epsilon_greedy_distribution(np.array([1.0, 3.0, 2.0]), 0.3), [0.1, 0.8, 0.1]
-    )
+@GREEDY
+def test_greedy_distribution_by_hand(greedy):
+    """Uniform over the tied best actions; with ``out`` written in place, nothing returned."""
+    np.testing.assert_array_equal(greedy(np.array([1.0, 3.0, 3.0])), [0.0, 0.5, 0.5])
+    out = np.full(3, np.nan)
+    assert greedy(np.array([2.0, 1.0, 0.0]), out) is None
+    np.testing.assert_array_equal(out, [1.0, 0.0, 0.0])
+
+
+@EPSILON_GREEDY
+def test_epsilon_greedy_distribution_by_hand(epsilon_greedy):
+    """(1 - eps) greedy + eps / A: eps = 0.3 on (1, 3, 2) gives (0.1, 0.8, 0.1)."""
+    np.testing.assert_allclose(epsilon_greedy(np.array([1.0, 3.0, 2.0]), 0.3), [0.1, 0.8, 0.1])
+    np.testing.assert_allclose(epsilon_greedy(np.array([5.0, 5.0]), 0.5), [0.5, 0.5])
+
+
+def test_both_forms_give_the_same_bits():
+    """The readable and the compiled form agree exactly on random rows (the kernels rely on it)."""
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        q = rng.integers(-2, 3, (3, 4)) * rng.random()
+        q_fast = q.copy()
+        args = (int(rng.integers(3)), int(rng.integers(4)), rng.random(), int(rng.integers(3)))
+        assert q_learning_update(q, *args, False, 0.7, 0.9) == _UPDATE(
+            q_fast, *args, False, 0.7, 0.9
+        )
+        np.testing.assert_array_equal(q, q_fast)
+        eps = rng.random()
+        np.testing.assert_array_equal(
+            epsilon_greedy_distribution(q[0], eps), _EPSILON_GREEDY(q[0], eps)
+        )
 
 
 def test_replay_goes_in_reverse_and_carries_the_reward_back():

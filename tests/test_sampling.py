@@ -1,18 +1,41 @@
-"""Tests of priorlab.sampling: inverse-CDF draws and uniform tie-breaking."""
+"""Tests of priorlab.sampling: inverse-CDF draws and uniform tie-breaking, on both forms."""
 
 import numpy as np
+import pytest
 
+from priorlab.jit import compiled
 from priorlab.sampling import categorical, index_from_uniform, uniform_argmax
 
+# Each function on both forms: the readable function and its compiled twin (priorlab.jit).
+_INDEX = compiled(index_from_uniform)
+FORMS = {"ids": ["readable", "compiled"]}
+INDEX = pytest.mark.parametrize("index", [index_from_uniform, _INDEX], **FORMS)
+CATEGORICAL = pytest.mark.parametrize(
+    "draw", [categorical, compiled(categorical, "test", index_from_uniform=_INDEX)], **FORMS
+)
+ARGMAX = pytest.mark.parametrize("argmax", [uniform_argmax, compiled(uniform_argmax)], **FORMS)
 
-def test_index_from_uniform_by_hand():
+
+@INDEX
+def test_index_from_uniform_by_hand(index):
     """p = (0.2, 0, 0.8): u < 0.2 -> 0, else 2; a zero-probability index is never drawn."""
     p = np.array([0.2, 0.0, 0.8])
-    assert index_from_uniform(p, 0.0) == 0
-    assert index_from_uniform(p, 0.1999) == 0
-    assert index_from_uniform(p, 0.2) == 2
-    assert index_from_uniform(p, 0.9999999999) == 2
-    assert index_from_uniform(np.array([0.5, 0.5, 0.0]), 1.0) == 1
+    assert index(p, 0.0) == 0
+    assert index(p, 0.1999) == 0
+    assert index(p, 0.2) == 2
+    assert index(p, 0.9999999999) == 2
+    assert index(np.array([0.5, 0.5, 0.0]), 1.0) == 1
+
+
+@CATEGORICAL
+def test_categorical_uses_one_draw(draw):
+    """One rng.random() per sample, read through the inverse CDF of p = (0.25, 0.5, 0.25)."""
+    p = np.array([0.25, 0.5, 0.25])
+    rng, twin = np.random.default_rng(4), np.random.default_rng(4)
+    for _ in range(20):
+        u = twin.random()
+        assert draw(rng, p) == (0 if u < 0.25 else 1 if u < 0.75 else 2)
+    assert rng.random() == twin.random()
 
 
 def test_categorical_frequencies():
@@ -23,13 +46,21 @@ def test_categorical_frequencies():
     np.testing.assert_allclose(np.bincount(draws, minlength=3) / draws.size, p, atol=0.015)
 
 
-def test_uniform_argmax_breaks_ties_uniformly_and_draws_only_on_ties():
-    """Ties are split evenly; a unique maximum consumes no random number."""
+@ARGMAX
+def test_uniform_argmax_by_hand(argmax):
+    """Ties (1, 2) of (1, 5, 5, 0): the int(u * 2)-th; a unique maximum consumes no draw."""
+    rng, twin = np.random.default_rng(1), np.random.default_rng(1)
+    values = np.array([1.0, 5.0, 5.0, 0.0])
+    for _ in range(20):
+        assert argmax(rng, values) == (1, 2)[int(twin.random() * 2)]
+    assert argmax(rng, np.array([0.0, 2.0, 1.0])) == 1
+    assert rng.random() == twin.random()
+
+
+def test_uniform_argmax_breaks_ties_uniformly():
+    """Ties are split evenly."""
     rng = np.random.default_rng(1)
     values = np.array([1.0, 5.0, 5.0, 0.0])
     picks = np.array([uniform_argmax(rng, values) for _ in range(10_000)])
     assert set(picks.tolist()) == {1, 2}
     assert abs((picks == 1).mean() - 0.5) < 0.02
-    a, b = np.random.default_rng(3), np.random.default_rng(3)
-    assert uniform_argmax(a, np.array([0.0, 2.0, 1.0])) == 1
-    assert a.random() == b.random()

@@ -9,8 +9,15 @@ import pytest
 
 from priorlab.envs.gridworld import GridWorld
 from priorlab.experiments.gridworld import GridConfig, kernel, learn_goal_homing, optimal_values
+from priorlab.jit import compiled
 from priorlab.skills import GoalHoming, ObstacleAvoidance, load_skill
-from priorlab.skills.gridworld import oa_rule, softmax
+from priorlab.skills.gridworld import boltzmann_distribution, oa_rule, softmax
+
+# Each formula on both forms: the readable function and its compiled twin (priorlab.jit).
+FORMS = {"ids": ["readable", "compiled"]}
+OA_RULE = pytest.mark.parametrize("rule", [oa_rule, compiled(oa_rule)], **FORMS)
+_BOLTZMANN = compiled(boltzmann_distribution)
+BOLTZMANN = pytest.mark.parametrize("boltzmann", [boltzmann_distribution, _BOLTZMANN], **FORMS)
 
 # occupied[k]: the neighbour k steps clockwise from the heading (0 ahead, 4 behind)
 FREE = [False] * 8
@@ -35,15 +42,38 @@ def occ(*blocked):
         ([True] * 8, [0.0, 0.5, 0.5]),  # boxed in: tie (our choice)
     ],
 )
-def test_oa_rule_on_hand_drawn_neighbourhoods(reading, expected):
+@OA_RULE
+def test_oa_rule_on_hand_drawn_neighbourhoods(rule, reading, expected):
     """FWD when free ahead, else turn toward the nearest free neighbour; ties 1/2 each."""
-    np.testing.assert_array_equal(oa_rule(reading), expected)
+    np.testing.assert_array_equal(rule(np.array(reading)), expected)
 
 
-def test_oa_rule_checks_its_input():
+@OA_RULE
+def test_oa_rule_checks_its_input(rule):
     """A reading that is not 8 values is refused."""
     with pytest.raises(ValueError, match="8 neighbour"):
-        oa_rule([False] * 7)
+        rule(np.array([False] * 7))
+    with pytest.raises(ValueError, match="8 neighbour"):
+        oa_rule([False] * 9)  # the readable form also takes a list
+
+
+@BOLTZMANN
+def test_boltzmann_row_by_hand(boltzmann):
+    """Q = (0, ln 2, 0), T = 1: exp(Q / T) = (1, 2, 1), p = (1/4, 1/2, 1/4); so too 2Q at T = 2."""
+    q = np.array([0.0, np.log(2.0), 0.0])
+    np.testing.assert_allclose(boltzmann(q, 1.0), [0.25, 0.5, 0.25])
+    out = np.empty(3)
+    assert boltzmann(2.0 * q, 2.0, out) is None  # only Q / T matters
+    np.testing.assert_allclose(out, [0.25, 0.5, 0.25])
+
+
+def test_boltzmann_forms_and_softmax_agree_bit_for_bit():
+    """The compiled row, the readable row and softmax over a table give the same bits."""
+    q = np.random.default_rng(0).normal(size=(50, 3))
+    table = softmax(q, 0.3)
+    for s in range(50):
+        np.testing.assert_array_equal(boltzmann_distribution(q[s], 0.3), table[s])
+        np.testing.assert_array_equal(_BOLTZMANN(q[s], 0.3), table[s])
 
 
 def test_oa_sensor_in_a_world():

@@ -95,19 +95,29 @@ def product_distribution(
 class EpisodicECM(ECM):
     """An ECM that hands each step either to a guide (the skills) or to the learner.
 
-    Which one acts may depend on the step within the episode. Subclasses set ``skill_weights``
-    (the guide is the skills' mixture), ``rule`` and ``epsilon`` (the learner's selection rule).
+    Which one acts may depend on the step within the episode.
+
+    Args:
+        skill_weights: Weights ``w_1..w_N`` of the skills in the guide policy (their mixture).
+        rule: The learner's selection rule on its own ``p_0``.
+        epsilon: Epsilon of the ``"epsilon_greedy"`` rule.
 
     Attributes:
         h: Actions selected since the episode began.
         episode_start: Learning step ``t`` at which the current episode began.
+
+    Raises:
+        ValueError: For bad weights or a bad rule.
     """
 
     h: int = 0
     episode_start: int = 0
-    skill_weights: np.ndarray
-    rule: str
-    epsilon: float
+
+    def __init__(self, skill_weights: Sequence[float] | np.ndarray, rule: str, epsilon: float):
+        self.skill_weights = check_weights(skill_weights)
+        self.n_sources = 1 + self.skill_weights.size
+        self.rule = rule
+        self.epsilon = check_rule(rule, epsilon)
 
     def begin_episode(self, t: int) -> None:
         """Start a new episode at learning step ``t``."""
@@ -154,15 +164,12 @@ class PolicyReuse(EpisodicECM):
         rule: str = "sample",
         epsilon: float = 0.1,
     ) -> None:
-        self.skill_weights = check_weights(skill_weights)
-        self.n_sources = 1 + self.skill_weights.size
+        super().__init__(skill_weights, rule, epsilon)
         for name, value in (("psi", psi), ("upsilon", upsilon)):
             if not 0.0 <= float(value) <= 1.0:
                 raise ValueError(f"{name} must lie in [0, 1]; got {value}")
         self.psi = float(psi)
         self.upsilon = float(upsilon)
-        self.rule = rule
-        self.epsilon = check_rule(rule, epsilon)
         self.psi_h = self.psi
 
     def begin_episode(self, t: int) -> None:
@@ -216,16 +223,13 @@ class RollIn(EpisodicECM):
         rule: str = "sample",
         epsilon: float = 0.1,
     ) -> None:
-        self.skill_weights = check_weights(skill_weights)
-        self.n_sources = 1 + self.skill_weights.size
+        super().__init__(skill_weights, rule, epsilon)
         if int(h0) < 0:
             raise ValueError(f"h0 must be >= 0; got {h0}")
         if int(anneal_steps) < 1:
             raise ValueError(f"anneal_steps must be >= 1; got {anneal_steps}")
         self.h0 = int(h0)
         self.anneal_steps = int(anneal_steps)
-        self.rule = rule
-        self.epsilon = check_rule(rule, epsilon)
         self.horizon = self.h0
 
     def guide_steps(self, t: int) -> int:

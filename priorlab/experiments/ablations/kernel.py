@@ -8,11 +8,15 @@ consume the run's generator in the same order, so for the same seed they agree b
 
 The loop is the grid-world experiment's (:func:`priorlab.experiments.gridworld.kernel.run_agent`:
 act, learn by Eq. (1), replay each episode in reverse, evaluate every ``eval_every`` steps) and is
-built from that kernel's ``@njit`` pieces (:func:`evaluate_point`, :func:`p0_row`,
-:func:`mix_sources`, :func:`select_action`, :func:`learn_and_replay`,
-:func:`index_from_uniform`), so only the choice of the action is written here. What is new:
-the ECM rule is a code (:data:`METHOD_MIXTURE`, ...), the initial Q-table is an array
-(Q-initialisation from a skill), and the reward array may carry a shaping term.
+built from that kernel's pieces (:func:`~priorlab.experiments.gridworld.kernel.run_buffers`,
+``evaluate_point``, ``p0_row``, ``learn_and_replay``, and its compiled ``mixture_distribution``,
+``select_action`` and ``categorical``). The rules' own formulas are the library's functions,
+compiled by :func:`priorlab.jit.compiled`: :func:`priorlab.ecm.adaptive.source_losses`,
+:func:`~priorlab.ecm.adaptive.adapt_weights`, :func:`~priorlab.ecm.adaptive.adaptive_weights`,
+:func:`~priorlab.ecm.adaptive.normalise_by_max`, :func:`priorlab.ecm.rivals.product_distribution`
+and :func:`~priorlab.ecm.rivals.roll_in_steps`. What is new here: the ECM rule is a code
+(:data:`METHOD_MIXTURE`, ...), the initial Q-table is an array (Q-initialisation from a skill),
+and the reward array may carry a shaping term.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from priorlab.experiments.gridworld.kernel import (
     learn_and_replay,
     mixture_distribution,
     p0_row,
+    run_buffers,
     select_action,
 )
 from priorlab.jit import compiled
@@ -99,9 +104,9 @@ def run_rule(
         q_init: Initial Q-table, shape ``(S, A)`` (copied).
         alpha: Step size of Eq. (1).
         gamma: Discount factor.
-        p0_kind: Code of the learner's own distribution (``_gridworld_kernel.P0_*``).
+        p0_kind: Code of the learner's own distribution (``gridworld.kernel.P0_*``).
         p0_epsilon: Epsilon of an epsilon-greedy ``p_0``.
-        rule: Selection-rule code (``_gridworld_kernel.RULE_*``).
+        rule: Selection-rule code (``gridworld.kernel.RULE_*``).
         epsilon: Epsilon of the epsilon-greedy rule.
         method: :data:`METHOD_MIXTURE`, :data:`METHOD_ADAPTIVE`, :data:`METHOD_POLICY_REUSE`,
             :data:`METHOD_ROLL_IN` or :data:`METHOD_PRODUCT`.
@@ -113,24 +118,18 @@ def run_rule(
         episode_cap: Step cap of a learning episode (0 for none).
         dist: Distance to G of every state.
         v_star: Optimal value of every state (for the certificate).
-        stop_rule: ``_gridworld_kernel.STOP_*``.
+        stop_rule: ``gridworld.kernel.STOP_*``.
 
     Returns:
         ``(eval_t, eval_steps, q, w, quality, steps_taken)``: as ``run_agent``, plus the adaptive
         rule's local weight table and quality factors at the end (ones for the other methods).
     """
-    n_states = next_state.shape[0]
-    n_actions = next_state.shape[1]
+    n_states, n_actions = next_state.shape
     n_skills = skills.shape[0]
     q = q_init.copy()
-    n_evals = budget // eval_every + 1
-    eval_t = np.zeros(n_evals, dtype=np.int64)
-    eval_steps = np.zeros(n_evals, dtype=np.int64)
-    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
-    ep_s = np.empty(ep_cap, dtype=np.int64)
-    ep_a = np.empty(ep_cap, dtype=np.int64)
-    p_sources = np.empty((n_skills + 1, n_actions))
-    p_ecm = np.empty(n_actions)
+    eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm = run_buffers(
+        budget, eval_every, episode_cap, n_skills + 1, n_actions
+    )
     eta = params[0]
     loss_scale = params[1]
     per_state = params[2] > 0.0
@@ -155,9 +154,7 @@ def run_rule(
     horizon = 0
     h = 0
     s = start
-    ep_len = 0
-    k = 0
-    t = 0
+    ep_len = k = t = 0
     while True:
         if t % eval_every == 0:
             eval_t[k] = t
@@ -193,7 +190,7 @@ def run_rule(
                 a = categorical(gen, p_ecm)
             else:
                 a = select_action(gen, p_sources[0], rule, epsilon)
-            psi_h = psi_h * upsilon
+            psi_h = psi_h * upsilon  # psi_h = psi upsilon^h, as PolicyReuse.select
         elif method == METHOD_ROLL_IN:
             if h < horizon:
                 mixture_distribution(skill_w, p_sources[1:], p_ecm)
@@ -205,7 +202,7 @@ def run_rule(
             a = select_action(gen, p_ecm, rule, epsilon)
         h += 1
         ep_len = learn_and_replay(
-            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
+            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_s.size
         )
         s = start if ep_len == 0 else next_state[s, a]
         t += 1

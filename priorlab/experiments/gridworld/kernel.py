@@ -6,22 +6,31 @@ This module is the fast form; the readable reference form is
 epsilon test, per tie broken), so for the same seed they give bit-for-bit the same results;
 ``tests/test_experiments_gridworld.py`` checks it.
 
-Every piece of the algorithm is one small ``@njit`` function named after the paper's concept,
-so a new ECM rule is a new code in :func:`mix_sources` / :func:`select_action` plus its branch:
+The formulas are not written here: each is the library's own function, compiled from its source
+by :func:`priorlab.jit.compiled` (its module-level twin here has the library function's name):
 
-* :func:`p0_row` -- the learner's own distribution ``p_0^t(.|s)`` (greedy with ties, or
-  epsilon-greedy), as :func:`priorlab.learners.tabular.greedy_distribution` /
-  :func:`~priorlab.learners.tabular.epsilon_greedy_distribution`;
-* :func:`mix_sources` -- ``p_ECM = w^T p / sum w`` (Sec. 4.2.1), as
-  :meth:`priorlab.ecm.ECM.distribution`;
-* :func:`select_action` -- the selection rules of :class:`priorlab.ecm.Mixture`;
-* :func:`q_update` -- Eq. (1) as :func:`priorlab.learners.tabular.q_learning_update`, its
-  target the library's own ``q_learning_target`` compiled (not rewritten);
-* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking, and
-  :func:`evaluate_point` -- one evaluation point with the early-stopping test;
+* Eq. (1): :func:`priorlab.learners.tabular.q_learning_update` and ``q_learning_target``;
+* the learner's own ``p_0^t(.|s)``: :func:`~priorlab.learners.tabular.greedy_distribution`,
+  :func:`~priorlab.learners.tabular.epsilon_greedy_distribution` and the Boltzmann row of
+  Sec. 4.2.2, :func:`priorlab.skills.gridworld.boltzmann_distribution`;
+* ``p_ECM = w^T p / sum w`` (Sec. 4.2.1): :func:`priorlab.ecm.base.mixture_distribution`;
+* both selection rules of Sec. 4.2.1: :func:`priorlab.ecm.mixture.select_action`;
+* the draws: :func:`priorlab.sampling.categorical`, :func:`~priorlab.sampling.uniform_argmax`.
+
+What is written here is the loop around them, in small ``@njit`` pieces:
+
+* :func:`p0_row` -- ``p_0^t(.|s)`` chosen by its code (:data:`P0_GREEDY`, ...);
+* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking,
+  :func:`greedy_is_optimal` -- the early-stopping test, and :func:`evaluate_point` -- both at
+  one evaluation point;
 * :func:`learn_and_replay` -- Eq. (1) on one step, and the reverse replay at an episode's end;
+* :func:`run_buffers` -- the working arrays of a run;
 * :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate. The
   ablations' kernel runs the same loop from the same pieces, with other ECM rules.
+
+The pieces called once per step are inlined (``inline="always"``) or are plain calls that
+return nothing: a compiled function that returns an array costs a reference count on every
+call, so the formulas write into preallocated rows (their ``out`` argument) instead.
 """
 
 from __future__ import annotations
@@ -236,6 +245,37 @@ def evaluate_point(
     return steps, stop
 
 
+@njit(cache=True, nogil=True, inline="always")
+def run_buffers(
+    budget: int, eval_every: int, episode_cap: int, n_sources: int, n_actions: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The working arrays of one run of ``budget`` learning steps.
+
+    Args:
+        budget: Learning steps in the run.
+        eval_every: Learning steps between evaluations (the first is at step 0).
+        episode_cap: Step cap of a learning episode (0 for none: the budget).
+        n_sources: Sources of the ECM (the learner's ``p_0`` and the skills).
+        n_actions: Actions.
+
+    Returns:
+        ``(eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm)``: room for the learning step and
+        the greedy policy's steps at every evaluation point, for the states and actions of one
+        episode (its length is the episode cap), for the sources' rows ``p_j(.|s)`` and for
+        ``p_ECM``.
+    """
+    n_evals = budget // eval_every + 1
+    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
+    return (
+        np.zeros(n_evals, dtype=np.int64),
+        np.zeros(n_evals, dtype=np.int64),
+        np.empty(ep_cap, dtype=np.int64),
+        np.empty(ep_cap, dtype=np.int64),
+        np.empty((n_sources, n_actions)),
+        np.empty(n_actions),
+    )
+
+
 @njit(cache=True, nogil=True)
 def run_agent(
     gen: np.random.Generator,
@@ -291,22 +331,14 @@ def run_agent(
         ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, the greedy
         policy's steps to G there, the final Q-table, and the learning steps taken.
     """
-    n_states = next_state.shape[0]
     n_actions = next_state.shape[1]
     n_skills = skills.shape[0]
-    q = np.full((n_states, n_actions), q0)
-    n_evals = budget // eval_every + 1
-    eval_t = np.zeros(n_evals, dtype=np.int64)
-    eval_steps = np.zeros(n_evals, dtype=np.int64)
-    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
-    ep_s = np.empty(ep_cap, dtype=np.int64)
-    ep_a = np.empty(ep_cap, dtype=np.int64)
-    p_sources = np.empty((n_skills + 1, n_actions))
-    p_ecm = np.empty(n_actions)
+    q = np.full(next_state.shape, q0)
+    eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm = run_buffers(
+        budget, eval_every, episode_cap, n_skills + 1, n_actions
+    )
     s = start
-    ep_len = 0
-    k = 0
-    t = 0
+    ep_len = k = t = 0
     while True:
         if t % eval_every == 0:
             eval_t[k] = t
@@ -325,7 +357,7 @@ def run_agent(
         mixture_distribution(weights, p_sources, p_ecm)
         a = select_action(gen, p_ecm, rule, epsilon)
         ep_len = learn_and_replay(
-            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
+            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_s.size
         )
         s = start if ep_len == 0 else next_state[s, a]
         t += 1
