@@ -31,12 +31,13 @@ SELECT = pytest.mark.parametrize("select", [select_action, _SELECT], ids=["reada
 
 @SELECT
 def test_sample_rule_by_hand(select):
-    """Sampling: one draw u, read through the inverse CDF of p = (0.2, 0.5, 0.3)."""
+    """Sampling is one categorical draw from p (by hand in test_sampling.py); epsilon is unused."""
     p = np.array([0.2, 0.5, 0.3])
     rng, twin = np.random.default_rng(5), np.random.default_rng(5)
-    for _ in range(20):
-        u = twin.random()
-        assert select(rng, p, RULE_SAMPLE, 0.3) == (0 if u < 0.2 else 1 if u < 0.7 else 2)
+    assert [select(rng, p, RULE_SAMPLE, 0.3) for _ in range(20)] == [
+        categorical(twin, p) for _ in range(20)
+    ]
+    assert select(np.random.default_rng(0), np.array([0.0, 1.0, 0.0]), RULE_SAMPLE, 1.0) == 1
 
 
 @SELECT
