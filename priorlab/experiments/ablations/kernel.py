@@ -8,11 +8,15 @@ consume the run's generator in the same order, so for the same seed they agree b
 
 The loop is the grid-world experiment's (:func:`priorlab.experiments.gridworld.kernel.run_agent`:
 act, learn by Eq. (1), replay each episode in reverse, evaluate every ``eval_every`` steps) and is
-built from that kernel's ``@njit`` pieces (:func:`evaluate_point`, :func:`p0_row`,
-:func:`mix_sources`, :func:`select_action`, :func:`learn_and_replay`,
-:func:`index_from_uniform`), so only the choice of the action is written here. What is new:
-the ECM rule is a code (:data:`METHOD_MIXTURE`, ...), the initial Q-table is an array
-(Q-initialisation from a skill), and the reward array may carry a shaping term.
+built from that kernel's pieces (:func:`~priorlab.experiments.gridworld.kernel.run_buffers`,
+``evaluate_point``, ``p0_row``, ``learn_and_replay``, and its compiled ``mixture_distribution``,
+``select_action`` and ``categorical``). The rules' own formulas are the library's functions,
+compiled by :func:`priorlab.jit.compiled`: :func:`priorlab.ecm.adaptive.source_losses`,
+:func:`~priorlab.ecm.adaptive.adapt_weights`, :func:`~priorlab.ecm.adaptive.adaptive_weights`,
+:func:`~priorlab.ecm.adaptive.normalise_by_max`, :func:`priorlab.ecm.rivals.product_distribution`
+and :func:`~priorlab.ecm.rivals.roll_in_steps`. What is new here: the ECM rule is a code
+(:data:`METHOD_MIXTURE`, ...), the initial Q-table is an array (Q-initialisation from a skill),
+and the reward array may carry a shaping term.
 """
 
 from __future__ import annotations
@@ -20,14 +24,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from priorlab.ecm import adaptive, rivals
 from priorlab.experiments.gridworld.kernel import (
+    categorical,
     evaluate_point,
-    index_from_uniform,
     learn_and_replay,
-    mix_sources,
+    mixture_distribution,
     p0_row,
+    run_buffers,
     select_action,
 )
+from priorlab.jit import compiled
 
 __all__ = [
     "METHOD_MIXTURE",
@@ -49,67 +56,13 @@ METHOD_ROLL_IN = 3
 #: :class:`priorlab.ecm.rivals.ProductMixture`.
 METHOD_PRODUCT = 4
 
-
-@njit(cache=True, nogil=True)
-def _normalise_by_max(w: np.ndarray) -> None:
-    """Divide every weight by the largest (``w / max_j w_j``)."""
-    top = w[0]
-    for j in range(1, w.shape[0]):
-        if w[j] > top:
-            top = w[j]
-    for j in range(w.shape[0]):
-        w[j] = w[j] / top
-
-
-@njit(cache=True, nogil=True)
-def adapt_weights(
-    local: np.ndarray,
-    quality: np.ndarray,
-    q_row: np.ndarray,
-    p_sources: np.ndarray,
-    eta: float,
-    eta_quality: float,
-    loss_scale: float,
-) -> None:
-    """Multiplicative-weights step of :meth:`priorlab.ecm.adaptive.AdaptiveMixture.observe`."""
-    n = q_row.shape[0]
-    best = q_row[0]
-    mean = 0.0
-    for i in range(n):
-        if q_row[i] > best:
-            best = q_row[i]
-        mean += q_row[i]
-    mean = mean / n
-    for j in range(local.shape[0]):
-        expected = 0.0
-        for a in range(n):
-            expected += p_sources[j, a] * q_row[a]
-        regret = min(1.0, max(0.0, (best - expected) / loss_scale))
-        worse = min(1.0, max(0.0, (mean - expected) / loss_scale))
-        local[j] = local[j] * (1.0 - eta * regret)
-        quality[j] = quality[j] * (1.0 - eta_quality * worse)
-    _normalise_by_max(local)
-    _normalise_by_max(quality)
-
-
-@njit(cache=True, nogil=True)
-def product_row(p_sources: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
-    """``prod_j p_j^{w_j}`` normalised, else ``p_0``: as ``ProductMixture.distribution``."""
-    n_actions = p_sources.shape[1]
-    for a in range(n_actions):
-        out[a] = 1.0
-        for j in range(weights.shape[0]):
-            if weights[j] > 0.0:
-                out[a] = out[a] * p_sources[j, a] ** weights[j]
-    total = 0.0
-    for a in range(n_actions):
-        total += out[a]
-    if total <= 0.0:
-        for a in range(n_actions):
-            out[a] = p_sources[0, a]
-    else:
-        for a in range(n_actions):
-            out[a] = out[a] / total
+# The rules' own functions, compiled from their source (priorlab.jit.compiled), not rewritten.
+normalise_by_max = compiled(adaptive.normalise_by_max)
+source_losses = compiled(adaptive.source_losses)
+adapt_weights = compiled(adaptive.adapt_weights, "ablations", normalise_by_max=normalise_by_max)
+adaptive_weights = compiled(adaptive.adaptive_weights)
+product_distribution = compiled(rivals.product_distribution)
+roll_in_steps = compiled(rivals.roll_in_steps)
 
 
 @njit(cache=True, nogil=True)
@@ -151,9 +104,9 @@ def run_rule(
         q_init: Initial Q-table, shape ``(S, A)`` (copied).
         alpha: Step size of Eq. (1).
         gamma: Discount factor.
-        p0_kind: Code of the learner's own distribution (``_gridworld_kernel.P0_*``).
+        p0_kind: Code of the learner's own distribution (``gridworld.kernel.P0_*``).
         p0_epsilon: Epsilon of an epsilon-greedy ``p_0``.
-        rule: Selection-rule code (``_gridworld_kernel.RULE_*``).
+        rule: Selection-rule code (``gridworld.kernel.RULE_*``).
         epsilon: Epsilon of the epsilon-greedy rule.
         method: :data:`METHOD_MIXTURE`, :data:`METHOD_ADAPTIVE`, :data:`METHOD_POLICY_REUSE`,
             :data:`METHOD_ROLL_IN` or :data:`METHOD_PRODUCT`.
@@ -165,24 +118,18 @@ def run_rule(
         episode_cap: Step cap of a learning episode (0 for none).
         dist: Distance to G of every state.
         v_star: Optimal value of every state (for the certificate).
-        stop_rule: ``_gridworld_kernel.STOP_*``.
+        stop_rule: ``gridworld.kernel.STOP_*``.
 
     Returns:
         ``(eval_t, eval_steps, q, w, quality, steps_taken)``: as ``run_agent``, plus the adaptive
         rule's local weight table and quality factors at the end (ones for the other methods).
     """
-    n_states = next_state.shape[0]
-    n_actions = next_state.shape[1]
+    n_states, n_actions = next_state.shape
     n_skills = skills.shape[0]
     q = q_init.copy()
-    n_evals = budget // eval_every + 1
-    eval_t = np.zeros(n_evals, dtype=np.int64)
-    eval_steps = np.zeros(n_evals, dtype=np.int64)
-    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
-    ep_s = np.empty(ep_cap, dtype=np.int64)
-    ep_a = np.empty(ep_cap, dtype=np.int64)
-    p_sources = np.empty((n_skills + 1, n_actions))
-    p_ecm = np.empty(n_actions)
+    eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm = run_buffers(
+        budget, eval_every, episode_cap, n_skills + 1, n_actions
+    )
     eta = params[0]
     loss_scale = params[1]
     per_state = params[2] > 0.0
@@ -195,9 +142,10 @@ def run_rule(
     w_table = np.ones((rows, n_skills + 1))
     quality = np.ones(n_skills + 1)
     w_row = np.empty(n_skills + 1)
+    losses = np.empty((2, n_skills + 1))
     if method == METHOD_ADAPTIVE:
         prior = weights.copy()
-        _normalise_by_max(prior)
+        normalise_by_max(prior)
         for r in range(rows):
             for j in range(n_skills + 1):
                 w_table[r, j] = prior[j]
@@ -206,9 +154,7 @@ def run_rule(
     horizon = 0
     h = 0
     s = start
-    ep_len = 0
-    k = 0
-    t = 0
+    ep_len = k = t = 0
     while True:
         if t % eval_every == 0:
             eval_t[k] = t
@@ -223,40 +169,40 @@ def run_rule(
         if ep_len == 0:
             h = 0
             psi_h = psi
-            horizon = (h0 * max(0, anneal - t)) // anneal
+            horizon = roll_in_steps(h0, anneal, t)
         p0_row(q[s], p0_kind, p0_epsilon, p_sources[0])
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]
         if method == METHOD_MIXTURE:
-            mix_sources(p_sources, weights, p_ecm)
+            mixture_distribution(weights, p_sources, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         elif method == METHOD_ADAPTIVE:
             row = s if per_state else 0
-            adapt_weights(w_table[row], quality, q[s], p_sources, eta, eta_quality, loss_scale)
-            for j in range(n_skills + 1):
-                w_row[j] = quality[j] * w_table[row, j]
-            mix_sources(p_sources, w_row, p_ecm)
+            source_losses(q[s], p_sources, loss_scale, losses)
+            adapt_weights(w_table[row], quality, losses[0], losses[1], eta, eta_quality)
+            adaptive_weights(w_table[row], quality, w_row)
+            mixture_distribution(w_row, p_sources, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         elif method == METHOD_POLICY_REUSE:
             if gen.random() < psi_h:
-                mix_sources(p_sources[1:], skill_w, p_ecm)
-                a = index_from_uniform(p_ecm, gen.random())
+                mixture_distribution(skill_w, p_sources[1:], p_ecm)
+                a = categorical(gen, p_ecm)
             else:
                 a = select_action(gen, p_sources[0], rule, epsilon)
-            psi_h = psi_h * upsilon
+            psi_h = psi_h * upsilon  # psi_h = psi upsilon^h, as PolicyReuse.select
         elif method == METHOD_ROLL_IN:
             if h < horizon:
-                mix_sources(p_sources[1:], skill_w, p_ecm)
-                a = index_from_uniform(p_ecm, gen.random())
+                mixture_distribution(skill_w, p_sources[1:], p_ecm)
+                a = categorical(gen, p_ecm)
             else:
                 a = select_action(gen, p_sources[0], rule, epsilon)
         else:
-            product_row(p_sources, weights, p_ecm)
+            product_distribution(weights, p_sources, p_ecm)
             a = select_action(gen, p_ecm, rule, epsilon)
         h += 1
         ep_len = learn_and_replay(
-            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
+            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_s.size
         )
         s = start if ep_len == 0 else next_state[s, a]
         t += 1

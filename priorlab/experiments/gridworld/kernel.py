@@ -6,22 +6,31 @@ This module is the fast form; the readable reference form is
 epsilon test, per tie broken), so for the same seed they give bit-for-bit the same results;
 ``tests/test_experiments_gridworld.py`` checks it.
 
-Every piece of the algorithm is one small ``@njit`` function named after the paper's concept,
-so a new ECM rule is a new code in :func:`mix_sources` / :func:`select_action` plus its branch:
+The formulas are not written here: each is the library's own function, compiled from its source
+by :func:`priorlab.jit.compiled` (its module-level twin here has the library function's name):
 
-* :func:`p0_row` -- the learner's own distribution ``p_0^t(.|s)`` (greedy with ties, or
-  epsilon-greedy), as :func:`priorlab.learners.tabular.greedy_distribution` /
-  :func:`~priorlab.learners.tabular.epsilon_greedy_distribution`;
-* :func:`mix_sources` -- ``p_ECM = w^T p / sum w`` (Sec. 4.2.1), as
-  :meth:`priorlab.ecm.ECM.distribution`;
-* :func:`select_action` -- the selection rules of :class:`priorlab.ecm.Mixture`;
-* :func:`q_update` -- Eq. (1) as :func:`priorlab.learners.tabular.q_learning_update`, its
-  target the library's own ``q_learning_target`` compiled (not rewritten);
-* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking, and
-  :func:`evaluate_point` -- one evaluation point with the early-stopping test;
+* Eq. (1): :func:`priorlab.learners.tabular.q_learning_update` and ``q_learning_target``;
+* the learner's own ``p_0^t(.|s)``: :func:`~priorlab.learners.tabular.greedy_distribution`,
+  :func:`~priorlab.learners.tabular.epsilon_greedy_distribution` and the Boltzmann row of
+  Sec. 4.2.2, :func:`priorlab.skills.gridworld.boltzmann_distribution`;
+* ``p_ECM = w^T p / sum w`` (Sec. 4.2.1): :func:`priorlab.ecm.base.mixture_distribution`;
+* both selection rules of Sec. 4.2.1: :func:`priorlab.ecm.mixture.select_action`;
+* the draws: :func:`priorlab.sampling.categorical`, :func:`~priorlab.sampling.uniform_argmax`.
+
+What is written here is the loop around them, in small ``@njit`` pieces:
+
+* :func:`p0_row` -- ``p_0^t(.|s)`` chosen by its code (:data:`P0_GREEDY`, ...);
+* :func:`evaluate_greedy` -- the evaluation run from S with random tie-breaking,
+  :func:`greedy_is_optimal` -- the early-stopping test, and :func:`evaluate_point` -- both at
+  one evaluation point;
 * :func:`learn_and_replay` -- Eq. (1) on one step, and the reverse replay at an episode's end;
+* :func:`run_buffers` -- the working arrays of a run;
 * :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate. The
   ablations' kernel runs the same loop from the same pieces, with other ECM rules.
+
+The pieces called once per step are inlined (``inline="always"``) or are plain calls that
+return nothing: a compiled function that returns an array costs a reference count on every
+call, so the formulas write into preallocated rows (their ``out`` argument) instead.
 """
 
 from __future__ import annotations
@@ -30,8 +39,10 @@ import numpy as np
 from numba import njit
 
 from priorlab import sampling
+from priorlab.ecm import base, mixture
 from priorlab.jit import compiled
-from priorlab.learners.tabular import q_learning_target
+from priorlab.learners import tabular
+from priorlab.skills import gridworld as skills
 
 __all__ = [
     "P0_GREEDY",
@@ -53,122 +64,50 @@ __all__ = [
 P0_GREEDY = 0
 P0_EPSILON_GREEDY = 1
 P0_BOLTZMANN = 2
-#: Codes of the ECM's selection rule.
-RULE_SAMPLE = 0
-RULE_EPSILON_GREEDY = 1
+#: Codes of the ECM's selection rule (:data:`priorlab.ecm.mixture.RULE_SAMPLE`, ...).
+RULE_SAMPLE = mixture.RULE_SAMPLE
+RULE_EPSILON_GREEDY = mixture.RULE_EPSILON_GREEDY
 #: Codes of the early-stopping rule of a run.
 STOP_NEVER = 0
 STOP_OPTIMAL = 1
 STOP_CERTIFIED = 2
 
-
-#: Inverse-CDF sampling with one draw: the library's own
-#: :func:`priorlab.sampling.index_from_uniform`, compiled.
+# The library's formulas, compiled from their own source (priorlab.jit.compiled), not rewritten.
 index_from_uniform = compiled(sampling.index_from_uniform)
-
-#: The target of Eq. (1), the library's own :func:`priorlab.learners.tabular.q_learning_target`.
-_target = compiled(q_learning_target)
-
-
-@njit(cache=True, nogil=True)
-def uniform_argmax(gen: np.random.Generator, values: np.ndarray) -> int:
-    """Index of the largest value, ties by one draw: :func:`priorlab.sampling.uniform_argmax`."""
-    best = values[0]
-    for i in range(1, values.shape[0]):
-        if values[i] > best:
-            best = values[i]
-    n_ties = 0
-    first = 0
-    for i in range(values.shape[0]):
-        if values[i] == best:
-            if n_ties == 0:
-                first = i
-            n_ties += 1
-    if n_ties == 1:
-        return first
-    k = int(gen.random() * n_ties)
-    for i in range(values.shape[0]):
-        if values[i] == best:
-            if k == 0:
-                return i
-            k -= 1
-    return first
+categorical = compiled(sampling.categorical, "gridworld", index_from_uniform=index_from_uniform)
+uniform_argmax = compiled(sampling.uniform_argmax)
+greedy_distribution = compiled(tabular.greedy_distribution)
+epsilon_greedy_distribution = compiled(
+    tabular.epsilon_greedy_distribution, "gridworld", greedy_distribution=greedy_distribution
+)
+boltzmann_distribution = compiled(skills.boltzmann_distribution)
+mixture_distribution = compiled(base.mixture_distribution)
+select_action = compiled(
+    mixture.select_action, "gridworld", categorical=categorical, uniform_argmax=uniform_argmax
+)
+q_learning_target = compiled(tabular.q_learning_target)
+q_learning_update = compiled(
+    tabular.q_learning_update, "gridworld", q_learning_target=q_learning_target
+)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def p0_row(q_row: np.ndarray, kind: int, epsilon: float, out: np.ndarray) -> None:
-    """Write the learner's own distribution ``p_0(.|s)`` into ``out``.
+    """Write the learner's own distribution ``p_0(.|s)`` of code ``kind`` into ``out``.
 
-    ``epsilon`` is the epsilon of :data:`P0_EPSILON_GREEDY` or the temperature of
-    :data:`P0_BOLTZMANN` (exactly :func:`priorlab.skills.gridworld.softmax`).
+    Args:
+        q_row: ``Q(s, .)``.
+        kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
+        epsilon: The epsilon of :data:`P0_EPSILON_GREEDY`, or the temperature of
+            :data:`P0_BOLTZMANN`.
+        out: ``p_0(.|s)``, written.
     """
     if kind == P0_BOLTZMANN:
-        z_max = q_row[0] / epsilon
-        for i in range(1, q_row.shape[0]):
-            if q_row[i] / epsilon > z_max:
-                z_max = q_row[i] / epsilon
-        total = 0.0
-        for i in range(q_row.shape[0]):
-            out[i] = np.exp(q_row[i] / epsilon - z_max)
-            total += out[i]
-        for i in range(q_row.shape[0]):
-            out[i] = out[i] / total
-        return
-    best = q_row[0]
-    for i in range(1, q_row.shape[0]):
-        if q_row[i] > best:
-            best = q_row[i]
-    n_best = 0
-    for i in range(q_row.shape[0]):
-        if q_row[i] == best:
-            n_best += 1
-    n = q_row.shape[0]
-    for i in range(n):
-        g = 1.0 / n_best if q_row[i] == best else 0.0
-        if kind == P0_EPSILON_GREEDY:
-            out[i] = (1.0 - epsilon) * g + epsilon / n
-        else:
-            out[i] = g
-
-
-@njit(cache=True, nogil=True)
-def mix_sources(p_sources: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
-    """``p_ECM = w^T p / sum_j w_j`` (Sec. 4.2.1) into ``out``; ``p_sources[j]`` is ``p_j``."""
-    w_sum = 0.0
-    for j in range(weights.shape[0]):
-        w_sum += weights[j]
-    for a in range(p_sources.shape[1]):
-        acc = 0.0
-        for j in range(weights.shape[0]):
-            acc += weights[j] * p_sources[j, a]
-        out[a] = acc / w_sum
-
-
-@njit(cache=True, nogil=True)
-def select_action(gen: np.random.Generator, p_ecm: np.ndarray, rule: int, epsilon: float) -> int:
-    """The ECM's selection rule, exactly :meth:`priorlab.ecm.Mixture.select`."""
-    if rule == RULE_SAMPLE:
-        return index_from_uniform(p_ecm, gen.random())
-    if gen.random() < epsilon:
-        return int(gen.random() * p_ecm.shape[0])
-    return uniform_argmax(gen, p_ecm)
-
-
-@njit(cache=True, nogil=True)
-def q_update(
-    q: np.ndarray, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float, gamma: float
-) -> None:
-    """Eq. (1) in place, as :func:`priorlab.learners.tabular.q_learning_update` does it.
-
-    The target is the library's compiled ``q_learning_target``; ``max_a' Q(s', a')`` is taken
-    by a loop because numba's ``q[s_next].max()`` costs ten times more than the whole update
-    (compiling ``q_learning_update`` itself halved the kernel's speed). Tested equal.
-    """
-    m = q[s_next, 0]
-    for i in range(1, q.shape[1]):
-        if q[s_next, i] > m:
-            m = q[s_next, i]
-    q[s, a] = (1.0 - alpha) * q[s, a] + alpha * _target(r, m, terminal, gamma)
+        boltzmann_distribution(q_row, epsilon, out)
+    elif kind == P0_EPSILON_GREEDY:
+        out[:] = epsilon_greedy_distribution(q_row, epsilon)
+    else:
+        greedy_distribution(q_row, out)
 
 
 @njit(cache=True, nogil=True)
@@ -265,7 +204,7 @@ def learn_and_replay(
         The new episode length: 0 when the episode has just ended (restart at the start).
     """
     s2 = next_state[s, a]
-    q_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
+    q_learning_update(q, s, a, reward[s, a], s2, terminal[s, a], alpha, gamma)
     ep_s[ep_len] = s
     ep_a[ep_len] = a
     ep_len += 1
@@ -273,7 +212,9 @@ def learn_and_replay(
         for i in range(ep_len - 1, -1, -1):
             si = ep_s[i]
             ai = ep_a[i]
-            q_update(q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma)
+            q_learning_update(
+                q, si, ai, reward[si, ai], next_state[si, ai], terminal[si, ai], alpha, gamma
+            )
         return 0
     return ep_len
 
@@ -302,6 +243,37 @@ def evaluate_point(
         q, next_state, terminal, dist, start, v_star, stop_rule == STOP_CERTIFIED
     )
     return steps, stop
+
+
+@njit(cache=True, nogil=True, inline="always")
+def run_buffers(
+    budget: int, eval_every: int, episode_cap: int, n_sources: int, n_actions: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The working arrays of one run of ``budget`` learning steps.
+
+    Args:
+        budget: Learning steps in the run.
+        eval_every: Learning steps between evaluations (the first is at step 0).
+        episode_cap: Step cap of a learning episode (0 for none: the budget).
+        n_sources: Sources of the ECM (the learner's ``p_0`` and the skills).
+        n_actions: Actions.
+
+    Returns:
+        ``(eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm)``: room for the learning step and
+        the greedy policy's steps at every evaluation point, for the states and actions of one
+        episode (its length is the episode cap), for the sources' rows ``p_j(.|s)`` and for
+        ``p_ECM``.
+    """
+    n_evals = budget // eval_every + 1
+    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
+    return (
+        np.zeros(n_evals, dtype=np.int64),
+        np.zeros(n_evals, dtype=np.int64),
+        np.empty(ep_cap, dtype=np.int64),
+        np.empty(ep_cap, dtype=np.int64),
+        np.empty((n_sources, n_actions)),
+        np.empty(n_actions),
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -359,22 +331,14 @@ def run_agent(
         ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, the greedy
         policy's steps to G there, the final Q-table, and the learning steps taken.
     """
-    n_states = next_state.shape[0]
     n_actions = next_state.shape[1]
     n_skills = skills.shape[0]
-    q = np.full((n_states, n_actions), q0)
-    n_evals = budget // eval_every + 1
-    eval_t = np.zeros(n_evals, dtype=np.int64)
-    eval_steps = np.zeros(n_evals, dtype=np.int64)
-    ep_cap = budget if episode_cap <= 0 else min(episode_cap, budget)
-    ep_s = np.empty(ep_cap, dtype=np.int64)
-    ep_a = np.empty(ep_cap, dtype=np.int64)
-    p_sources = np.empty((n_skills + 1, n_actions))
-    p_ecm = np.empty(n_actions)
+    q = np.full(next_state.shape, q0)
+    eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm = run_buffers(
+        budget, eval_every, episode_cap, n_skills + 1, n_actions
+    )
     s = start
-    ep_len = 0
-    k = 0
-    t = 0
+    ep_len = k = t = 0
     while True:
         if t % eval_every == 0:
             eval_t[k] = t
@@ -390,10 +354,10 @@ def run_agent(
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]
-        mix_sources(p_sources, weights, p_ecm)
+        mixture_distribution(weights, p_sources, p_ecm)
         a = select_action(gen, p_ecm, rule, epsilon)
         ep_len = learn_and_replay(
-            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_cap
+            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_s.size
         )
         s = start if ep_len == 0 else next_state[s, a]
         t += 1
