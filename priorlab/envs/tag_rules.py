@@ -19,7 +19,8 @@ from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
-from numba import njit
+
+from priorlab.jit import njit
 
 __all__ = [
     "TagConfig",

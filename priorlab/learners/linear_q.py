@@ -26,8 +26,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
+from priorlab.jit import njit
 from priorlab.learners.tabular import epsilon_greedy_distribution, q_learning_target
 from priorlab.sampling import categorical
 

@@ -13,8 +13,8 @@ import gymnasium
 import numpy as np
 import pandas as pd
 
-from priorlab.agent import ECMAgent, run_episodes
-from priorlab.ecm.adaptive import AdaptiveECMAgent, AdaptiveMixture
+from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
+from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.base import FunctionSkill
@@ -39,7 +39,7 @@ def cliff_walking_comparison(
     Three agents, each a :class:`~priorlab.learners.tabular.QLearner` with replay: the learner
     alone (``Mixture([1])``), the learner mixed 1:1 with the skill (``Mixture([1, 1])``, the
     paper's fixed weights), and the same with :class:`~priorlab.ecm.adaptive.AdaptiveMixture`
-    (:class:`~priorlab.ecm.adaptive.AdaptiveECMAgent`). Seed ``k`` of every agent uses
+    (:class:`~priorlab.agent.AdaptiveECMAgent`). Seed ``k`` of every agent uses
     ``default_rng(k)``; episodes are truncated at ``max_episode_steps``.
 
     Args:

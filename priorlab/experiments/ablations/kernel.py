@@ -22,7 +22,6 @@ and the reward array may carry a shaping term.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from priorlab.ecm import adaptive, rivals
 from priorlab.experiments.gridworld.kernel import (
@@ -34,7 +33,7 @@ from priorlab.experiments.gridworld.kernel import (
     run_buffers,
     select_action,
 )
-from priorlab.jit import compiled
+from priorlab.jit import compiled, njit
 
 __all__ = [
     "METHOD_MIXTURE",

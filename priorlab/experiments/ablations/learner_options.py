@@ -10,11 +10,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from priorlab.ecm.base import mixture_distribution
 from priorlab.experiments import gridworld as gw
+from priorlab.jit import compiled
 
 from .sweep import Condition
 
 __all__ = ["q_init_from_skill", "shaping_reward", "shaped_optimal_q"]
+
+
+#: p_ECM over whole tables: the library's formula, compiled (it mixes S x A numbers at once).
+_mixture_distribution = compiled(mixture_distribution)
 
 
 def _skills_mixture(setup: gw.Setup, condition: Condition) -> np.ndarray:
@@ -27,7 +33,8 @@ def _skills_mixture(setup: gw.Setup, condition: Condition) -> np.ndarray:
     w = np.asarray(condition.weights[1:], dtype=float)
     if not np.any(w > 0):
         w = np.ones_like(w)
-    return np.tensordot(w, tables, axes=1) / w.sum()
+    flat = np.ascontiguousarray(tables.reshape(len(tables), -1))
+    return _mixture_distribution(w, flat).reshape(tables.shape[1:])
 
 
 def q_init_from_skill(p_skill: np.ndarray, kappa: float) -> np.ndarray:

@@ -11,9 +11,8 @@ ratio and the inverse-CDF sampling are the library's own functions, compiled, no
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from priorlab.jit import compiled
+from priorlab.jit import compiled, njit
 from priorlab.learners.linear import (
     importance_ratio,
     linear_value,

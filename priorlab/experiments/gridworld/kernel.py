@@ -36,11 +36,10 @@ call, so the formulas write into preallocated rows (their ``out`` argument) inst
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from priorlab import sampling
 from priorlab.ecm import base, mixture
-from priorlab.jit import compiled
+from priorlab.jit import compiled, njit
 from priorlab.learners import tabular
 from priorlab.skills import gridworld as skills
 

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from priorlab.ecm.mixture import Mixture
+from priorlab.ecm.mixture import SELECTION_RULES, Mixture
 from priorlab.envs.finite import FiniteMDPEnv
 from priorlab.experiments.common import spawn_generators
 from priorlab.experiments.mdp import kernel
@@ -184,7 +184,7 @@ def run_q_learning(
         int(config.episode_steps),
         _sources(mdp.n_actions),
         ecm.weights,
-        ecm.rule,
+        SELECTION_RULES.index(ecm.rule),
         ecm.epsilon,
         float(config.epsilon),
         learner.alpha,

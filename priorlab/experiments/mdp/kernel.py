@@ -9,8 +9,8 @@ the same numbers bit for bit (tested). Each formula is the library's own functio
 :func:`priorlab.jit.compiled`, not rewritten: the learner's epsilon-greedy ``p_0``, the ECM's
 selection rule (Sec. 4.2.1), the environment's inverse-CDF sampling, the step size of
 :meth:`QLearner.step_size <priorlab.learners.tabular.QLearner.step_size>` and Eq. (1).
-``p_ECM = w^T p / sum_j w_j`` (Sec. 4.2.1) is the compiled one the grid-world kernel uses,
-:func:`priorlab.experiments.gridworld.kernel.mix_sources`.
+``p_ECM = w^T p / sum_j w_j`` (Sec. 4.2.1) is :func:`priorlab.ecm.base.mixture_distribution`
+and the selection rule :func:`priorlab.ecm.mixture.select_action`, both compiled.
 """
 
 from __future__ import annotations
@@ -18,12 +18,11 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
 
 from priorlab import sampling
-from priorlab.ecm.mixture import select_by_rule
-from priorlab.experiments.gridworld.kernel import mix_sources
-from priorlab.jit import compiled
+from priorlab.ecm.base import mixture_distribution
+from priorlab.ecm.mixture import select_action
+from priorlab.jit import compiled, njit
 from priorlab.learners.tabular import (
     QLearner,
     epsilon_greedy_distribution,
@@ -38,8 +37,9 @@ _index_from_uniform = compiled(sampling.index_from_uniform)
 _categorical = compiled(sampling.categorical, key="mdp", index_from_uniform=_index_from_uniform)
 _uniform_argmax = compiled(sampling.uniform_argmax)
 _select = compiled(
-    select_by_rule, key="mdp", categorical=_categorical, uniform_argmax=_uniform_argmax
+    select_action, key="mdp", categorical=_categorical, uniform_argmax=_uniform_argmax
 )
+_p_ecm = compiled(mixture_distribution)
 _greedy = compiled(greedy_distribution)
 _epsilon_greedy = compiled(epsilon_greedy_distribution, key="mdp", greedy_distribution=_greedy)
 _target = compiled(q_learning_target)
@@ -61,7 +61,7 @@ def learn(
     episode_steps: int,
     p_sources: np.ndarray,
     weights: np.ndarray,
-    rule: str,
+    rule: int,
     rule_epsilon: float,
     epsilon: float,
     alpha: float,
@@ -85,7 +85,8 @@ def learn(
         p_sources: The ECM's sources ``(n_sources, A)``; row 0, the learner's ``p_0``, is
             overwritten each step, the other rows are static controllers.
         weights: The ECM's weights on the sources.
-        rule: The ECM's selection rule (``"sample"`` or ``"epsilon_greedy"``).
+        rule: The ECM's selection rule by code (:data:`priorlab.ecm.mixture.RULE_SAMPLE` or
+            :data:`~priorlab.ecm.mixture.RULE_EPSILON_GREEDY`).
         rule_epsilon: The epsilon of the ECM's ``"epsilon_greedy"`` rule.
         epsilon: Exploration rate of the learner's epsilon-greedy ``p_0``.
         alpha: Step size of the first update of each pair.
@@ -106,7 +107,7 @@ def learn(
     k = 1
     for t in range(1, steps + 1):
         p_sources[0] = _epsilon_greedy(q[s], epsilon)
-        mix_sources(p_sources, weights, p_ecm)
+        _p_ecm(weights, p_sources, p_ecm)
         a = _select(rng, p_ecm, rule, rule_epsilon)
         s_next = _categorical(rng, P[s, a])
         t_episode += 1

@@ -15,7 +15,6 @@ rewritten.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from priorlab.ecm.multiplexor import active_source
 from priorlab.envs.tag import (
@@ -27,7 +26,7 @@ from priorlab.envs.tag import (
     sense,
     start_positions,
 )
-from priorlab.jit import compiled
+from priorlab.jit import compiled, njit
 from priorlab.learners.linear_q import q_values_jit, update_jit
 from priorlab.learners.tabular import epsilon_greedy_distribution, greedy_distribution
 from priorlab.sampling import index_from_uniform
