@@ -62,7 +62,7 @@ def source_losses(
     p_sources: np.ndarray,
     loss_scale: float = 1.0,
     out: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray] | None:
     """Both losses of each source in one state, under the learner's ``Q``, clipped to ``[0, 1]``.
 
     With ``E_j = sum_a p_j(a|s) Q(s,a)`` (summed over the actions in order, so that the compiled
@@ -149,7 +149,7 @@ def adapt_weights(
 
 def adaptive_weights(
     local: np.ndarray, quality: np.ndarray, out: np.ndarray | None = None
-) -> np.ndarray:
+) -> np.ndarray | None:
     """The mixture weights ``w_j = g_j l_j(s)`` of the adaptive ECM.
 
     Args:

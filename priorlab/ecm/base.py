@@ -16,7 +16,7 @@ __all__ = ["ECM", "check_source_distributions", "mixture_distribution"]
 
 def mixture_distribution(
     weights: np.ndarray, p_sources: np.ndarray, out: np.ndarray | None = None
-) -> np.ndarray:
+) -> np.ndarray | None:
     """The paper's mixing formula ``p_ECM(.|s) = w^T p / sum_j w_j`` (Sec. 4.2.1).
 
     The one place of the formula: every ECM's :meth:`ECM.distribution` (the multiplexor is the

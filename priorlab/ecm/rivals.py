@@ -60,7 +60,7 @@ def roll_in_steps(h0: int, anneal_steps: int, t: int) -> int:
 
 def product_distribution(
     weights: np.ndarray, p_sources: np.ndarray, out: np.ndarray | None = None
-) -> np.ndarray:
+) -> np.ndarray | None:
     """``p(a) ∝ prod_j p_j(a)^{w_j}``, normalised; ``p_0`` if the product vanishes everywhere.
 
     The combination of :class:`ProductMixture` (Griffith et al. 2013); a source with ``w_j = 0``

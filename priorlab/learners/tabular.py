@@ -82,7 +82,7 @@ def q_learning_update(
     return q[s, a]
 
 
-def greedy_distribution(q_row: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def greedy_distribution(q_row: np.ndarray, out: np.ndarray | None = None) -> np.ndarray | None:
     """The learner's greedy distribution: uniform over the actions of highest value.
 
     ``p(a|s) = 1 / n`` for each of the ``n`` actions tied at ``max_a' Q(s, a')``, else 0.

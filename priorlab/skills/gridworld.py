@@ -129,7 +129,7 @@ class ObstacleAvoidance(Skill):
 
 def boltzmann_distribution(
     q_row: np.ndarray, temperature: float, out: np.ndarray | None = None
-) -> np.ndarray:
+) -> np.ndarray | None:
     """The Boltzmann row of Sec. 4.2.2: ``p(a|s) = exp(Q(s,a)/T) / sum_a' exp(Q(s,a')/T)``.
 
     GH's distribution, and the learner's own Boltzmann ``p_0`` of the grid-world experiment.

@@ -104,7 +104,7 @@ def p0_row(q_row: np.ndarray, kind: int, epsilon: float, out: np.ndarray) -> Non
     """
     if kind == P0_BOLTZMANN:
         boltzmann_distribution(q_row, epsilon, out)
-    elif kind == P0_EPSILON_GREEDY:
+    elif kind == P0_EPSILON_GREEDY:  # the library's form returns a new row (no ``out``)
         out[:] = epsilon_greedy_distribution(q_row, epsilon)
     else:
         greedy_distribution(q_row, out)
