@@ -173,6 +173,9 @@ def compiled(func: Callable, key: str = "", **helpers: Callable) -> Callable:
     """
     if helpers:
         name = func.__name__
-        func = types.FunctionType(func.__code__, {**func.__globals__, **helpers}, name)
+        globals_ = {**func.__globals__, **helpers}
+        func = types.FunctionType(
+            func.__code__, globals_, name, func.__defaults__, func.__closure__
+        )
         func.__qualname__ = f"_{key}_kernel_{name}"
     return njit(nogil=True)(func)
