@@ -20,8 +20,9 @@ import pandas as pd
 
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.base import ECM
+from priorlab.ecm.mixture import Mixture
 from priorlab.learners.tabular import QLearner
-from priorlab.skills.base import Skill, check_distribution
+from priorlab.skills.base import Skill, check_distribution, check_skill_states
 
 __all__ = ["ECMAgent", "AdaptiveECMAgent", "run_episodes"]
 
@@ -33,24 +34,30 @@ class ECMAgent:
     Attributes:
         learner: The Q-learner (source 0 of the ECM).
         ecm: The Exploration Control Module; its ``n_sources`` must be ``1 + len(skills)``.
-        skills: Prior-knowledge sources 1..N; each is asked ``probabilities(observation)``.
+            Default (``None``): equal weights on the learner and every skill,
+            ``Mixture([1.0] * (1 + len(skills)))``; with no skills that is plain Q-learning.
+        skills: Prior-knowledge sources 1..N; each is asked ``probabilities(observation)``, and
+            one made for a world (``skill.n_states`` set) must have the learner's state count.
         epsilon: Exploration rate of the learner's own epsilon-greedy distribution ``p_0``.
         t: Learning steps taken so far (the ECM's clock).
     """
 
     learner: QLearner
-    ecm: ECM
+    ecm: ECM | None = None
     skills: Sequence[Skill] = ()
     epsilon: float = 0.0
     t: int = field(default=0)
 
     def __post_init__(self) -> None:
+        if self.ecm is None:
+            self.ecm = Mixture([1.0] * (1 + len(self.skills)))
         if self.ecm.n_sources != 1 + len(self.skills):
             raise ValueError(
                 f"the ECM has {self.ecm.n_sources} sources but the agent has 1 learner and "
                 f"{len(self.skills)} skills"
             )
         for skill in self.skills:
+            check_skill_states(skill, self.learner.n_states, "the learner")
             if skill.n_actions != self.learner.n_actions:
                 raise ValueError(
                     f"skill {skill.name!r} has {skill.n_actions} actions, the learner "

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
-from priorlab.ecm import AdaptiveMixture, Mixture
+from priorlab.ecm import AdaptiveMixture, Mixture, Multiplexor
 from priorlab.learners import QLearner
-from priorlab.skills import FunctionSkill
+from priorlab.skills import FunctionSkill, GoalHoming, TabularSkill, UniformSkill
 
 UP, RIGHT, DOWN, LEFT = range(4)
 
@@ -85,3 +85,35 @@ def test_adaptive_agent_runs_on_gymnasium_and_down_weights_a_cliff_diver():
     assert ecm.quality[1] < 0.5 * ecm.quality[0]
     with pytest.raises(ValueError, match="AdaptiveMixture"):
         AdaptiveECMAgent(QLearner(48, 4), object(), [])
+
+
+def test_every_ecm_works_in_the_agent_the_multiplexor_too():
+    """ECMAgent with a Multiplexor acts and learns (its select takes check like the others)."""
+    env = gymnasium.make("FrozenLake-v1")
+    agent = ECMAgent(QLearner(16, 4), Multiplexor(5), [UniformSkill(4)])
+    rows = run_episodes(env, agent, 3, np.random.default_rng(0))
+    assert len(rows) == 3 and agent.t == rows["learning_steps"].iloc[-1] > 0
+
+
+def test_plain_q_learning_needs_no_hand_built_mixture():
+    """Without an ECM the agent mixes the learner and its skills with equal weights."""
+    alone = ECMAgent(QLearner(16, 4))
+    assert alone.ecm.n_sources == 1 and alone.ecm.weights.tolist() == [1.0]
+    both = ECMAgent(QLearner(16, 4), skills=[UniformSkill(4)])
+    assert both.ecm.weights.tolist() == [1.0, 1.0]
+    rows = run_episodes(gymnasium.make("FrozenLake-v1"), alone, 2, np.random.default_rng(1))
+    assert len(rows) == 2
+
+
+def test_a_skill_made_for_another_world_is_refused():
+    """A 25x25 goal-homing table on a 10x10 learner is refused by name, before any step."""
+    small, large = 10 * 10 * 8, 25 * 25 * 8
+    skill = GoalHoming(np.zeros((large, 3)))
+    with pytest.raises(
+        ValueError, match=r"skill 'GH' is defined over 5000 states but the learner has 800"
+    ):
+        ECMAgent(QLearner(small, 3), Mixture([1.0, 1.0]), [skill])
+    table = TabularSkill(np.full((small + 1, 3), 1 / 3))
+    with pytest.raises(ValueError, match="defined over 801 states"):
+        ECMAgent(QLearner(small, 3), Mixture([1.0, 1.0]), [table])
+    ECMAgent(QLearner(large, 3), Mixture([1.0, 1.0]), [skill])  # the right size is accepted

@@ -318,3 +318,12 @@ def test_convergence_table_equals_convergence_step_run_by_run():
         assert np.isnan(row["convergence_step"]) if c is None else row["convergence_step"] == c
         assert row["steps_taken"] == g["t"].max()
     assert gw.convergence_table(results.iloc[:0]).empty
+
+
+def test_with_skill_refuses_a_skill_of_another_world(small):
+    """A skill tabulated for another world size cannot be added to this world's agents."""
+    from priorlab.skills import GoalHoming
+
+    other = GoalHoming(np.zeros((small.world.n_states + 8, 3)))
+    with pytest.raises(ValueError, match=r"defined over \d+ states but the \d+x\d+ world has"):
+        gw.with_skill(small, "GH-25", other)

@@ -45,6 +45,7 @@ class WallSeeking(Skill):
         self._oa = ObstacleAvoidance(world)
         self.world = world
         self.n_actions = 3
+        self.n_states = world.n_states
 
     def probabilities(self, state: int) -> np.ndarray:
         """``p(.|state)`` over (FWD, CW, CCW)."""

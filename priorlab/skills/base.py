@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "check_skill_states",
     "Skill",
     "FunctionSkill",
     "TabularSkill",
@@ -50,14 +51,18 @@ def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np
 class Skill:
     """Base class of skills: a controller given as ``p(a|s)``.
 
-    Subclasses set ``n_actions`` and implement :meth:`probabilities`.
+    Subclasses set ``n_actions`` and implement :meth:`probabilities`; a skill made for one world
+    (a table, a learned Q table, a world's sensor) also sets ``n_states``, so that it cannot be
+    used on a world of another size by mistake.
 
     Attributes:
         n_actions: Number of actions the skill chooses among.
+        n_states: Number of states the skill is defined over, or ``None`` if it takes any state.
         name: A short display name.
     """
 
     n_actions: int
+    n_states: int | None = None
     name: str = "skill"
 
     def probabilities(self, state: Any) -> np.ndarray:
@@ -137,6 +142,7 @@ class TabularSkill(Skill):
         arr.setflags(write=False)
         self.p = arr
         self.n_actions = arr.shape[1]
+        self.n_states = arr.shape[0]
         self.name = name
 
     def probabilities(self, state: Any) -> np.ndarray:
@@ -174,3 +180,22 @@ def tabulate(skill: Skill, states: Any) -> np.ndarray:
         The table, shape ``(len(states), n_actions)``.
     """
     return np.array([skill.probabilities(s) for s in states], dtype=float)
+
+
+def check_skill_states(skill: Skill, n_states: int, where: str) -> None:
+    """Refuse a skill made for a world with another number of states.
+
+    Args:
+        skill: The skill (``skill.n_states`` is ``None`` for one that takes any state).
+        n_states: The number of states of the world or learner it is used with.
+        where: What it is used with, for the message.
+
+    Raises:
+        ValueError: If the skill is defined over another number of states.
+    """
+    own = getattr(skill, "n_states", None)
+    if own is not None and int(own) != int(n_states):
+        raise ValueError(
+            f"skill {skill.name!r} is defined over {own} states but {where} has {n_states}: "
+            "it was made for another world (a 25x25 skill on a 10x10 world?)"
+        )

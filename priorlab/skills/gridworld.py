@@ -107,6 +107,7 @@ class ObstacleAvoidance(Skill):
             raise ValueError(f"world must be a GridWorld; got {type(world).__name__}")
         self.world = world
         self.n_actions = 3
+        self.n_states = world.n_states
 
     def sensor(self, state: int) -> np.ndarray:
         """The eight neighbour readings of ``state``, relative to its heading."""
@@ -231,6 +232,7 @@ class GoalHoming(Skill):
         self.temperature = _check_temperature(temperature)
         self.metadata = dict(metadata or {})
         self.n_actions = 3
+        self.n_states = arr.shape[0]
 
     def with_temperature(self, temperature: float) -> GoalHoming:
         """The same Q-table at another temperature."""

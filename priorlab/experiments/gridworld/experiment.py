@@ -26,7 +26,7 @@ from priorlab.experiments.common import map_in_threads, quiet, world_seeds
 from priorlab.experiments.gridworld import kernel
 from priorlab.experiments.gridworld.loop import Setup, optimal_values, run_fast, run_reference
 from priorlab.experiments.gridworld.sweep import AGENTS, AgentSpec, GridConfig, WorldSpec
-from priorlab.skills.base import Skill, check_distribution
+from priorlab.skills.base import Skill, check_distribution, check_skill_states
 from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
 
 
@@ -180,10 +180,12 @@ def with_skill(setup: Setup, name: str, skill: Skill) -> Setup:
         The new setup (``setup`` itself is unchanged).
 
     Raises:
-        ValueError: If the skill does not give a distribution over 3 actions in a free state
-            (the goal's states, never acted in, are skipped).
+        ValueError: If the skill was made for a world of another size, or does not give a
+            distribution over 3 actions in a free state (the goal's states, never acted in,
+            are skipped).
     """
     world = setup.world
+    check_skill_states(skill, world.n_states, f"the {world.width}x{world.height} world")
     table = np.full((world.n_states, 3), 1.0 / 3.0)
     for s in range(world.n_states):
         if world.model.free[s] and world.decode(s)[:2] != world.goal_cell:
