@@ -152,3 +152,12 @@ def test_truncation_and_renders():
     img.reset()
     frame = img.render()
     assert frame.shape == (4 * 12, 5 * 12, 3) and frame.dtype == np.uint8
+
+
+@pytest.mark.parametrize(
+    "name", ["../../../etc/passwd", "../maps/gridworld-10x10", "/etc/hostname", "", "nonsense", 3]
+)
+def test_map_name_is_a_shipped_name_never_a_path(name):
+    """A map name that is a path (or no map's name) is refused; nothing outside data/maps/ loads."""
+    with pytest.raises(ValueError, match="unknown map"):
+        GridWorld(map_name=name)

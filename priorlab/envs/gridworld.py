@@ -132,7 +132,10 @@ class GridWorld(gymnasium.Env):
         map_name: str | None = None,
     ) -> None:
         if map_text is None:
-            map_text = map_path(map_name or "gridworld-10x10").read_text(encoding="utf-8")
+            default = "gridworld-10x10"
+            map_text = map_path(default if map_name is None else map_name).read_text(
+                encoding="utf-8"
+            )
         elif map_name is not None:
             raise ValueError("give map_text or map_name, not both")
         self.blocked, self.start_cell, self.goal_cell = parse_map(map_text)

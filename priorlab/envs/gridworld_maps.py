@@ -119,10 +119,13 @@ def map_path(name: str) -> Path:
         The path of its file.
 
     Raises:
-        ValueError: If there is no such map.
+        ValueError: If there is no such map (a name is one of the shipped maps' names, never a
+            path: ``"../../x"`` cannot reach a file outside ``data/maps/``).
     """
-    path = data_dir() / "maps" / f"{name}.txt"
-    if not path.is_file():
-        known = sorted(p.stem for p in (data_dir() / "maps").glob("*.txt"))
-        raise ValueError(f"unknown map {name!r}; expected one of {known}")
-    return path
+    known = sorted(p.stem for p in (data_dir() / "maps").glob("*.txt"))
+    if not isinstance(name, str) or name not in known:
+        raise ValueError(
+            f"unknown map {name!r}; expected one of {known} (for a map file of your own, pass "
+            "its text as map_text)"
+        )
+    return data_dir() / "maps" / f"{name}.txt"
