@@ -206,9 +206,10 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument(
         "--sensitivity-seeds",
         type=int,
-        default=4,
+        default=None,
         metavar="N",
-        help="tag --sensitivity only: seeds per point of the grid (default: 4)",
+        help="tag --sensitivity only: seeds per point of the grid (default: the experiment's "
+        "SENSITIVITY_SEEDS, 4)",
     )
     nb = sub.add_parser(
         "run-notebooks",
@@ -343,7 +344,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         parser.error("--homing-map needs --map")
     if args.sensitivity and "tag" not in names:
         parser.error("--sensitivity applies to the tag experiment only")
-    if args.sensitivity_seeds < 1:
+    if args.sensitivity_seeds is not None and args.sensitivity_seeds < 1:
         parser.error(f"--sensitivity-seeds must be >= 1; got {args.sensitivity_seeds}")
     for flag, path in (("--map", args.map_file), ("--homing-map", args.homing_map_file)):
         problem = None if path is None else input_problem(path)
@@ -371,7 +372,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         with folder_lock(args.out):
             remove_stale_temporaries(args.out)
             _run(args, names, options, parser)
-    except ValueError as exc:  # the folder is held by another run
+    except ValueError as exc:  # the folder held by another run, or bad input found late
         parser.error(str(exc))
     except OSError as exc:  # a disk that fills up, a folder made read-only meanwhile
         parser.error(cannot_write(args.out, exc))
@@ -401,10 +402,14 @@ def _run(
             parser.error(f"{name}: {exc}")
         progress(f"{name}: done, written to {args.out / name}")
         if name == "tag" and args.sensitivity:
-            progress(f"tag sensitivity: starting ({args.sensitivity_seeds} seeds per point)")
             tag = load_experiment(name)
+            seeds = args.sensitivity_seeds or tag.SENSITIVITY_SEEDS
+            progress(f"tag sensitivity: starting ({seeds} seeds per point)")
             rows = tag.reproduce_sensitivity(
-                args.out, seeds=args.sensitivity_seeds, progress=progress
+                args.out,
+                seeds=seeds,
+                seed=tag.SENSITIVITY_BASE_SEED + options.seed,
+                progress=progress,
             )
             progress(f"tag sensitivity: done, written to {args.out / 'tag_sensitivity'}")
             print(tag.sensitivity_table(rows).round(3).to_string(index=False))

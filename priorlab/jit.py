@@ -154,28 +154,42 @@ def njit(func: Callable | None = None, **options: Any) -> Any:
     return decorate if func is None else decorate(func)
 
 
-def compiled(func: Callable, key: str = "", **helpers: Callable) -> Callable:
+#: Every twin made so far: a library function with the same helpers is compiled once per
+#: process, however many kernels call it.
+_TWINS: dict[tuple[Any, ...], Any] = {}
+
+
+def compiled(func: Callable, **helpers: Callable) -> Callable:
     """Compile a library function, its global helper functions swapped for compiled ones.
 
     Compiled code cannot call a plain Python function, so a function that calls a helper (say
     ``greedy_distribution``) is compiled as a copy of its code whose global name points at the
-    helper's compiled twin: the same source, the same arithmetic. The copy gets the qualified
-    name ``f"_{key}_kernel_{name}"``, so that its on-disk compilation cache is not mistaken
-    for that of another copy made with other helpers.
+    helper's compiled twin: the same source, the same arithmetic. The copy's qualified name
+    carries a digest of its helpers' names, so that its on-disk compilation cache is not
+    mistaken for that of a copy made with other helpers. The same function with the same
+    helpers gives the same twin (made once), so kernels share what they compile.
 
     Args:
         func: The library function (numba-compatible: arrays and scalars in, out).
-        key: A name for the caller (e.g. ``"gridworld"``), used only when ``helpers`` are given.
         **helpers: Global name -> compiled function to call instead.
 
     Returns:
         The compiled function (:func:`njit` with ``nogil=True``).
     """
+    key = (func, *sorted((name, id(helper)) for name, helper in helpers.items()))
+    if key in _TWINS:
+        return _TWINS[key]
     if helpers:
         name = func.__name__
+        described = ";".join(
+            f"{n}={getattr(h, 'py_func', h).__module__}.{getattr(h, 'py_func', h).__qualname__}"
+            for n, h in sorted(helpers.items())
+        )
+        tag = hashlib.sha256(described.encode()).hexdigest()[:10]
         globals_ = {**func.__globals__, **helpers}
         func = types.FunctionType(
             func.__code__, globals_, name, func.__defaults__, func.__closure__
         )
-        func.__qualname__ = f"_{key}_kernel_{name}"
-    return njit(nogil=True)(func)
+        func.__qualname__ = f"{name}_with_{tag}"
+    twin = _TWINS[key] = njit(nogil=True)(func)
+    return twin

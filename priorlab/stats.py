@@ -9,6 +9,7 @@ games, not how much the score varies from one learning run to the next; when sin
 range widely, only statistics over seeds say whether another run would tell the same story.
 
 * :func:`t_interval`: mean over seeds with its Student-t interval;
+* :func:`t_statistic`: the paired t statistic of per-seed differences;
 * :func:`sign_test`: exact one-sided sign test of paired differences (how often method B
   beats method A, against a fair coin);
 * :func:`paired_permutation_test`: one-sided sign-flip permutation test of the mean paired
@@ -40,6 +41,7 @@ __all__ = [
     "t_cdf",
     "t_quantile",
     "t_interval",
+    "t_statistic",
     "sign_test",
     "paired_permutation_test",
 ]
@@ -164,6 +166,23 @@ def t_interval(
     mean = float(v.mean())
     half = t_quantile(0.5 + level / 2.0, v.size - 1) * float(v.std(ddof=1)) / math.sqrt(v.size)
     return mean, mean - half, mean + half
+
+
+def t_statistic(differences: Sequence[float] | np.ndarray) -> float | None:
+    """The paired t statistic of per-seed differences: ``mean / (sd / sqrt(n))``.
+
+    Args:
+        differences: One paired difference per seed (at least 2).
+
+    Returns:
+        The statistic, or ``None`` when every difference is the same (``sd = 0``).
+
+    Raises:
+        ValueError: If fewer than 2 finite values.
+    """
+    d = _values(differences, "differences", 2)
+    sd = float(d.std(ddof=1))
+    return float(d.mean() / (sd / math.sqrt(d.size))) if sd > 0 else None
 
 
 def sign_test(differences: Sequence[float] | np.ndarray) -> float:

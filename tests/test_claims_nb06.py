@@ -13,6 +13,7 @@ import pytest
 
 from priorlab.envs.gridworld import ORIENTATIONS
 from priorlab.exercises import nb06 as check
+from priorlab.exercises.nb06 import bad_advice, cliff_walking
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 
@@ -266,7 +267,7 @@ def test_epsilon_greedy_strike_probability_at_state_a():
     givens = check.adaptive_step_givens()
     p = np.array(givens["p"])
     fixed = Mixture(givens["fixed_weights"]).distribution(p)
-    adaptive = check._adaptive_after_step(givens).distribution(p)
+    adaptive = bad_advice._adaptive_after_step(givens).distribution(p)
     assert CONFIG.rule == "epsilon_greedy" and CONFIG.epsilon == 0.5
     assert int(np.argmax(fixed)) == 0 and int(np.argmax(adaptive)) == 2  # FWD, then CCW
     before = selection_probabilities(fixed, CONFIG.rule, CONFIG.epsilon)[0]
@@ -369,7 +370,7 @@ def test_the_shaped_optimum_is_the_shortest_path_where_it_should_be(runs):
 def cliff():
     """The notebook's runs: ``{(skill, agent): (mean first 10, mean last 40, worst last 40)}``."""
     out = {}
-    for skill, fn in (("safe", check._safe_path), ("edge", check._edge_path)):
+    for skill, fn in (("safe", cliff_walking._safe_path), ("edge", cliff_walking._edge_path)):
         frame = ab.cliff_walking_comparison(fn, episodes=100, seeds=4)
         for agent, g in frame.groupby("agent"):
             late = g.loc[g["episode"] >= 60, "return"]
@@ -483,15 +484,17 @@ def test_censored_medians_are_exact_above_half_and_bounds_below():
 
 def test_cliff_walking_agents_run_alone_as_in_company():
     """An agent's rows do not depend on which other agents run; an unknown agent is refused."""
-    full = ab.cliff_walking_comparison(check._edge_path, episodes=5, seeds=2)
+    full = ab.cliff_walking_comparison(cliff_walking._edge_path, episodes=5, seeds=2)
     alone = ab.cliff_walking_comparison(
-        check._edge_path, episodes=5, seeds=2, agents=("fixed 1:1",)
+        cliff_walking._edge_path, episodes=5, seeds=2, agents=("fixed 1:1",)
     )
     pd.testing.assert_frame_equal(
         full[full["agent"] == "fixed 1:1"].reset_index(drop=True), alone.reset_index(drop=True)
     )
     with pytest.raises(ValueError, match="agents"):
-        ab.cliff_walking_comparison(check._edge_path, episodes=5, seeds=1, agents=("greedy",))
+        ab.cliff_walking_comparison(
+            cliff_walking._edge_path, episodes=5, seeds=1, agents=("greedy",)
+        )
 
 
 def test_cliff_walking_learner_settings_are_the_ones_the_text_states():

@@ -122,8 +122,10 @@ def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch, capsys
     calls = []
     fake = types.SimpleNamespace(
         reproduce=lambda out, options, progress: calls.append(("reproduce", out)) or {},
-        reproduce_sensitivity=lambda out, seeds, progress: (
-            calls.append(("grid", out, seeds)) or "rows"
+        SENSITIVITY_SEEDS=4,
+        SENSITIVITY_BASE_SEED=1000,
+        reproduce_sensitivity=lambda out, seeds, seed, progress: (
+            calls.append(("grid", out, seeds, seed)) or "rows"
         ),
         sensitivity_table=lambda rows: pd.DataFrame({"defender_speed": [0.5], "rows": [rows]}),
     )
@@ -131,7 +133,10 @@ def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch, capsys
     monkeypatch.setattr("priorlab.report.write_report", lambda out: out / "report.md")
     args = ["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "2", "--out", str(tmp_path)]
     assert main(args) == 0
-    assert calls == [("reproduce", tmp_path), ("grid", tmp_path, 2)]
+    assert calls == [("reproduce", tmp_path), ("grid", tmp_path, 2, 1000)]
+    calls.clear()
+    assert main(["reproduce", "tag", "--sensitivity", "--seed", "3", "--out", str(tmp_path)]) == 0
+    assert calls == [("reproduce", tmp_path), ("grid", tmp_path, 4, 1003)]
     assert "defender_speed" in capsys.readouterr().out
 
 

@@ -22,7 +22,7 @@ LOSSES = pytest.mark.parametrize("losses", [source_losses, compiled(source_losse
 NORMALISE = pytest.mark.parametrize("normalise", [normalise_by_max, _NORMALISE], **FORMS)
 ADAPT = pytest.mark.parametrize(
     "adapt",
-    [adapt_weights, compiled(adapt_weights, "test", normalise_by_max=_NORMALISE)],
+    [adapt_weights, compiled(adapt_weights, normalise_by_max=_NORMALISE)],
     **FORMS,
 )
 WEIGHTS = pytest.mark.parametrize(

@@ -22,10 +22,8 @@ from priorlab.sampling import categorical, index_from_uniform, uniform_argmax
 N_ACTIONS = 3
 
 # Both selection rules on both forms: the readable function and its compiled twin.
-_CATEGORICAL = compiled(categorical, "test", index_from_uniform=compiled(index_from_uniform))
-_SELECT = compiled(
-    select_action, "test", categorical=_CATEGORICAL, uniform_argmax=compiled(uniform_argmax)
-)
+_CATEGORICAL = compiled(categorical, index_from_uniform=compiled(index_from_uniform))
+_SELECT = compiled(select_action, categorical=_CATEGORICAL, uniform_argmax=compiled(uniform_argmax))
 SELECT = pytest.mark.parametrize("select", [select_action, _SELECT], ids=["readable", "compiled"])
 
 

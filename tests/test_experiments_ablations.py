@@ -23,18 +23,43 @@ def prepared():
 
 
 NEW_RULES = [c for c in ab.CONDITIONS if not c.is_paper_mixture]
+assert NEW_RULES and len(NEW_RULES) < len(ab.CONDITIONS)  # the paper's conditions are covered too
+
+#: Every kind of ``p_0`` under both selection rules: each form must follow the config.
+P0_CONFIGS = {
+    "default": gw.GridConfig(),
+    "boltzmann-sample": gw.GridConfig(p0="boltzmann", p0_temperature=0.3, rule="sample"),
+    "boltzmann": gw.GridConfig(p0="boltzmann", p0_temperature=0.3),
+    "epsilon-greedy-sample": gw.GridConfig(p0="epsilon_greedy", p0_epsilon=0.2, rule="sample"),
+}
 
 
-@pytest.mark.parametrize("cond", NEW_RULES, ids=[c.name for c in NEW_RULES])
-def test_fast_equals_reference_for_every_new_rule(prepared, cond):
-    """Same seed, same evaluations, same Q-table, bit for bit."""
+@pytest.mark.parametrize("config", P0_CONFIGS.values(), ids=P0_CONFIGS)
+@pytest.mark.parametrize("cond", ab.CONDITIONS, ids=[c.name for c in ab.CONDITIONS])
+def test_fast_equals_reference_for_every_condition(prepared, cond, config):
+    """Same seed, same evaluations, same Q-table, bit for bit, for every condition and p_0."""
     setup, seeds = prepared
-    config = gw.GridConfig()
     fast = ab.run_fast(setup, cond, config, np.random.default_rng(seeds[1]), 2500)
     ref = ab.run_reference(setup, cond, config, np.random.default_rng(seeds[1]), 2500)
     for f, r in zip(fast[:3], ref[:3], strict=True):
         np.testing.assert_array_equal(f, r)
     assert fast[3] == ref[3]
+
+
+def test_boltzmann_p0_is_used_by_both_forms(prepared):
+    """A Boltzmann p_0 changes the runs of the paper's mixture and the new rules alike.
+
+    Both forms once read it as a greedy ``p_0`` in the new rules (and agreed, wrongly).
+    """
+    setup, seeds = prepared
+    by_name = {c.name: c for c in ab.CONDITIONS}
+    hot = P0_CONFIGS["boltzmann-sample"]
+    greedy = gw.GridConfig(rule="sample")
+    for name in ("TRA", "ADAPT:OA+GH", "PRODUCT"):
+        for run in (ab.run_fast, ab.run_reference):
+            a = run(setup, by_name[name], hot, np.random.default_rng(seeds[0]), 2500)
+            b = run(setup, by_name[name], greedy, np.random.default_rng(seeds[0]), 2500)
+            assert not np.array_equal(a[2], b[2]), (name, run.__name__)
 
 
 def test_sample_rule_fast_equals_reference(prepared):
@@ -171,3 +196,44 @@ def test_sweeps_label_their_rows_and_the_cached_rules_repeat_the_runs():
     rules = ab.rule_comparison(tiny, ab.PAPER_CONDITIONS[:1])
     assert list(rules["rule"]) == list(ab.RULES)
     pd.testing.assert_frame_equal(ab.rule_comparison_cached(tiny, ab.PAPER_CONDITIONS[:1]), rules)
+
+
+def test_with_gh_temperature_is_the_setup_learned_at_that_temperature(prepared):
+    """Re-tabulating GH, AVOID and GH-WRONG at T gives prepare_world's tables at T exactly."""
+    setup, _ = prepared
+    before = {name: table.copy() for name, table in setup.tables.items()}
+    for temp in (0.1, 0.3):
+        learned, _ = ab.prepare_world(SMALL, gw.GridConfig(gh_temperature=temp), 0, 0)
+        swapped = ab.with_gh_temperature(setup, temp)
+        assert swapped.tables.keys() == learned.tables.keys()
+        for name, table in learned.tables.items():
+            np.testing.assert_array_equal(swapped.tables[name], table)
+            want = learned.skills[name].table()
+            np.testing.assert_array_equal(swapped.skills[name].table(), want)
+        assert swapped.skills["GH-WRONG"].name == "GH-WRONG"
+        assert swapped.skills["AVOID"].name == "AVOID"
+    for name, table in before.items():  # the setup it was given is unchanged
+        np.testing.assert_array_equal(setup.tables[name], table)
+
+
+def test_temperature_sweep_repeats_the_runs_learned_at_each_temperature():
+    """The sweep's rows are run_conditions' with goal homing learned at each temperature."""
+    cond = ab.PAPER_CONDITIONS[2]
+    temps = (0.1, 1.0)
+    table = ab.temperature_sweep(SMALL, temps, (cond,))
+    for temp in temps:
+        results, _ = ab.run_conditions([SMALL], (cond,), gw.GridConfig(gh_temperature=temp))
+        expected = ab.convergence(results).assign(temperature=temp)
+        got = table[table["temperature"] == temp].reset_index(drop=True)
+        pd.testing.assert_frame_equal(got, expected, check_exact=True)
+
+
+def test_run_conditions_hands_out_copies_of_the_learned_setup():
+    """Changing the setups run_conditions returns changes neither the memo nor the next runs."""
+    conds = ab.PAPER_CONDITIONS[2:3]
+    first, setups = ab.run_conditions([SMALL], conds)
+    setups[SMALL.key].tables["GH"][:] = 0.0
+    setups[SMALL.key].skills.clear()
+    again, setups_again = ab.run_conditions([SMALL], conds)
+    pd.testing.assert_frame_equal(again, first, check_exact=True)
+    assert setups_again[SMALL.key].tables["GH"].any()

@@ -16,7 +16,6 @@ from priorlab.experiments import divergence as dv
 from priorlab.experiments.divergence import kernel
 from priorlab.learners.linear import (
     run_off_policy_td,
-    run_off_policy_td_batch,
     semi_gradient_td_update,
     td_error,
 )
@@ -117,22 +116,27 @@ def test_run_baird_td_checks_at_the_door():
         dv.run_baird_td(rng, [0.0], gamma=1.0)
 
 
-def test_sweep_equals_the_vectorised_batch_form():
-    """The sweep's runs equal the library's lockstep form, run_off_policy_td_batch, exactly."""
+def test_sweep_equals_the_reference_run_by_run():
+    """The sweep's runs equal the library's reference, run_off_policy_td, exactly."""
     config = dv.DivergenceConfig(betas=(0.0, 0.85, 1.0), runs=3, sweep_steps=600, record_every=50)
     p = baird_counterexample(config.gamma)
     seeds = np.random.SeedSequence(7).spawn(config.runs)
     behaviours = [dv.ecm_behaviour(b, p.target, p.behaviour) for b in config.betas]
-    batch = run_off_policy_td_batch(
-        [np.random.default_rng(s) for _ in config.betas for s in seeds],
-        p.mdp,
-        p.features,
-        p.target,
-        np.repeat(np.stack(behaviours), config.runs, axis=0),
-        p.w0,
-        config.alpha,
-        config.sweep_steps,
-        record_every=config.record_every,
+    ref = np.stack(
+        [
+            run_off_policy_td(
+                np.random.default_rng(s),
+                p.mdp,
+                p.features,
+                p.target,
+                behaviour,
+                p.w0,
+                config.alpha,
+                config.sweep_steps,
+            )[:: config.record_every]
+            for behaviour in behaviours
+            for s in seeds
+        ]
     )
     sweep = dv.run_beta_sweep(config, seed=7)
-    np.testing.assert_array_equal(sweep["w_norm"], np.linalg.norm(batch.reshape(-1, 8), axis=1))
+    np.testing.assert_array_equal(sweep["w_norm"], np.linalg.norm(ref.reshape(-1, 8), axis=1))

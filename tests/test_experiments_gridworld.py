@@ -9,6 +9,7 @@ import pytest
 
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import ReproduceOptions
+from priorlab.experiments.gridworld import kernel
 from priorlab.paper import paper_facts
 from priorlab.skills import FunctionSkill
 from priorlab.stats import Z95
@@ -327,3 +328,48 @@ def test_with_skill_refuses_a_skill_of_another_world(small):
     other = GoalHoming(np.zeros((small.world.n_states + 8, 3)))
     with pytest.raises(ValueError, match=r"defined over \d+ states but the \d+x\d+ world has"):
         gw.with_skill(small, "GH-25", other)
+
+
+def test_evaluate_point_is_the_kernel_s():
+    """The readable evaluation point gives the compiled one's steps, stop and later draws."""
+    world = gw.GridWorld.from_text(CORRIDOR, start_orientation="E")
+    m = world.model
+    dist = world.distance_to_goal()
+    v_star = gw.optimal_values(dist, 0.9)
+    q_star = np.zeros((world.n_states, 3))
+    for s in range(world.n_states):  # FWD is worth V* on the way to G, the turns nothing
+        q_star[s, 0] = v_star[s]
+    cases = [(q_star, True), (q_star, False), (np.zeros((world.n_states, 3)), True)]
+    for q, stops in cases:
+        gen_a, gen_b = np.random.default_rng(3), np.random.default_rng(3)
+        got = gw.evaluate_point(q, world, gen_a, 10, dist, v_star, stops)
+        code = kernel.STOP_CERTIFIED if stops else kernel.STOP_NEVER
+        args = (m.next_state, m.terminal, m.start, 10, dist, v_star, code)
+        want = kernel.evaluate_point(gen_b, q, *args)
+        assert got == want
+        assert gen_a.random() == gen_b.random()
+    done = gw.evaluate_point(q_star, world, np.random.default_rng(0), 10, dist, v_star, True)
+    assert done == (3, True)
+
+
+def test_learn_goal_homing_follows_the_config_and_records_how_it_trained():
+    """Its step limit and temperature default to the config's; it records alpha = 1, q0 <= 0."""
+    homing = gw.GridWorld.from_text(gw.homing_map_text(SMALL))
+    config = gw.GridConfig(alpha=0.5, q0=0.5, gh_temperature=0.3)
+    skill = gw.learn_goal_homing(homing, np.random.default_rng(0), config)
+    assert skill.temperature == 0.3
+    assert skill.metadata["alpha"] == 1.0 and skill.metadata["q0"] == 0.0
+    hot = gw.learn_goal_homing(homing, np.random.default_rng(0), config, temperature=2.0)
+    assert hot.temperature == 2.0
+    with pytest.raises(ValueError, match="within 10 learning steps"):
+        gw.learn_goal_homing(homing, np.random.default_rng(0), replace(config, gh_max_steps=10))
+
+
+def test_prepare_learns_goal_homing_by_learn_goal_homing(small):
+    """prepare's GH is learn_goal_homing's skill, learned from the same generator."""
+    homing = gw.GridWorld.from_text(gw.homing_map_text(SMALL))
+    skill = gw.learn_goal_homing(homing, np.random.default_rng(0), gw.GridConfig())
+    np.testing.assert_array_equal(small.skills["GH"].q, skill.q)
+    np.testing.assert_array_equal(small.tables["GH"], skill.table())
+    assert small.skills["GH"].metadata == skill.metadata
+    assert small.gh_steps == skill.metadata["learning_steps"] > 0

@@ -1,4 +1,4 @@
-"""Tests of the tag-game experiment (Sec. 4.1): curriculum, Wilson interval, fast == reference."""
+"""Tests of the tag-game experiment (Sec. 4.1): curriculum, summary, fast == reference."""
 
 import importlib
 import json
@@ -22,35 +22,14 @@ from priorlab.experiments.tag import (
     run_experiment,
     summarise,
     tabula_rasa_curriculum,
-    wilson_interval,
 )
 from priorlab.learners.linear_q import LinearQ
 from priorlab.paper import paper_facts
+from priorlab.stats import wilson_interval
 
 # the modules whose names the tests replace (the package re-exports the same objects)
 EXPERIMENT = importlib.import_module("priorlab.experiments.tag.experiment")
 REPRODUCE = importlib.import_module("priorlab.experiments.tag.reproduce")
-
-
-def test_wilson_interval_textbook_case():
-    """5 of 10: the textbook Wilson 95% interval is [0.2366, 0.7634]."""
-    low, high = wilson_interval(5, 10)
-    assert low == pytest.approx(0.2366, abs=1e-4) and high == pytest.approx(0.7634, abs=1e-4)
-
-
-def test_wilson_interval_at_the_papers_number():
-    """The paper's 0.5724 over its 2,500 games (1,431 scores): [0.5530, 0.5916] by hand."""
-    low, high = wilson_interval(1431, 2500)
-    assert low == pytest.approx(0.5530, abs=2e-4) and high == pytest.approx(0.5916, abs=2e-4)
-
-
-def test_wilson_interval_edges_and_errors():
-    """0 of n has lower bound 0; k outside 0..n raises."""
-    assert wilson_interval(0, 20)[0] == 0.0 and wilson_interval(20, 20)[1] == 1.0
-    with pytest.raises(ValueError):
-        wilson_interval(3, 2)
-    with pytest.raises(ValueError):
-        wilson_interval(0, 0)
 
 
 def test_curricula_are_the_papers():

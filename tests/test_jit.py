@@ -23,10 +23,20 @@ def _twice_add(x, y):
 def test_compiled_is_the_same_function_compiled():
     """A twin gives the function's own results; helpers are swapped for their twins."""
     add = compiled(_add)
-    twice = compiled(_twice_add, key="test", _add=add)
+    twice = compiled(_twice_add, _add=add)
     assert add(1.5, 2.25) == _add(1.5, 2.25) == 3.75
     assert twice(1.5, 2.25) == _twice_add(1.5, 2.25) == 7.5
-    assert twice.py_func.__qualname__ == "_test_kernel__twice_add"
+    assert twice.py_func.__qualname__.startswith("_twice_add_with_")
+
+
+def test_a_twin_is_made_once_and_named_by_its_helpers():
+    """The same function with the same helpers is one twin; other helpers, another name."""
+    add = compiled(_add)
+    assert compiled(_add) is add
+    assert compiled(_twice_add, _add=add) is compiled(_twice_add, _add=add)
+    other = compiled(_twice_add, _add=compiled(_twice_add, _add=add))
+    assert other is not compiled(_twice_add, _add=add)
+    assert other.py_func.__qualname__ != compiled(_twice_add, _add=add).py_func.__qualname__
 
 
 def test_cache_folder_order(tmp_path):

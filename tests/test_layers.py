@@ -22,7 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "priorlab"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_lazy", "sampling", "io", "paper", "stats", "jit", "mdp", "data"),
+    ("_lazy", "sampling", "io", "paper", "stats", "jit", "mdp"),
     ("envs",),
     ("learners",),
     ("skills",),

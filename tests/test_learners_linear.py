@@ -19,7 +19,6 @@ from priorlab.learners.linear import (
     policy_chain,
     run_expected_td,
     run_off_policy_td,
-    run_off_policy_td_batch,
     semi_gradient_td_update,
     stationary_distribution,
     td_error,
@@ -118,30 +117,6 @@ def test_semi_gradient_dp_diverges_off_policy_and_converges_on_policy():
     np.testing.assert_allclose(v7[1:] / v7[:-1], 1 - 0.01 * (1 - 0.99) * 5)
 
 
-def test_batch_equals_reference_bit_for_bit():
-    """The vectorised form reproduces the reference run by run, at every recorded step."""
-    p = baird_counterexample()
-    behaviours = np.stack([p.behaviour, 0.5 * (p.behaviour + p.target), p.target])
-    seeds = [11, 12, 13]
-    batch = run_off_policy_td_batch(
-        [np.random.default_rng(s) for s in seeds],
-        p.mdp,
-        p.features,
-        p.target,
-        behaviours,
-        p.w0,
-        0.01,
-        600,
-        record_every=50,
-        chunk=128,
-    )
-    for r, seed in enumerate(seeds):
-        ref = run_off_policy_td(
-            np.random.default_rng(seed), p.mdp, p.features, p.target, behaviours[r], p.w0, 0.01, 600
-        )
-        np.testing.assert_array_equal(batch[r], ref[::50])
-
-
 def test_same_seed_same_numbers():
     """Randomness comes only from the passed generator."""
     p = baird_counterexample()
@@ -172,37 +147,5 @@ def test_bad_arguments_raise_value_error():
         run_off_policy_td(rng, p.mdp, p.features, p.target, dashed_only, p.w0, 0.01, 10)
     with pytest.raises(ValueError, match="start"):
         run_off_policy_td(rng, *args, 0.01, 10, np.ones(7))
-    with pytest.raises(ValueError, match="record_every"):
-        run_off_policy_td_batch([rng], *args, 0.01, 10, record_every=3)
-    mdp = tsitsiklis_van_roy_mdp(0.1)
-    with pytest.raises(ValueError, match="continuing"):
-        run_off_policy_td_batch(
-            [rng],
-            mdp,
-            tsitsiklis_van_roy_features(),
-            np.zeros(3, dtype=int),
-            np.ones((3, 1)),
-            np.ones(1),
-            0.1,
-            10,
-        )
     with pytest.raises(ValueError, match="d must be"):
         expected_td_matrix(p.features, np.ones(7), np.eye(7), np.zeros(7), 0.9)
-
-
-def test_row_sampler_is_index_from_uniform():
-    """The batch inverse CDF picks what the reference picks, zeros and rounding included."""
-    from priorlab.learners.linear import _RowSampler
-    from priorlab.sampling import index_from_uniform
-
-    rng = np.random.default_rng(4)
-    p = rng.random((200, 5)) * (rng.random((200, 5)) < 0.6)
-    p[p.sum(axis=1) == 0, 2] = 1.0
-    p /= p.sum(axis=1, keepdims=True)
-    p[0] = [0.0, 0.3, 0.0, 0.7, 0.0]
-    sampler = _RowSampler(p)
-    rows = np.repeat(np.arange(200), 12)
-    u = rng.random(rows.size)
-    u[:12] = [0.0, 0.3, 0.2999999, 0.9999999999, 1.0, 1.5, 0.5, 0.7, 0.31, 0.0, 0.3, 0.99]
-    expected = [index_from_uniform(p[r], x) for r, x in zip(rows, u, strict=True)]
-    np.testing.assert_array_equal(sampler.sample(rows, u), expected)

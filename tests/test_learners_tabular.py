@@ -14,9 +14,9 @@ from priorlab.learners.tabular import (
 
 # Each formula on both forms: the readable function and its compiled twin (priorlab.jit).
 _TARGET = compiled(q_learning_target)
-_UPDATE = compiled(q_learning_update, "test", q_learning_target=_TARGET)
+_UPDATE = compiled(q_learning_update, q_learning_target=_TARGET)
 _GREEDY = compiled(greedy_distribution)
-_EPSILON_GREEDY = compiled(epsilon_greedy_distribution, "test", greedy_distribution=_GREEDY)
+_EPSILON_GREEDY = compiled(epsilon_greedy_distribution, greedy_distribution=_GREEDY)
 FORMS = {"ids": ["readable", "compiled"]}
 TARGET = pytest.mark.parametrize("target", [q_learning_target, _TARGET], **FORMS)
 UPDATE = pytest.mark.parametrize("update", [q_learning_update, _UPDATE], **FORMS)

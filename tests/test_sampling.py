@@ -11,7 +11,7 @@ _INDEX = compiled(index_from_uniform)
 FORMS = {"ids": ["readable", "compiled"]}
 INDEX = pytest.mark.parametrize("index", [index_from_uniform, _INDEX], **FORMS)
 CATEGORICAL = pytest.mark.parametrize(
-    "draw", [categorical, compiled(categorical, "test", index_from_uniform=_INDEX)], **FORMS
+    "draw", [categorical, compiled(categorical, index_from_uniform=_INDEX)], **FORMS
 )
 ARGMAX = pytest.mark.parametrize("argmax", [uniform_argmax, compiled(uniform_argmax)], **FORMS)
 

@@ -1,4 +1,4 @@
-"""Tests of the statistics over seeds: t quantiles and intervals, sign and permutation tests."""
+"""Tests of the statistics: t quantiles and intervals, sign and permutation tests, Wilson."""
 
 import math
 
@@ -11,6 +11,7 @@ from priorlab.stats import (
     t_cdf,
     t_interval,
     t_quantile,
+    wilson_interval,
 )
 
 
@@ -72,3 +73,36 @@ def test_permutation_test_needs_an_rng_above_the_exact_size():
     a = paired_permutation_test(d, np.random.default_rng(1), n_resamples=2000)
     b = paired_permutation_test(d, np.random.default_rng(1), n_resamples=2000)
     assert a == b and 0.0 < a < 0.01
+
+
+def test_wilson_interval_textbook_case():
+    """5 of 10: the textbook Wilson 95% interval is [0.2366, 0.7634]."""
+    low, high = wilson_interval(5, 10)
+    assert low == pytest.approx(0.2366, abs=1e-4) and high == pytest.approx(0.7634, abs=1e-4)
+
+
+def test_wilson_interval_at_the_papers_number():
+    """The paper's 0.5724 over its 2,500 games (1,431 scores): [0.5530, 0.5916] by hand."""
+    low, high = wilson_interval(1431, 2500)
+    assert low == pytest.approx(0.5530, abs=2e-4) and high == pytest.approx(0.5916, abs=2e-4)
+
+
+def test_wilson_interval_edges_and_errors():
+    """0 of n has lower bound 0; k outside 0..n raises."""
+    assert wilson_interval(0, 20)[0] == 0.0 and wilson_interval(20, 20)[1] == 1.0
+    with pytest.raises(ValueError):
+        wilson_interval(3, 2)
+    with pytest.raises(ValueError):
+        wilson_interval(0, 0)
+
+
+def test_t_statistic_by_hand():
+    """Differences 1, 2, 3: mean 2, sd 1, t = 2 / (1 / sqrt 3) = 2 sqrt 3; no spread, no t."""
+    import math
+
+    from priorlab.stats import t_statistic
+
+    assert t_statistic([1.0, 2.0, 3.0]) == pytest.approx(2.0 * math.sqrt(3.0), rel=1e-15)
+    assert t_statistic([0.5, 0.5]) is None
+    with pytest.raises(ValueError, match="at least 2 finite"):
+        t_statistic([1.0])

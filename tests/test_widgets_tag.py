@@ -10,7 +10,7 @@ from priorlab.experiments.tag import (
     paper_curriculum,
     tabula_rasa_curriculum,
 )
-from priorlab.widgets.tag import WIDGET_PERIODS, curriculum_widget, show_quick_comparison
+from priorlab.widgets.tag import WIDGET_PERIODS, curriculum_widget
 
 
 @pytest.fixture(scope="module", name="rows")
@@ -74,25 +74,3 @@ def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(
     button.click()
     assert len(calls) == 1  # only the run on creation
     assert "Not run" in capsys.readouterr().out
-
-
-def test_show_quick_comparison_prints_both_methods(monkeypatch, capsys, rows):
-    """One line per method with its Wilson interval, then the seeds where incremental is better."""
-    asked = []
-    summary = tag.summarise(rows)
-
-    def fake(curriculum, period):
-        asked.append((curriculum, period))
-        return summary
-
-    monkeypatch.setattr(tag, "quick_comparison", fake)
-    assert show_quick_comparison(0, 5, 7, period=10) is None
-    assert asked == [((Increment(1, True, 5), Increment(2, True, 7)), 10)]
-    lines = capsys.readouterr().out.splitlines()
-    for line, method in zip(lines, ("tabula rasa", "incremental"), strict=False):
-        s = summary[method.replace(" ", "_")]
-        low, high = s["ci95"]
-        assert line.startswith(method) and f"P(score) = {s['p_score']:.3f}" in line
-        assert f"[{low:.3f}, {high:.3f}]" in line
-    d = summary["difference"]
-    assert lines[2].startswith(f"better in {d['better_seeds']} of 3 seeds")

@@ -60,7 +60,6 @@ from priorlab.course.grading import (
     grade_notebook,
     grade_notebooks,
     grades_csv,
-    instructor_for,
     read_submission,
 )
 
@@ -83,7 +82,6 @@ __all__ = [
     "Question",
     "Grade",
     "read_submission",
-    "instructor_for",
     "grade_notebook",
     "grade_notebooks",
     "grades_csv",

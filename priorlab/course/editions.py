@@ -211,7 +211,8 @@ def write_edition(
     """Write the ``edition`` (``"student"`` or ``"solutions"``) of ``notebooks`` into ``out_dir``.
 
     Each notebook keeps its file name and records it in ``metadata.priorlab.notebook``, so that
-    :func:`grade_notebook` finds its instructor version even after a student renames the file.
+    :func:`~priorlab.course.grading.grade_notebook` finds its instructor version even after a
+    student renames the file.
 
     Args:
         edition: One of :data:`EDITIONS`.

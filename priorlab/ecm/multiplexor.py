@@ -28,7 +28,7 @@ def active_source(t: int, periods: np.ndarray, start: int) -> int:
 
     The cycle is ``start, start + 1, ..., n - 1, 0, ..., start - 1`` (indices mod ``n``); source
     ``j`` holds control for ``periods[j]`` consecutive steps. Written with plain loops so that
-    the compiled tag-game kernel uses this very function (``numba.njit(active_source)``).
+    the compiled tag-game kernel uses this very function (``priorlab.jit.compiled(active_source)``).
 
     Args:
         t: Learning step, ``>= 0``.

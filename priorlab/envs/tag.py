@@ -20,51 +20,20 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from priorlab.envs import tag_rules
 from priorlab.envs.tag_draw import draw_arena
+from priorlab.envs.tag_rules import *  # noqa: F403
 from priorlab.envs.tag_rules import (
     ABSENT,
-    BINS_PER_OBJECT,
     N_OBJECTS,
-    NONE,
-    OBJECTS,
-    OUT,
-    OUTCOMES,
     REWARD_OF_OUTCOME,
-    SCORED,
-    TAGGED,
     TagConfig,
     advance,
-    game_outcome,
-    object_code,
-    ring_of,
     sense,
     start_positions,
-    state_index,
-    wedge_of,
 )
 
-__all__ = [
-    "TagConfig",
-    "TagGame",
-    "ABSENT",
-    "BINS_PER_OBJECT",
-    "N_OBJECTS",
-    "OBJECTS",
-    "OUTCOMES",
-    "NONE",
-    "SCORED",
-    "TAGGED",
-    "OUT",
-    "REWARD_OF_OUTCOME",
-    "ring_of",
-    "wedge_of",
-    "object_code",
-    "sense",
-    "state_index",
-    "start_positions",
-    "advance",
-    "game_outcome",
-]
+__all__ = ["TagGame", *tag_rules.__all__]
 
 
 class TagGame(gymnasium.Env):

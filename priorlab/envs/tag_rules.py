@@ -61,7 +61,7 @@ OUTCOMES = ("none", "scored", "tagged", "out")
 
 @dataclass(frozen=True)
 class TagConfig:
-    """Every parameter of the tag game; the paper gives some, we chose the rest (FACTS.md).
+    """Every parameter of the tag game; the paper gives some, we chose the rest (data/paper.json).
 
     Distances are in metres, times in seconds, bearings in the world frame (see ``n_wedges``).
 

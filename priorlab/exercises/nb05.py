@@ -64,11 +64,13 @@ __all__ = [
     "q6",
 ]
 
-#: Weights of the heat map (``w_0 = 1``).
-W_OA = (0.0, 0.5, 1.0, 2.0, 4.0)
-W_GH = (0.0, 0.5, 1.0, 2.0, 4.0)
-#: Temperatures of goal homing in the temperature sweep.
-TEMPERATURES = (0.05, 0.1, 0.3, 1.0)
+#: Weights of the heat map (``w_0 = 1``): the weight sweep's grid,
+#: :data:`~priorlab.experiments.ablations.WEIGHT_GRID`.
+W_OA = ab.WEIGHT_GRID
+W_GH = ab.WEIGHT_GRID
+#: Temperatures of goal homing in the temperature sweep
+#: (:data:`~priorlab.experiments.ablations.TEMPERATURES`).
+TEMPERATURES = ab.TEMPERATURES
 #: Learning-step budget of the selection-rule comparison on the 10x10 world.
 RULE_BUDGET = 100_000
 #: Tolerance of the answers asked "to 3 decimals" (each entry).

@@ -1,4 +1,9 @@
-"""What every experiment of ``priorlab reproduce`` shares: its options and its progress line."""
+"""What every experiment of ``priorlab reproduce`` shares.
+
+Its options (:class:`ReproduceOptions`, with the door checks :func:`check_seed` and
+:data:`MAX_RUNS`), its progress line (:class:`StderrProgress`, :func:`quiet`), the seed streams
+(:func:`spawn_generators`, :func:`world_seeds`) and the worker threads (:func:`map_in_threads`).
+"""
 
 from __future__ import annotations
 
@@ -18,6 +23,8 @@ __all__ = [
     "check_seed",
     "ReproduceOptions",
     "Progress",
+    "StderrProgress",
+    "quiet",
     "spawn_generators",
     "world_seeds",
     "map_in_threads",

@@ -17,7 +17,6 @@ _EXPORTS = {
     "stationary_distribution": "priorlab.mdp",
     "policy_chain": "priorlab.mdp",
     "run_off_policy_td": ".linear",
-    "run_off_policy_td_batch": ".linear",
     "run_expected_td": ".linear",
 }
 __all__ = sorted(_EXPORTS)

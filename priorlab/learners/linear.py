@@ -18,15 +18,13 @@ that return the trajectory of the weights ``w``:
 * the least-squares DP step of Tsitsiklis & Van Roy: fit ``Phi w`` to the one-step targets.
 
 Randomness comes only through a passed generator; actions and next states are drawn with
-:func:`priorlab.sampling.categorical`, one ``rng.random()`` draw each. The batch runner
-:func:`run_off_policy_td_batch` is the fast form (many runs in lockstep, vectorised with
-numpy); it consumes every run's generator in the same order as the reference
-:func:`run_off_policy_td` and is tested equal to it.
+:func:`priorlab.sampling.categorical`, one ``rng.random()`` draw each. The fast form is
+:mod:`priorlab.experiments.divergence.kernel`, the same loop compiled with numba (these
+functions compiled, not rewritten); it consumes the generator in the same order as the
+reference :func:`run_off_policy_td` and is tested equal to it bit for bit.
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import numpy as np
 
@@ -44,7 +42,6 @@ __all__ = [
     "expected_td_matrix",
     "least_squares_dp_step",
     "run_off_policy_td",
-    "run_off_policy_td_batch",
     "run_expected_td",
 ]
 
@@ -104,14 +101,16 @@ def semi_gradient_td_update(
     alpha: float,
     rho_t: float = 1.0,
     terminal: bool = False,
-) -> np.ndarray:
+    out: np.ndarray | None = None,
+) -> np.ndarray | None:
     """Semi-gradient off-policy TD(0): ``w + alpha rho_t delta_t x_t`` (S&B Eq. 11.2).
 
     The gradient of ``v(S_t, w)`` is ``x_t``; the target's dependence on ``w`` is ignored
-    ("semi-gradient"). With ``rho_t = 1`` this is on-policy semi-gradient TD(0).
+    ("semi-gradient"). With ``rho_t = 1`` this is on-policy semi-gradient TD(0). The step
+    ``alpha rho_t delta_t`` is one number, multiplied into each feature.
 
     Args:
-        w: Weights, shape ``(d,)`` (not modified).
+        w: Weights, shape ``(d,)`` (not modified, unless it is ``out``).
         x_t: Features of ``S_t``.
         r_t: Reward following ``S_t, A_t``.
         x_tp1: Features of ``S_{t+1}``.
@@ -119,12 +118,21 @@ def semi_gradient_td_update(
         alpha: Step size.
         rho_t: Importance ratio of the action taken.
         terminal: ``S_{t+1}`` is terminal.
+        out: Array of shape ``(d,)`` to write the new weights into, in place (``w`` itself, as
+            a compiled loop does, so that nothing is allocated or returned); ``None`` for a
+            new array.
 
     Returns:
-        The new weights.
+        The new weights; ``None`` when written into ``out``.
     """
     delta_t = td_error(w, x_t, r_t, x_tp1, gamma, terminal)
-    return w + alpha * rho_t * delta_t * x_t
+    step = alpha * rho_t * delta_t
+    w_new = np.empty(w.shape[0]) if out is None else out
+    for i in range(w.shape[0]):
+        w_new[i] = w[i] + step * x_t[i]
+    if out is None:
+        return w_new
+    return None
 
 
 def _check_model(
@@ -344,112 +352,6 @@ def run_off_policy_td(
         trajectory[t + 1] = w
         s = categorical(rng, start) if terminal else s_next
     return trajectory
-
-
-class _RowSampler:
-    """Row-wise :func:`priorlab.sampling.index_from_uniform` for a fixed stack of distributions.
-
-    The distributions are flattened to rows ``(n_rows, K)`` and their cumulative sums taken
-    once (``np.cumsum`` adds left to right, as the reference does). The reference returns the
-    first positive outcome ``i`` with ``u < cdf[i]``, or the last positive outcome when rounding
-    leaves ``u`` past the end; setting ``cdf`` to infinity at the last positive outcome makes
-    that the first ``i`` with ``u < cdf[i]`` in every case (zero-probability outcomes can never
-    come first: their ``cdf`` equals their predecessor's, or 0 before the first positive one).
-    """
-
-    def __init__(self, p: np.ndarray) -> None:
-        p = np.asarray(p, dtype=float).reshape(-1, np.shape(p)[-1])
-        self.cdf = np.cumsum(p, axis=1)
-        last = p.shape[1] - 1 - np.argmax(p[:, ::-1] > 0.0, axis=1)
-        self.cdf[np.arange(len(p)), last] = np.inf
-
-    def sample(self, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """Sample one outcome per run from the flattened rows ``rows`` with uniforms ``u``."""
-        return np.argmax(u[:, None] < self.cdf[rows], axis=1)
-
-
-def run_off_policy_td_batch(
-    rngs: Sequence[np.random.Generator],
-    mdp: FiniteMDP,
-    features: np.ndarray,
-    target: np.ndarray,
-    behaviours: np.ndarray,
-    w0: np.ndarray,
-    alpha: float,
-    n_steps: int,
-    start: np.ndarray | None = None,
-    record_every: int = 1,
-    chunk: int = 2048,
-) -> np.ndarray:
-    """Many runs of :func:`run_off_policy_td` in lockstep, vectorised (the fast form).
-
-    Run ``r`` uses ``rngs[r]`` and behaviour ``behaviours[r]``, consuming its generator in
-    the same order as the reference (the draws are taken ``chunk`` steps at a time with
-    ``rng.random(n)``, which yields the same numbers as ``n`` calls of ``rng.random()``), so
-    run ``r`` equals ``run_off_policy_td(rngs[r], ..., behaviours[r], ...)`` at every recorded
-    step. Continuing tasks only (no terminal states).
-
-    Args:
-        rngs: One generator per run.
-        mdp: The MDP, without terminal states.
-        features: ``Phi``, shape ``(S, d)``.
-        target: Target policy, ``(S,)`` or ``(S, A)``.
-        behaviours: Behaviour policies, ``(R, S, A)``, or one ``(S, A)`` shared by all runs.
-        w0: Initial weights, shape ``(d,)``.
-        alpha: Step size.
-        n_steps: Number of updates per run.
-        start: Start-state distribution (default uniform).
-        record_every: Keep ``w`` every this many steps (``n_steps`` must be a multiple).
-        chunk: Steps of random draws taken at once (memory only; results do not depend on it).
-
-    Returns:
-        ``w`` at steps ``0, record_every, 2 record_every, ..., n_steps``: shape
-        ``(R, n_steps // record_every + 1, d)``.
-
-    Raises:
-        ValueError: If an argument is malformed, the MDP has terminal states, or
-            ``n_steps`` is not a multiple of ``record_every``.
-    """
-    features, target, behaviours, w0, start = _check_run(
-        mdp, features, target, behaviours, w0, alpha, n_steps, start
-    )
-    if np.any(mdp.terminal):
-        raise ValueError("run_off_policy_td_batch handles continuing tasks only")
-    R = len(rngs)
-    if R == 0:
-        raise ValueError("rngs must hold at least one generator")
-    if behaviours.ndim == 2:
-        behaviours = np.broadcast_to(behaviours, (R, *behaviours.shape))
-    if behaviours.shape[0] != R:
-        raise ValueError(f"behaviours must have {R} rows (one per run); got {behaviours.shape[0]}")
-    n_steps, record_every = int(n_steps), int(record_every)
-    if record_every < 1 or n_steps % record_every:
-        raise ValueError(f"n_steps ({n_steps}) must be a multiple of record_every >= 1")
-    runs = np.arange(R)
-    gamma = mdp.gamma
-    records = np.empty((R, n_steps // record_every + 1, w0.size))
-    w = np.tile(w0, (R, 1))
-    records[:, 0] = w
-    S, A = mdp.n_states, mdp.n_actions
-    starts = _RowSampler(start[None])
-    actions = _RowSampler(behaviours)  # row r * S + s is b_r(.|s)
-    transitions = _RowSampler(mdp.P)  # row s * A + a is p(s, a, .)
-    s = starts.sample(np.zeros(R, dtype=int), np.array([rng.random() for rng in rngs]))
-    for t0 in range(0, n_steps, chunk):
-        m = min(chunk, n_steps - t0)
-        u = np.stack([rng.random(2 * m) for rng in rngs])
-        for k in range(m):
-            a = actions.sample(runs * S + s, u[:, 2 * k])
-            s_next = transitions.sample(s * A + a, u[:, 2 * k + 1])
-            rho_t = target[s, a] / behaviours[runs, s, a]
-            x_t, x_tp1 = features[s], features[s_next]
-            delta_t = mdp.R[s, a, s_next] + gamma * (x_tp1 * w).sum(axis=1) - (x_t * w).sum(axis=1)
-            w = w + (alpha * rho_t * delta_t)[:, None] * x_t
-            s = s_next
-            t = t0 + k + 1
-            if t % record_every == 0:
-                records[:, t // record_every] = w
-    return records
 
 
 def run_expected_td(

@@ -16,9 +16,12 @@ with target ``r`` alone when the game ended on the transition. Because ``x(s)`` 
 ``w_a . x(s)`` is the sum of the weights of the active bins, and the update adds the same
 ``alpha * delta`` to each of them. An absent object contributes no active bin.
 
-Two forms: :class:`LinearQ`, the readable reference, and the compiled kernels
-:func:`q_values_jit` and :func:`update_jit` the fast tag-game loop calls. Both sum the active
-bins in the same order, so they agree bit for bit (tested).
+Each formula is one plain function over arrays and scalars, numba-compilable:
+:func:`fill_active_bins` (the active inputs of ``x(s)``), :func:`q_values` (``Q(s, .) = W x(s)``)
+and :func:`linear_q_update` (the semi-gradient step). :class:`LinearQ`, the readable reference
+learner, calls them; the fast tag-game loop calls their compiled twins, made by
+:func:`priorlab.jit.compiled` (:data:`q_values_jit` and :data:`update_jit` here), so the two
+forms share their arithmetic and agree bit for bit (tested).
 """
 
 from __future__ import annotations
@@ -27,26 +30,47 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from priorlab.jit import njit
+from priorlab.jit import compiled
 from priorlab.learners.tabular import epsilon_greedy_distribution, q_learning_target
 from priorlab.sampling import categorical
 
 __all__ = [
     "LinearQ",
     "active_bins",
+    "fill_active_bins",
+    "q_values",
+    "linear_q_update",
     "q_values_jit",
     "update_jit",
 ]
 
 
-_td_target_jit = njit(cache=True)(q_learning_target)
-
-
-def active_bins(codes: np.ndarray, bins_per_object: int = 64) -> np.ndarray:
-    """Indices of the 1-entries of ``x(s)`` for an observation row of object codes.
+def fill_active_bins(codes: np.ndarray, out: np.ndarray, bins_per_object: int = 64) -> int:
+    """Write the indices of the 1-entries of ``x(s)`` into ``out``; return how many there are.
 
     Object ``j`` (goal, other Runner, Defender) owns inputs ``j * 64 .. j * 64 + 63``; an absent
     object (code ``bins_per_object``) has no active input.
+
+    Args:
+        codes: One Runner's observation row of object codes (an integer array; see
+            :class:`priorlab.envs.tag.TagGame`).
+        out: Integer array with room for one index per object; its first ``n`` entries are
+            written, increasing.
+        bins_per_object: Bins per object (64).
+
+    Returns:
+        ``n``, the number of active inputs.
+    """
+    n = 0
+    for j in range(codes.shape[0]):
+        if 0 <= codes[j] < bins_per_object:
+            out[n] = j * bins_per_object + codes[j]
+            n += 1
+    return n
+
+
+def active_bins(codes: np.ndarray, bins_per_object: int = 64) -> np.ndarray:
+    """Indices of the 1-entries of ``x(s)`` for an observation row: :func:`fill_active_bins`.
 
     Args:
         codes: One Runner's observation row (see :class:`priorlab.envs.tag.TagGame`).
@@ -56,8 +80,81 @@ def active_bins(codes: np.ndarray, bins_per_object: int = 64) -> np.ndarray:
         The active input indices, increasing.
     """
     codes = np.asarray(codes, dtype=np.int64).ravel()
-    idx = [j * bins_per_object + int(c) for j, c in enumerate(codes) if 0 <= c < bins_per_object]
-    return np.asarray(idx, dtype=np.int64)
+    out = np.empty(codes.size, dtype=np.int64)
+    n = fill_active_bins(codes, out, int(bins_per_object))
+    return out[:n].copy()
+
+
+def q_values(w: np.ndarray, active: np.ndarray, n_active: int, out: np.ndarray) -> None:
+    """``Q(s, .) = W x(s)`` into ``out``: the sum of the weight columns of the active bins.
+
+    ``x(s)`` is one-hot, so ``w_a . x(s)`` is the sum of ``w[a, i]`` over the active inputs
+    ``i``, added in the order given.
+
+    Args:
+        w: Weights ``(n_actions, n_features)``; row ``a`` is ``w_a``.
+        active: Active input indices (the first ``n_active`` are used).
+        n_active: How many are active.
+        out: ``Q(s, .)``, shape ``(n_actions,)``, written.
+    """
+    for a in range(w.shape[0]):
+        out[a] = 0.0
+    for k in range(n_active):
+        i = active[k]
+        for a in range(w.shape[0]):
+            out[a] += w[a, i]
+
+
+def linear_q_update(
+    w: np.ndarray,
+    active: np.ndarray,
+    n_active: int,
+    a: int,
+    r: float,
+    active_next: np.ndarray,
+    n_active_next: int,
+    terminal: bool,
+    alpha: float,
+    gamma: float,
+    scratch: np.ndarray,
+) -> float:
+    """Eq. (1) as a semi-gradient step, in place: ``w_a += alpha (target - Q(s, a)) x(s)``.
+
+    The target is :func:`priorlab.learners.tabular.q_learning_target`, ``r + gamma max_a'
+    Q(s', a')`` or ``r`` when the game ended; both Q-values are taken before the update.
+    ``x(s)`` is one-hot, so each active weight of ``w_a`` gets the same ``alpha * delta``.
+
+    Args:
+        w: Weights ``(n_actions, n_features)``, updated in place.
+        active: Active bins of ``s`` (the first ``n_active``).
+        n_active: How many.
+        a: Action taken.
+        r: Reward received.
+        active_next: Active bins of ``s'`` (the first ``n_active_next``).
+        n_active_next: How many.
+        terminal: Whether the game ended on this transition.
+        alpha: Step size.
+        gamma: Discount factor.
+        scratch: Work array of length ``n_actions`` (overwritten).
+
+    Returns:
+        The TD error ``delta``.
+    """
+    q_values(w, active_next, n_active_next, scratch)
+    q_next_max = scratch.max()
+    q_values(w, active, n_active, scratch)
+    delta = q_learning_target(r, q_next_max, terminal, gamma) - scratch[a]
+    for k in range(n_active):
+        w[a, active[k]] += alpha * delta
+    return delta
+
+
+#: The compiled twins (:func:`priorlab.jit.compiled`) of :func:`q_values` and
+#: :func:`linear_q_update`, the ones the fast tag-game loop calls.
+q_values_jit = compiled(q_values)
+update_jit = compiled(
+    linear_q_update, q_values=q_values_jit, q_learning_target=compiled(q_learning_target)
+)
 
 
 @dataclass
@@ -106,7 +203,7 @@ class LinearQ:
         return active
 
     def q_values(self, active: np.ndarray) -> np.ndarray:
-        """``Q(s, .) = W x(s)``: the sum of the weight columns of the active bins, in order.
+        """``Q(s, .) = W x(s)``: :func:`q_values` on the learner's weights.
 
         Args:
             active: Indices of the 1-entries of ``x(s)`` (:func:`active_bins`).
@@ -115,15 +212,14 @@ class LinearQ:
             ``Q(s, a)`` for every action.
         """
         active = self._check(active)
-        q = np.zeros(self.n_actions)
-        for i in active:
-            q += self.w[:, i]
+        q = np.empty(self.n_actions)
+        q_values(self.w, active, active.size, q)
         return q
 
     def update(
         self, active: np.ndarray, a: int, r: float, active_next: np.ndarray, terminal: bool
     ) -> float:
-        """Learn from one transition: ``w_a += alpha (target - Q(s, a)) x(s)`` (Eq. (1)).
+        """Learn from one transition by :func:`linear_q_update` (Eq. (1)).
 
         Args:
             active: Active bins of ``s``.
@@ -138,12 +234,20 @@ class LinearQ:
         active = self._check(active)
         if not 0 <= int(a) < self.n_actions:
             raise ValueError(f"action must lie in 0..{self.n_actions - 1}; got {a}")
-        q_next_max = self.q_values(active_next).max()
-        delta = (
-            q_learning_target(float(r), q_next_max, bool(terminal), self.gamma)
-            - self.q_values(active)[a]
+        active_next = self._check(active_next)
+        delta = linear_q_update(
+            self.w,
+            active,
+            active.size,
+            int(a),
+            float(r),
+            active_next,
+            active_next.size,
+            bool(terminal),
+            self.alpha,
+            self.gamma,
+            np.empty(self.n_actions),
         )
-        self.w[a, active] += self.alpha * delta
         return float(delta)
 
     def distribution(self, active: np.ndarray, epsilon: float = 0.0) -> np.ndarray:
@@ -153,62 +257,3 @@ class LinearQ:
     def act(self, rng: np.random.Generator, active: np.ndarray, epsilon: float = 0.0) -> int:
         """Sample an action from :meth:`distribution` (one ``rng.random()`` draw)."""
         return categorical(rng, self.distribution(active, epsilon))
-
-
-@njit(cache=True)
-def q_values_jit(w: np.ndarray, active: np.ndarray, n_active: int, out: np.ndarray) -> None:
-    """Fast form of :meth:`LinearQ.q_values`: ``out[a] = sum of w[a, active[:n_active]]``.
-
-    Args:
-        w: Weights ``(n_actions, n_features)``.
-        active: Active input indices (the first ``n_active`` are used).
-        n_active: How many are active.
-        out: ``Q(s, .)``, written.
-    """
-    for a in range(w.shape[0]):
-        out[a] = 0.0
-    for k in range(n_active):
-        i = active[k]
-        for a in range(w.shape[0]):
-            out[a] += w[a, i]
-
-
-@njit(cache=True)
-def update_jit(
-    w: np.ndarray,
-    active: np.ndarray,
-    n_active: int,
-    a: int,
-    r: float,
-    active_next: np.ndarray,
-    n_active_next: int,
-    terminal: bool,
-    alpha: float,
-    gamma: float,
-    scratch: np.ndarray,
-) -> float:
-    """Fast form of :meth:`LinearQ.update` (same arithmetic in the same order).
-
-    Args:
-        w: Weights, updated in place.
-        active: Active bins of ``s`` (first ``n_active``).
-        n_active: How many.
-        a: Action taken.
-        r: Reward.
-        active_next: Active bins of ``s'`` (first ``n_active_next``).
-        n_active_next: How many.
-        terminal: Whether the game ended.
-        alpha: Step size.
-        gamma: Discount.
-        scratch: Work array of length ``n_actions``.
-
-    Returns:
-        The TD error.
-    """
-    q_values_jit(w, active_next, n_active_next, scratch)
-    q_next_max = scratch.max()
-    q_values_jit(w, active, n_active, scratch)
-    delta = _td_target_jit(r, q_next_max, terminal, gamma) - scratch[a]
-    for k in range(n_active):
-        w[a, active[k]] += alpha * delta
-    return delta

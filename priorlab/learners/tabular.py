@@ -2,8 +2,8 @@
 
 Each formula is one plain function over arrays and scalars: the readable reference form, and,
 compiled by :func:`priorlab.jit.compiled`, the form the fast loops of
-:mod:`priorlab.experiments` run (the grid world's and the tag game's kernels), so both compute
-exactly the same numbers.
+:mod:`priorlab.experiments` run (the grid world's, the MDP experiment's and the tag game's
+kernels), so both compute exactly the same numbers.
 """
 
 from __future__ import annotations
@@ -111,7 +111,9 @@ def greedy_distribution(q_row: np.ndarray, out: np.ndarray | None = None) -> np.
     return None
 
 
-def epsilon_greedy_distribution(q_row: np.ndarray, epsilon: float) -> np.ndarray:
+def epsilon_greedy_distribution(
+    q_row: np.ndarray, epsilon: float, out: np.ndarray | None = None
+) -> np.ndarray | None:
     """Epsilon-greedy: the greedy distribution w.p. ``1 - epsilon``, uniform w.p. ``epsilon``.
 
     ``p(a|s) = (1 - epsilon) g(a|s) + epsilon / A`` with ``g`` the :func:`greedy_distribution`.
@@ -121,15 +123,20 @@ def epsilon_greedy_distribution(q_row: np.ndarray, epsilon: float) -> np.ndarray
     Args:
         q_row: ``Q(s, .)``, shape ``(A,)``.
         epsilon: Exploration rate in ``[0, 1]``.
+        out: Array of shape ``(A,)`` to write into, in place (as a compiled loop does, so that
+            nothing is allocated or returned); ``None`` for a new array.
 
     Returns:
-        ``p(a|s)``, shape ``(A,)``.
+        ``p(a|s)``, shape ``(A,)``; ``None`` when written into ``out``.
     """
-    p = greedy_distribution(q_row)
+    p = np.empty(q_row.shape[0]) if out is None else out
+    greedy_distribution(q_row, p)
     n = q_row.shape[0]
     for i in range(n):
         p[i] = (1.0 - epsilon) * p[i] + epsilon / n
-    return p
+    if out is None:
+        return p
+    return None
 
 
 def _check_unit(name: str, value: float, low_open: bool) -> float:

@@ -5,8 +5,11 @@ probabilities ``p(s, a, s')`` and rewards ``r(s, a, s')``. Here both are arrays 
 ``[s, a, s']``, so that the paper's ``p(1, 0, 2)`` is ``mdp.P[1, 0, 2]``.
 
 Dynamic programming (DP) needs this model and finds the global optimum (Sec. 2.2); the
-learners in :mod:`priorlab.learners` do without it. Every Bellman formula used in the package
-lives in this module:
+learners in :mod:`priorlab.learners` do without it. The Bellman formulas on a model given as
+``P[s, a, s']`` live in this package (the grid world, whose model is a deterministic
+``next_state[s, a]`` table too large for dense ``P``, has its own optimal values: shortest-path
+distances, :func:`priorlab.experiments.gridworld.optimal_values`, and the ablations' shaped
+tasks a value iteration on that table, :func:`priorlab.experiments.ablations.shaped_optimal_q`):
 
 * ``Q^pi(s, a) = sum_s' p(s, a, s') (r(s, a, s') + gamma V^pi(s'))`` -- :func:`q_from_v`;
 * ``V^pi(s) = sum_a pi(a|s) Q^pi(s, a)`` solved exactly or iteratively -- :func:`evaluate_policy`;

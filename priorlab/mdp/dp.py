@@ -253,7 +253,9 @@ def evaluate_policy(
             )
     if method == "exact":
         system = np.eye(int(live.sum())) - mdp.gamma * P_pi[np.ix_(live, live)]
-        if np.linalg.cond(system) > 1e12:
+        # Below gamma = 1 the system is never singular; at gamma = 1 the loops are refused
+        # above, and this (an SVD, dearer than the solve) catches an end that is all but never.
+        if mdp.gamma == 1.0 and np.linalg.cond(system) > 1e12:
             raise ValueError(
                 "V^pi is not defined: with gamma = 1 this policy never reaches a terminal state"
             )

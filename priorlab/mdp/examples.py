@@ -34,7 +34,7 @@ def three_state_mdp(
     short enough horizon (a small ``gamma``) resting at home is optimal instead.
 
     Args:
-        gamma: Discount factor in ``(0, 1)``.
+        gamma: Discount factor in ``(0, 1]``.
         travel_success: Probability that "travel" reaches the road (1 makes it deterministic).
         push_success: Probability that "push on" reaches the summit (1 makes it deterministic).
 

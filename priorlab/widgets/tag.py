@@ -1,10 +1,8 @@
-"""Notebook 03's widgets (Sec. 4.1): the curriculum explorer and the quick comparison.
+"""Notebook 03's widget (Sec. 4.1): the curriculum explorer.
 
-* :func:`curriculum_widget`: sliders for the games of each increment and the multiplexor
-  period; "Run curriculum" learns it against tabula rasa on a few seeds and draws
-  :func:`priorlab.experiments.tag.figure_curriculum`;
-* :func:`show_quick_comparison`: prints P(score) of a curriculum and of tabula rasa
-  (:func:`priorlab.experiments.tag.quick_comparison`), for a widget's Run button.
+:func:`curriculum_widget`: sliders for the games of each increment and the multiplexor period;
+"Run curriculum" learns it against tabula rasa on a few seeds and draws
+:func:`priorlab.experiments.tag.figure_curriculum`.
 
 The runs and figures are the experiment's own (called through :mod:`priorlab.experiments.tag`);
 ``ipywidgets``, ``IPython`` and ``matplotlib`` are imported when a widget is built.
@@ -17,7 +15,7 @@ import time
 from priorlab.experiments import tag
 from priorlab.paper import paper_facts
 
-__all__ = ["WIDGET_PERIODS", "curriculum_widget", "show_quick_comparison"]
+__all__ = ["WIDGET_PERIODS", "curriculum_widget"]
 
 
 #: Multiplexor periods the widget offers (learning steps per turn).
@@ -56,16 +54,24 @@ def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = 
     total = int(paper_facts("tag")["tabula_rasa_games"])
     base = tag.EVALUATION_BASE_SEED if seed is None else int(seed)
     which = "reported seeds" if base == tag.EVALUATION_BASE_SEED else f"seeds of base {base}"
+    # the sliders start at the paper's curriculum and our period
+    paper_solo, paper_vs_defender, _ = (i.games for i in tag.paper_curriculum())
     style = {"description_width": "130px"}
     solo = widgets.IntSlider(
-        100, 0, 1000, 50, description="1 Runner alone", continuous_update=False, style=style
+        paper_solo, 0, 1000, 50, description="1 Runner alone", continuous_update=False, style=style
     )
     vs_defender = widgets.IntSlider(
-        1900, 0, 3000, 100, description="1 Runner vs D", continuous_update=False, style=style
+        paper_vs_defender,
+        0,
+        3000,
+        100,
+        description="1 Runner vs D",
+        continuous_update=False,
+        style=style,
     )
     period = widgets.SelectionSlider(
         options=WIDGET_PERIODS,
-        value=25,
+        value=tag.LearningConfig().period,
         description="period (steps)",
         continuous_update=False,
         style=style,
@@ -117,35 +123,4 @@ def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = 
             widgets.HBox([widgets.VBox([solo, vs_defender, period]), widgets.VBox([rest, button])]),
             out,
         ]
-    )
-
-
-def show_quick_comparison(
-    solo: int = 100, vs_defender: int = 1900, two_runners: int = 2000, period: int = 25
-) -> None:
-    """Print P(score) of a curriculum and of tabula rasa (the widget body).
-
-    The run is :func:`~priorlab.experiments.tag.quick_comparison` of
-    :func:`~priorlab.experiments.tag.custom_curriculum`. It returns nothing, so that a widget's
-    Run button shows only the printed lines; call
-    :func:`~priorlab.experiments.tag.quick_comparison` for the numbers.
-
-    Args:
-        solo: Games of one Runner alone.
-        vs_defender: Games of one Runner vs the Defender.
-        two_runners: Games of two Runners vs the Defender.
-        period: Multiplexor period.
-    """
-    start = time.perf_counter()
-    s = tag.quick_comparison(tag.custom_curriculum(solo, vs_defender, two_runners), period=period)
-    for m in tag.METHODS:
-        low, high = s[m]["ci95"]
-        print(
-            f"{tag.METHOD_LABELS[m]:12s} P(score) = {s[m]['p_score']:.3f}  "
-            f"(Wilson CI of the pooled games [{low:.3f}, {high:.3f}])"
-        )
-    d = s["difference"]
-    print(
-        f"better in {d['better_seeds']} of {d['seeds']} seeds; with {d['seeds']} seeds only a "
-        f"large difference is more than luck ({time.perf_counter() - start:.1f} s)"
     )

@@ -16,7 +16,7 @@ from typing import Any
 
 import pandas as pd
 
-from priorlab.exercises.answers import describe
+from priorlab.exercises.answers import describe, not_yet
 from priorlab.experiments.tag import (
     EVALUATION_BASE_SEED,
     Increment,
@@ -196,25 +196,22 @@ def q3(answer: Any) -> bool:
     """
     problem = _problem(answer)
     if problem is not None:
-        print(f"Not yet: {problem}.")
-        return False
+        return not_yet(f"{problem}.")
     try:
         s = measure_curriculum(tuple(answer["curriculum"]))
     except ValueError as exc:
-        print(f"Not yet: {exc}.")
-        return False
+        return not_yet(f"{exc}.")
     prediction = answer["prediction"].strip().lower()
     if prediction == outcome(s):
         print(_measurement_line(s))
         print(f'Correct! You predicted "{prediction}", and so it is.')
         return True
-    print(
-        f'Not yet: "{prediction}" is not what the measurement on the 10 reported seeds shows. '
+    return not_yet(
+        f'"{prediction}" is not what the measurement on the 10 reported seeds shows. '
         "Think again before you run it: which sub-skill does each increment teach; does the "
         "prior handed to the last increment lead the Runners round the Defender or into it; "
         "and is the effect you expect large next to the spread over seeds (Section 6)?"
     )
-    return False
 
 
 def q3_run(answer: Any) -> Any:

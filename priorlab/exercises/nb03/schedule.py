@@ -20,18 +20,13 @@ from typing import Any
 import numpy as np
 
 from priorlab.ecm.multiplexor import Multiplexor, active_source
-from priorlab.exercises.answers import describe
+from priorlab.exercises.answers import describe, not_yet
 
 #: Seconds a single call of the student's schedule may take in question 2 (the checked steps go
 #: up to 2**40: a schedule that steps through ``t`` one at a time would never finish).
 Q2_SECONDS_PER_CALL = 1.0
 #: Seconds all the calls of question 2's check may take together.
 Q2_SECONDS_IN_ALL = 10.0
-
-
-def _kind(x: Any) -> str:
-    """:func:`describe`, never cut (a list of steps is shown whole)."""
-    return describe(x, limit=None)
 
 
 def _is_int(x: Any) -> bool:
@@ -79,37 +74,34 @@ def q1(active_at: Any) -> bool:
     truth = [mux.active(t) for t in steps]
     if isinstance(active_at, np.ndarray):
         if active_at.ndim != 1 or active_at.dtype.kind not in "iu":
-            print(
-                f"Not yet: give a list of {len(steps)} source indices (ints); an array must be "
+            return not_yet(
+                f"give a list of {len(steps)} source indices (ints); an array must be "
                 f"1-D and of integers, not of shape {active_at.shape} and dtype {active_at.dtype}."
             )
-            return False
         active_at = active_at.tolist()
     if not isinstance(active_at, list | tuple):
-        print(
-            f"Not yet: give a list of {len(steps)} source indices (ints), not {_kind(active_at)}."
+        return not_yet(
+            f"give a list of {len(steps)} source indices (ints), "
+            f"not {describe(active_at, limit=None)}."
         )
-        return False
     if len(active_at) != len(steps):
-        print(
-            f"Not yet: give one source index per step: {len(steps)} of them (steps {steps}), "
+        return not_yet(
+            f"give one source index per step: {len(steps)} of them (steps {steps}), "
             f"not {len(active_at)}."
         )
-        return False
     bad = [x for x in active_at if not _is_int(x)]
     if bad:
-        print(
-            f"Not yet: each entry must be a source index 0, 1 or 2 (an int), not {_kind(bad[0])}."
+        return not_yet(
+            f"each entry must be a source index 0, 1 or 2 (an int), "
+            f"not {describe(bad[0], limit=None)}."
         )
-        return False
     wrong = sum(int(x) != y for x, y in zip(active_at, truth, strict=True))
     if wrong:
-        print(
-            f"Not yet: {wrong} of {len(steps)} are wrong. Write out one cycle: which source "
+        return not_yet(
+            f"{wrong} of {len(steps)} are wrong. Write out one cycle: which source "
             f"starts, how long each holds control, and where each step falls in its cycle "
             f"(step mod the cycle's length)."
         )
-        return False
     print(
         f"Correct! The cycle is {mux.cycle} steps long, starting with source {mux.start}: {truth}."
     )
@@ -267,19 +259,20 @@ def q2(schedule: Any) -> bool:
     g = q2_givens()
     mux = Multiplexor(periods=g["periods"], start=g["start"])
     if not callable(schedule) or isinstance(schedule, type):
-        print(f"Not yet: give a function of the step, def schedule(t): ..., not {_kind(schedule)}.")
-        return False
+        return not_yet(
+            "give a function of the step, def schedule(t): ..., "
+            f"not {describe(schedule, limit=None)}."
+        )
     try:
         uses_library = _uses_library(schedule)
     except Exception:  # an object too odd to inspect: judge it by its answers alone
         uses_library = False
     if uses_library:
-        print(
-            "Not yet: your schedule uses the library's multiplexor (Multiplexor or "
+        return not_yet(
+            "your schedule uses the library's multiplexor (Multiplexor or "
             "active_source); write the rule yourself, with arithmetic on t: the cycle's length, "
             "t % cycle, and which source holds which positions of the cycle."
         )
-        return False
     deadline = time.perf_counter() + Q2_SECONDS_IN_ALL
     for t in _q2_steps(mux.cycle):
         left = deadline - time.perf_counter()
@@ -288,28 +281,27 @@ def q2(schedule: Any) -> bool:
                 raise _TooSlow
             got = _call_with_limit(schedule, t, min(Q2_SECONDS_PER_CALL, left))
         except _TooSlow:
-            print(
-                f"Not yet: schedule({t:,}) took too long (each call may take "
+            return not_yet(
+                f"schedule({t:,}) took too long (each call may take "
                 f"{Q2_SECONDS_PER_CALL:g} s, all of them {Q2_SECONDS_IN_ALL:g} s). The steps go "
                 f"up to 2**40: do not step through t one at a time; use t % cycle, the position "
                 f"of t in the {mux.cycle}-step cycle."
             )
-            return False
         except KeyboardInterrupt:
             raise
         except BaseException as exc:  # the student's code: report whatever it raises
-            print(f"Not yet: schedule({t}) raised {_describe(exc)}.")
-            return False
+            return not_yet(f"schedule({t}) raised {_describe(exc)}.")
         if not _is_int(got):
-            print(f"Not yet: schedule({t}) returned {_kind(got)}; return a source index (an int).")
-            return False
+            return not_yet(
+                f"schedule({t}) returned {describe(got, limit=None)}; "
+                "return a source index (an int)."
+            )
         if got != mux.active(t):
-            print(
-                f"Not yet: schedule({t}) = {int(got)}, but source {mux.active(t)} is in control "
+            return not_yet(
+                f"schedule({t}) = {int(got)}, but source {mux.active(t)} is in control "
                 f"at step {t}. Which source holds control at step 0, and for how many steps? "
                 f"Where does step {t} fall in the {mux.cycle}-step cycle?"
             )
-            return False
     print(
         f"Correct! Your schedule agrees with Multiplexor(periods={g['periods']}, "
         f"start={g['start']}) on every step checked."

@@ -35,12 +35,20 @@ BUDGET = 100_000
 EXTRA_STARTS = ((1, 1, 4), (8, 8, 6), (4, 6, 4), (5, 4, 7), (2, 1, 0))
 
 
+def _acted_in(world: GridWorld) -> np.ndarray:
+    """The states a skill is ever acted in: free, and not on G (in any orientation)."""
+    acted = world.model.free.copy()
+    acted[[world.encode(*world.goal_cell, o) for o in range(8)]] = False
+    return acted
+
+
 def _table(fn: Callable[[int], Any], world: GridWorld) -> tuple[np.ndarray | None, str]:
     """Tabulate the student's skill over ``world``'s free states (uniform on G and walls)."""
     skill = FunctionSkill(fn, 3, getattr(fn, "__name__", "yours"))
     rows = np.zeros((world.n_states, 3))
+    acted = _acted_in(world)
     for s in range(world.n_states):
-        if not world.model.free[s] or world.decode(s)[:2] == world.goal_cell:  # never acted in
+        if not acted[s]:  # never acted in
             rows[s] = 1.0 / 3.0
             continue
         try:
@@ -116,10 +124,11 @@ def _misaims(
         of the first that does not.
     """
     gx, gy = homing.goal_cell
+    acted = _acted_in(homing)
     for s in range(homing.n_states):
-        x, y, o = homing.decode(s)
-        if not homing.model.free[s] or (x, y) == (gx, gy):
+        if not acted[s]:
             continue
+        x, y, o = homing.decode(s)
         dx, dy = gx - x, gy - y
         if not (dx == 0 or dy == 0 or abs(dx) == abs(dy)):
             continue
@@ -321,9 +330,7 @@ def q5(fn: Any, world: GridWorld | None = None, seed: int = 0) -> bool:
             f"OA + your skill converge in {ours:,.0f} steps on average, TRA in {tra:,.0f}: "
             "no faster."
         )
-    free = world.model.free.copy()
-    free[[world.encode(*world.goal_cell, o) for o in range(8)]] = False
-    one_hot = bool(np.allclose(table[free].max(axis=1), 1.0))
+    one_hot = bool(np.allclose(table[_acted_in(world)].max(axis=1), 1.0))
     kind = (
         "your one-hot skill is as strong a vote as OA's, so it cancels OA"
         if one_hot

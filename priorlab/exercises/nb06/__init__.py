@@ -29,9 +29,6 @@ raises, whatever it is handed.
 
 from __future__ import annotations
 
-# Besides the public names: the checker's own adaptive step and reference CliffWalking skills,
-# private to their files, named here as before, for tests/test_claims_nb06.py compares the
-# notebook's runs with them.
 from priorlab.exercises.nb06.bad_advice import (
     BAD_SKILLS,
     TOLERANCE,
@@ -41,15 +38,12 @@ from priorlab.exercises.nb06.bad_advice import (
     q3,
     q4,
 )
-from priorlab.exercises.nb06.bad_advice import _adaptive_after_step as _adaptive_after_step
 from priorlab.exercises.nb06.cliff_walking import (
     CLIFF_SKILLS,
     edge_path_note,
     q5,
     q6,
 )
-from priorlab.exercises.nb06.cliff_walking import _edge_path as _edge_path
-from priorlab.exercises.nb06.cliff_walking import _safe_path as _safe_path
 
 __all__ = [
     "BAD_SKILLS",

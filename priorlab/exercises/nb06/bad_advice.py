@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from priorlab.ecm.adaptive import AdaptiveMixture
+from priorlab.ecm.adaptive import AdaptiveMixture, adaptive_weights
 from priorlab.ecm.mixture import Mixture
 from priorlab.exercises.answers import (
     choice,
@@ -251,8 +251,8 @@ def q2(answer: Any) -> bool:
         return True
     before = _adaptive_before_step(givens).weights_at(0)
     ecm = _adaptive_after_step(givens)
-    local_only = ecm.table[0] * np.array(givens["g"])
-    quality_only = ecm.quality * np.array(givens["l"])
+    local_only = adaptive_weights(ecm.table[0], np.array(givens["g"]))
+    quality_only = adaptive_weights(np.array(givens["l"]), ecm.quality)
     if _close(values, before):
         hint = "these are the weights before the step: charge each source its losses first."
     elif _close(values, givens["fixed_weights"]):

@@ -33,7 +33,8 @@ The files of this package:
 * ``sweep.py``: the settings as data: :class:`Condition`, :data:`CONDITIONS`,
   :data:`PAPER_CONDITIONS`, the worlds' runs and budgets (:data:`ABLATION_WORLDS`,
   :func:`paper_worlds`) and the sweep grids;
-* ``experiment.py``: world setup (:func:`prepare_world`, the bad skills), the readable loop
+* ``experiment.py``: world setup (:func:`prepare_world`, the bad skills,
+  :func:`with_gh_temperature`), the readable loop
   :func:`run_reference`, its compiled form :func:`run_fast`, and :func:`run_conditions`, which
   returns one tidy row per run x evaluation (``*_cached``: shared within a session);
 * ``learner_options.py``: what the rivals change in the learner: its initial Q-table
@@ -71,6 +72,7 @@ from .experiment import (
     run_conditions_cached,
     run_fast,
     run_reference,
+    with_gh_temperature,
     wrong_goal_cell,
 )
 from .figures import (
@@ -78,7 +80,6 @@ from .figures import (
     figure_convergence,
     figure_convergence_censored,
     figure_stats_ci,
-    figure_sweep,
     figure_sweep_ci,
     figure_weight_heatmap,
     figure_weight_heatmap_censored,
@@ -117,6 +118,7 @@ __all__ = [
     "final_weights",
     "run_conditions",
     "prepare_world_cached",
+    "with_gh_temperature",
     "run_conditions_cached",
     "shaped_optimal_q",
     "speedup_table",
@@ -133,7 +135,6 @@ __all__ = [
     "rule_comparison_cached",
     "figure_convergence",
     "figure_convergence_censored",
-    "figure_sweep",
     "sweep_stats",
     "sweep_stats_seeded",
     "figure_sweep_ci",

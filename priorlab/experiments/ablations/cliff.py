@@ -15,7 +15,6 @@ import pandas as pd
 
 from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
 from priorlab.ecm.adaptive import AdaptiveMixture
-from priorlab.ecm.mixture import Mixture
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.base import FunctionSkill
 
@@ -38,7 +37,8 @@ def cliff_walking_comparison(
 
     Three agents, each a :class:`~priorlab.learners.tabular.QLearner` with replay: the learner
     alone (``Mixture([1])``), the learner mixed 1:1 with the skill (``Mixture([1, 1])``, the
-    paper's fixed weights), and the same with :class:`~priorlab.ecm.adaptive.AdaptiveMixture`
+    paper's fixed weights; both are :class:`~priorlab.agent.ECMAgent`'s default, equal-weight
+    ECM), and the same with :class:`~priorlab.ecm.adaptive.AdaptiveMixture`
     (:class:`~priorlab.agent.AdaptiveECMAgent`). Seed ``k`` of every agent uses
     ``default_rng(k)``; episodes are truncated at ``max_episode_steps``.
 
@@ -74,10 +74,10 @@ def cliff_walking_comparison(
             n_s, n_a = env.observation_space.n, env.action_space.n
             learner = QLearner(n_s, n_a, alpha=alpha, gamma=gamma, replay=True)
             skill = [FunctionSkill(skill_fn, n_a, "skill")]
-            if name == "learner alone":
-                agent = ECMAgent(learner, Mixture([1.0]), [], epsilon=epsilon)
-            elif name == "fixed 1:1":
-                agent = ECMAgent(learner, Mixture([1.0, 1.0]), skill, epsilon=epsilon)
+            if name == "learner alone":  # the default ECM: equal weights, Mixture([1])
+                agent = ECMAgent(learner, skills=[], epsilon=epsilon)
+            elif name == "fixed 1:1":  # Mixture([1, 1])
+                agent = ECMAgent(learner, skills=skill, epsilon=epsilon)
             else:
                 ecm = AdaptiveMixture([1.0, 1.0], n_states=n_s)
                 agent = AdaptiveECMAgent(learner, ecm, skill, epsilon=epsilon)

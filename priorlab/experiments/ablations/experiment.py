@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import os
+from dataclasses import replace
 from functools import partial
 from typing import Any
 
@@ -25,6 +26,12 @@ from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import map_in_threads, quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
+from priorlab.experiments.gridworld.loop import (
+    evaluate_point,
+    kernel_codes,
+    p0_distribution,
+    skill_stack,
+)
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
 
@@ -37,6 +44,7 @@ __all__ = [
     "misplaced_goal_homing",
     "prepare_world",
     "prepare_world_cached",
+    "with_gh_temperature",
     "run_reference",
     "run_fast",
     "final_weights",
@@ -57,7 +65,7 @@ def wrong_goal_cell(world: Any) -> tuple[int, int]:
     """The goal of ``GH-WRONG``: G reflected left-right, ``(width - 1 - gx, gy)``.
 
     Raises:
-        ValueError: If that cell is S or an outer-wall cell (no wrong goal for this map).
+        ValueError: If that cell is S or G (no wrong goal for this map).
     """
     gx, gy = world.goal_cell
     cell = (world.width - 1 - gx, gy)
@@ -71,7 +79,7 @@ def misplaced_goal_homing(
     goal_cell: tuple[int, int],
     rng: np.random.Generator,
     config: gw.GridConfig | None = None,
-    temperature: float = 1.0,
+    temperature: float | None = None,
 ) -> Any:
     """Goal homing learned for the wrong goal (``GH-WRONG``): good advice, for another task.
 
@@ -85,7 +93,7 @@ def misplaced_goal_homing(
         goal_cell: ``(x, y)`` of the wrong goal.
         rng: Random generator of the learning run.
         config: The grid-world config; default ``GridConfig()``.
-        temperature: Temperature of the resulting skill.
+        temperature: Temperature of the resulting skill (default ``config.gh_temperature``).
 
     Returns:
         The skill, named ``"GH-WRONG"``.
@@ -127,14 +135,35 @@ def prepare_world(
     bad = {
         "WALL": WallSeeking(world),
         "AVOID": goal_avoiding(setup.skills["GH"]),
-        "GH-WRONG": misplaced_goal_homing(
-            world, wrong_goal_cell(world), wrong_rng, config, config.gh_temperature
-        ),
+        "GH-WRONG": misplaced_goal_homing(world, wrong_goal_cell(world), wrong_rng, config),
     }
     for name, skill in bad.items():
         setup.skills[name] = skill
         setup.tables[name] = np.ascontiguousarray(skill.table(), dtype=float)
     return setup, runs_seed.spawn(spec.runs)
+
+
+def with_gh_temperature(setup: gw.Setup, temperature: float) -> gw.Setup:
+    """A copy of ``setup`` with goal homing and the skills made from it at ``temperature``.
+
+    GH, AVOID and GH-WRONG are Boltzmann distributions over learned Q-tables that do not depend
+    on the temperature (goal homing is trained by the tabula rasa agent), so this gives exactly
+    the setup :func:`prepare_world` learns with ``gh_temperature = temperature``, without
+    learning again.
+
+    Args:
+        setup: A setup of :func:`prepare_world`.
+        temperature: The new temperature ``T > 0`` (Sec. 4.2.2).
+
+    Returns:
+        The new setup (``setup`` itself is unchanged).
+    """
+    gh = setup.skills["GH"].with_temperature(temperature)
+    wrong = setup.skills["GH-WRONG"].with_temperature(temperature)
+    wrong.name = "GH-WRONG"
+    skills = {"GH": gh, "AVOID": goal_avoiding(gh), "GH-WRONG": wrong}
+    tables = {name: np.ascontiguousarray(k.table(), dtype=float) for name, k in skills.items()}
+    return replace(setup, skills={**setup.skills, **skills}, tables={**setup.tables, **tables})
 
 
 #: Memos of :func:`prepare_world_cached` and :func:`run_conditions_cached`.
@@ -147,8 +176,9 @@ def prepare_world_cached(
 ) -> tuple[gw.Setup, list[np.random.SeedSequence]]:
     """:func:`prepare_world`, learned once per ``(spec, config, seed, world_index)``.
 
-    Learning goal homing (for the goal and for the wrong goal) takes seconds on 25x25; a
-    notebook and the checkers that recompute its outcomes share one learned setup this way.
+    Learning goal homing (for the goal and for the wrong goal) takes under a second on 25x25; a
+    notebook, the sweeps and the checkers that recompute its outcomes share one learned setup
+    this way.
     Every call returns a deep copy, so changing what it returns changes neither the memo nor
     another caller's copy.
 
@@ -208,7 +238,6 @@ def run_reference(
     learner.q[:] = q_init
     ecm = _ecm(condition, config, env.n_states)
     skills = [setup.skills[name] for name in condition.skills]
-    p0_epsilon = config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0
     episode_cap = config.episode_cap or budget
     stops = _stops(condition, config, q_init)
     eval_t: list[int] = []
@@ -217,15 +246,18 @@ def run_reference(
     t = ep_len = 0
     while True:
         if t % config.eval_every == 0:  # evaluate the greedy policy, no learning
+            steps, stop = evaluate_point(
+                learner.q, env, rng, config.eval_cap, setup.dist, setup.v_star, stops
+            )
             eval_t.append(t)
-            eval_steps.append(gw.evaluate_greedy(learner.q, env, rng, config.eval_cap))
-            if stops and gw.certified(learner.q, env, setup.dist, setup.v_star):
+            eval_steps.append(steps)
+            if stop:
                 break
         if t >= budget:
             break
         if ep_len == 0 and isinstance(ecm, EpisodicECM):
             ecm.begin_episode(t)
-        p_sources = np.array([learner.distribution(s, p0_epsilon)] + [k(s) for k in skills])
+        p_sources = np.array([p0_distribution(learner, s, config)] + [k(s) for k in skills])
         if isinstance(ecm, AdaptiveMixture):  # weights from the learner's evidence (Sec. 6)
             ecm.observe(s, learner.q[s], p_sources)
         a = ecm.select(rng, p_sources, t, check=False)
@@ -274,10 +306,7 @@ def _run_rule(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     m = setup.world.model
     q_init, reward = _learner_arrays(setup, condition, config)
-    if condition.skills:
-        skills = np.ascontiguousarray(np.stack([setup.tables[k] for k in condition.skills]))
-    else:
-        skills = np.zeros((0, setup.world.n_states, 3))
+    codes = kernel_codes(config)
     c = condition
     params = np.array(
         [
@@ -298,14 +327,14 @@ def _run_rule(
         reward,
         m.terminal,
         m.start,
-        skills,
+        skill_stack(setup, c.skills),
         np.asarray(c.weights, dtype=float),
         q_init,
         float(config.alpha),
         float(config.gamma),
-        gkernel.P0_GREEDY if config.p0 == "greedy" else gkernel.P0_EPSILON_GREEDY,
-        float(config.p0_epsilon),
-        gkernel.RULE_SAMPLE if config.rule == "sample" else gkernel.RULE_EPSILON_GREEDY,
+        codes["p0_kind"],
+        float(codes["p0_parameter"]),
+        codes["rule"],
         float(config.epsilon),
         _METHOD_CODES[c.method],
         params,
@@ -347,19 +376,9 @@ def _one_run(
 ) -> pd.DataFrame:
     """Run ``r`` of a condition, ``job = (condition, r)``, on its own stream ``seeds[r]``."""
     cond, r = job
-    rng = np.random.default_rng(seeds[r])
-    eval_t, eval_steps, _, steps = run_fast(setup, cond, config, rng, spec.budget)
-    return pd.DataFrame(
-        {
-            "world": spec.key,
-            "condition": cond.name,
-            "run": r,
-            "t": eval_t.astype(np.int64),
-            "steps": eval_steps.astype(np.int64),
-            "optimal": setup.optimal,
-            "certified": bool(steps < spec.budget),
-        }
-    )
+    run = run_fast(setup, cond, config, np.random.default_rng(seeds[r]), spec.budget)
+    frame = gw.results_frame(spec.key, cond.name, r, run, setup.optimal, spec.budget)
+    return frame.rename(columns={"agent": "condition"})
 
 
 def _runs_of_world(
@@ -389,6 +408,9 @@ def run_conditions(
 ) -> tuple[pd.DataFrame, dict[str, gw.Setup]]:
     """Run every condition on every world (fast form); one tidy row per run x evaluation.
 
+    Each world's setup is learned once per session (:func:`prepare_world_cached`), so the
+    points of a sweep share it.
+
     Args:
         worlds: The worlds (e.g. from :func:`~priorlab.experiments.ablations.paper_worlds`).
         conditions: The conditions.
@@ -401,13 +423,14 @@ def run_conditions(
             default config when ``config`` changes only the agents' selection rule.
 
     Returns:
-        ``(results, setups)``: columns ``world, condition, run, t, steps, optimal, certified``.
+        ``(results, setups)``: columns ``world, condition, run, t, steps, optimal, certified``,
+        and a copy of each world's setup.
     """
     config = gw.GridConfig() if config is None else config
     frames: list[pd.DataFrame] = []
     setups: dict[str, gw.Setup] = {}
     for spec, index in zip(worlds, world_indices or range(len(worlds)), strict=True):
-        setup, seeds = prepare_world(spec, skill_config or config, seed, index)
+        setup, seeds = prepare_world_cached(spec, skill_config or config, seed, index)
         setups[spec.key] = setup
         progress(
             f"{spec.key}: {len(conditions)} conditions x {spec.runs} runs, "

@@ -1,9 +1,9 @@
 """The ablations' figures: a DataFrame in, a matplotlib Figure out (Sec. 6 has no figure).
 
 :func:`figure_convergence` draws each condition's convergence steps per run (with
-``censored=True`` every run, an unconverged one at its budget); :func:`figure_sweep` and
-:func:`figure_stats_ci` the censored mean against a swept setting (with 95% bootstrap
-intervals); :func:`figure_weight_heatmap` the weight sweep; :func:`figure_cliff` the
+``censored=True`` every run, an unconverged one at its budget); :func:`figure_sweep_ci` and
+:func:`figure_stats_ci` the censored mean against a swept setting, with 95% bootstrap
+intervals; :func:`figure_weight_heatmap` the weight sweep; :func:`figure_cliff` the
 CliffWalking runs. matplotlib is imported inside each function, so that running the
 experiments does not need a display.
 """
@@ -22,7 +22,6 @@ from .analysis import _condition_column, sweep_stats
 __all__ = [
     "figure_convergence",
     "figure_convergence_censored",
-    "figure_sweep",
     "figure_sweep_ci",
     "figure_stats_ci",
     "figure_weight_heatmap",
@@ -124,28 +123,6 @@ def _sweep_axes(fig: Any, ax: Any, x: str, title: str, log_x: bool, ticks: Any =
     return fig
 
 
-def figure_sweep(table: pd.DataFrame, x: str, title: str = "", log_x: bool = True) -> Any:
-    """Censored mean convergence step against a swept setting, one line per world x condition.
-
-    Args:
-        table: A convergence table with a column ``x`` (e.g. from
-            :func:`~priorlab.experiments.ablations.temperature_sweep`).
-        x: The swept column (``"temperature"``).
-        title: Figure title.
-        log_x: Log scale on the x axis.
-
-    Returns:
-        The matplotlib Figure.
-    """
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.0, 3.8))
-    for (world, cond), g in table.groupby(["world", _condition_column(table)], sort=False):
-        m = g.assign(c=censored_steps(g)).groupby(x)["c"].mean()
-        ax.plot(m.index, m.to_numpy(), marker="o", label=f"{world} {cond}")
-    return _sweep_axes(fig, ax, x, title or f"convergence vs {x}", log_x)
-
-
 def figure_sweep_ci(
     table: pd.DataFrame,
     x: str,
@@ -153,13 +130,15 @@ def figure_sweep_ci(
     log_x: bool = True,
     rng: np.random.Generator | None = None,
 ) -> Any:
-    """:func:`figure_sweep` with a 95% bootstrap interval bar on every censored mean.
+    """Censored mean convergence step against a swept setting, with 95% bootstrap intervals.
 
-    Lines are shifted a little along ``x`` so that their bars do not hide each other.
+    One line per world x condition, a bar on every censored mean; lines are shifted a little
+    along ``x`` so that their bars do not hide each other.
 
     Args:
-        table: As :func:`figure_sweep`'s.
-        x: The swept column, as :func:`figure_sweep`'s.
+        table: A convergence table with a column ``x`` (e.g. from
+            :func:`~priorlab.experiments.ablations.temperature_sweep`).
+        x: The swept column (``"temperature"``).
         title: Figure title.
         log_x: Log scale on the x axis.
         rng: Generator of the bootstrap (default ``default_rng(0)``).

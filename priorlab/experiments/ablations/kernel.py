@@ -58,7 +58,7 @@ METHOD_PRODUCT = 4
 # The rules' own functions, compiled from their source (priorlab.jit.compiled), not rewritten.
 normalise_by_max = compiled(adaptive.normalise_by_max)
 source_losses = compiled(adaptive.source_losses)
-adapt_weights = compiled(adaptive.adapt_weights, "ablations", normalise_by_max=normalise_by_max)
+adapt_weights = compiled(adaptive.adapt_weights, normalise_by_max=normalise_by_max)
 adaptive_weights = compiled(adaptive.adaptive_weights)
 product_distribution = compiled(rivals.product_distribution)
 roll_in_steps = compiled(rivals.roll_in_steps)
@@ -77,7 +77,7 @@ def run_rule(
     alpha: float,
     gamma: float,
     p0_kind: int,
-    p0_epsilon: float,
+    p0_parameter: float,
     rule: int,
     epsilon: float,
     method: int,
@@ -104,7 +104,8 @@ def run_rule(
         alpha: Step size of Eq. (1).
         gamma: Discount factor.
         p0_kind: Code of the learner's own distribution (``gridworld.kernel.P0_*``).
-        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``.
+        p0_parameter: Epsilon of an epsilon-greedy ``p_0``, or the temperature of a Boltzmann
+            one (unused by a greedy one).
         rule: Selection-rule code (``gridworld.kernel.RULE_*``).
         epsilon: Epsilon of the epsilon-greedy rule.
         method: :data:`METHOD_MIXTURE`, :data:`METHOD_ADAPTIVE`, :data:`METHOD_POLICY_REUSE`,
@@ -169,7 +170,7 @@ def run_rule(
             h = 0
             psi_h = psi
             horizon = roll_in_steps(h0, anneal, t)
-        p0_row(q[s], p0_kind, p0_epsilon, p_sources[0])
+        p0_row(q[s], p0_kind, p0_parameter, p_sources[0])
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]

@@ -10,31 +10,28 @@ from __future__ import annotations
 
 import numpy as np
 
-from priorlab.ecm.base import mixture_distribution
 from priorlab.experiments import gridworld as gw
-from priorlab.jit import compiled
+from priorlab.experiments.gridworld.kernel import mixture_distribution
 
 from .sweep import Condition
 
 __all__ = ["q_init_from_skill", "shaping_reward", "shaped_optimal_q"]
 
 
-#: p_ECM over whole tables: the library's formula, compiled (it mixes S x A numbers at once).
-_mixture_distribution = compiled(mixture_distribution)
-
-
 def _skills_mixture(setup: gw.Setup, condition: Condition) -> np.ndarray:
     """p_ECM of the skills alone (Sec. 4.2.1): ``sum_j w_j p_j / sum_j w_j`` over ``j >= 1``.
 
     Equal weights if every skill weight is zero (the ``QINIT`` and ``SHAPE-*`` conditions give
-    the learner all the say in the ECM, ``w = (1, 0, ..)``).
+    the learner all the say in the ECM, ``w = (1, 0, ..)``). The formula is the library's,
+    compiled (:func:`priorlab.experiments.gridworld.kernel.mixture_distribution`): it mixes
+    ``S x A`` numbers at once.
     """
     tables = np.stack([setup.tables[name] for name in condition.skills])
     w = np.asarray(condition.weights[1:], dtype=float)
     if not np.any(w > 0):
         w = np.ones_like(w)
     flat = np.ascontiguousarray(tables.reshape(len(tables), -1))
-    return _mixture_distribution(w, flat).reshape(tables.shape[1:])
+    return mixture_distribution(w, flat).reshape(tables.shape[1:])
 
 
 def q_init_from_skill(p_skill: np.ndarray, kappa: float) -> np.ndarray:

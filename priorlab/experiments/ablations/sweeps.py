@@ -1,9 +1,11 @@
 """Sweeps of one setting at a time: the mixture weights, goal homing's temperature, the rule.
 
-Each point of a sweep is a run of :func:`~priorlab.experiments.ablations.run_conditions` with
-the grid-world experiment's seeds for that world, so that a point that repeats a condition of
-``priorlab reproduce`` (e.g. ``w = (1, 1, 1)``, ``T = 0.1``, the epsilon-greedy rule) repeats
-its runs. The grids are :data:`~priorlab.experiments.ablations.WEIGHT_GRID`,
+Each point of a sweep runs its conditions with the grid-world experiment's seeds for that world,
+so that a point that repeats a condition of ``priorlab reproduce`` (e.g. ``w = (1, 1, 1)``,
+``T = 1``, the epsilon-greedy rule) repeats its runs. Goal homing is learned once per world
+(:func:`~priorlab.experiments.ablations.prepare_world_cached`); the temperature sweep
+re-tabulates it at each ``T`` (:func:`~priorlab.experiments.ablations.with_gh_temperature`).
+The grids are :data:`~priorlab.experiments.ablations.WEIGHT_GRID`,
 :data:`~priorlab.experiments.ablations.TEMPERATURES` and
 :data:`~priorlab.experiments.ablations.RULES`.
 """
@@ -18,7 +20,7 @@ import pandas as pd
 from priorlab.experiments import gridworld as gw
 
 from .analysis import _run_summary, convergence
-from .experiment import run_conditions
+from .experiment import _runs_of_world, prepare_world_cached, run_conditions, with_gh_temperature
 from .sweep import _OAGH, PAPER_CONDITIONS, RULES, TEMPERATURES, WEIGHT_GRID, Condition
 
 __all__ = ["weight_sweep", "temperature_sweep", "rule_comparison", "rule_comparison_cached"]
@@ -43,15 +45,21 @@ def _setting_sweep(
     """The convergence table of ``conditions``, ``config.field`` set to each of ``values`` in turn.
 
     Goal homing is learned with the swept config, or with ``skill_config`` if one is given;
-    the value of each row is in the column ``column``.
+    the value of each row is in the column ``column``. The rows are
+    :func:`~priorlab.experiments.ablations.run_conditions`' at each value; a swept
+    ``gh_temperature`` re-tabulates the skills learned once with ``config``
+    (:func:`~priorlab.experiments.ablations.with_gh_temperature`, the same tables).
     """
     index = _index_of(spec)
     frames = []
     for value in values:
         cfg = replace(config, **{field: value})
-        results, _ = run_conditions(
-            [spec], conditions, cfg, seed, world_indices=(index,), skill_config=skill_config
-        )
+        if skill_config is None and field == "gh_temperature":
+            setup, seeds = prepare_world_cached(spec, config, seed, index)
+            setup = with_gh_temperature(setup, value)
+        else:
+            setup, seeds = prepare_world_cached(spec, skill_config or cfg, seed, index)
+        results = pd.concat(_runs_of_world(setup, seeds, spec, conditions, cfg), ignore_index=True)
         frames.append(convergence(results).assign(**{column: value}))
     return pd.concat(frames, ignore_index=True)
 

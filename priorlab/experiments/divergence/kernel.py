@@ -26,8 +26,8 @@ __all__ = ["off_policy_td"]
 _index_from_uniform = compiled(index_from_uniform)
 _importance_ratio = compiled(importance_ratio)
 _linear_value = compiled(linear_value)
-_td_error = compiled(td_error, key="divergence", linear_value=_linear_value)
-_semi_gradient_td_update = compiled(semi_gradient_td_update, key="divergence", td_error=_td_error)
+_td_error = compiled(td_error, linear_value=_linear_value)
+_semi_gradient_td_update = compiled(semi_gradient_td_update, td_error=_td_error)
 
 
 @njit(cache=True, nogil=True)
@@ -76,8 +76,8 @@ def off_policy_td(
         s_next = _index_from_uniform(P[s, a], rng.random())
         rho_t = _importance_ratio(target[s, a], behaviour[s, a])
         end = terminal[s_next]
-        w = _semi_gradient_td_update(
-            w, features[s], R[s, a, s_next], features[s_next], gamma, alpha, rho_t, end
+        _semi_gradient_td_update(
+            w, features[s], R[s, a, s_next], features[s_next], gamma, alpha, rho_t, end, w
         )
         if (t + 1) % record_every == 0:
             out[(t + 1) // record_every] = w

@@ -30,7 +30,8 @@ The files of this package:
 * ``sweep.py`` -- the settings as data: :class:`GridConfig` (our choices), :data:`AGENTS`,
   :data:`PAPER_WORLDS` and :func:`paper_world`;
 * ``loop.py`` -- one run: :class:`Setup`, :func:`run_reference`, :func:`run_fast`, the
-  evaluation (:func:`evaluate_greedy`, :func:`greedy_path`) and the certificate;
+  evaluation (:func:`evaluate_greedy`, :func:`greedy_path`, :func:`evaluate_point`) and the
+  certificate;
 * ``kernel.py`` -- the compiled loop that :func:`run_fast` drives;
 * ``experiment.py`` -- world setup (:func:`prepare`, :func:`with_skill`, goal homing learned by
   :func:`learn_goal_homing`) and :func:`run_experiment`, one tidy row per run x evaluation;
@@ -82,6 +83,7 @@ from priorlab.experiments.gridworld.loop import (
     Setup,
     certified,
     evaluate_greedy,
+    evaluate_point,
     greedy_path,
     optimal_values,
     run_fast,
@@ -116,6 +118,7 @@ __all__ = [
     "optimal_values",
     "certified",
     "evaluate_greedy",
+    "evaluate_point",
     "greedy_path",
     "run_reference",
     "run_fast",

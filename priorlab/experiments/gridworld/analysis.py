@@ -96,7 +96,7 @@ def learning_curves(results: pd.DataFrame, world: str, every: int = 250) -> pd.D
 
     A run stopped at the certificate counts as optimal for every later point (that is what
     the certificate proves); a run that used its whole budget ends the grid there. The band
-    is the normal one, mean -+ 1.96 sd / sqrt(runs) (:func:`priorlab.stats.normal_band`).
+    is the normal one, mean -+ Z95 sd / sqrt(runs) (:func:`priorlab.stats.normal_band`).
 
     Args:
         results: Tidy results.

@@ -1,8 +1,8 @@
 """The grid-world experiment's runners: world setup, goal homing learned, every run as rows.
 
 * :func:`prepare` builds a world from its map, learns goal homing on its homing world
-  (:func:`learn_homing_q`; :func:`learn_goal_homing` gives the skill itself) and tabulates the
-  skills into a :class:`~priorlab.experiments.gridworld.loop.Setup`; :func:`with_skill` adds
+  (:func:`learn_goal_homing`, the skill made from :func:`learn_homing_q`'s table) and tabulates
+  the skills into a :class:`~priorlab.experiments.gridworld.loop.Setup`; :func:`with_skill` adds
   one more skill;
 * :func:`run_experiment` runs every agent on every world, each run by
   :func:`~priorlab.experiments.gridworld.loop.run_fast` (or the readable
@@ -79,8 +79,8 @@ def learn_goal_homing(
     homing_world: GridWorld,
     rng: np.random.Generator,
     config: GridConfig | None = None,
-    max_steps: int = 2_000_000,
-    temperature: float = 1.0,
+    max_steps: int | None = None,
+    temperature: float | None = None,
 ) -> GoalHoming:
     """Learn the GH skill on ``homing_world`` until the greedy policy is optimal from S.
 
@@ -96,25 +96,29 @@ def learn_goal_homing(
         homing_world: The homing world (Fig. 13).
         rng: Random generator.
         config: A ``GridConfig``; default ``GridConfig()``.
-        max_steps: Give up (``ValueError``) after this many learning steps.
-        temperature: Temperature of the resulting skill.
+        max_steps: Give up (``ValueError``) after this many learning steps (default
+            ``config.gh_max_steps``).
+        temperature: Temperature of the resulting skill (default ``config.gh_temperature``).
 
     Returns:
-        The learned skill; ``metadata`` records the world, the config and the steps used.
+        The learned skill; ``metadata`` records the world, the training settings (``alpha = 1``
+        and ``q0 = min(config.q0, 0)``, as trained) and the steps used.
 
     Raises:
         ValueError: If the greedy policy is not optimal from S within ``max_steps``.
     """
     config = GridConfig() if config is None else config
+    max_steps = config.gh_max_steps if max_steps is None else max_steps
+    temperature = config.gh_temperature if temperature is None else temperature
     q, steps = learn_homing_q(homing_world, rng, config, max_steps)
     meta = {
         "skill": "GoalHoming",
         "homing_map": homing_world.map_text,
         "start_orientation": homing_world.start_orientation,
         "learning_steps": int(steps),
-        "alpha": config.alpha,
+        "alpha": 1.0,
         "gamma": config.gamma,
-        "q0": config.q0,
+        "q0": min(config.q0, 0.0),
     }
     return GoalHoming(q, temperature=temperature, metadata=meta)
 
@@ -156,14 +160,13 @@ def prepare(
     dist = world.distance_to_goal()
     v_star = optimal_values(dist, config.gamma)
     setup = Setup(world, homing, dist, v_star, int(dist[world.start_state]))
-    q, steps = learn_homing_q(homing, rng, config, config.gh_max_steps)
-    gh = GoalHoming(q, temperature=config.gh_temperature, metadata={"learning_steps": int(steps)})
+    gh = learn_goal_homing(homing, rng, config)
     oa = ObstacleAvoidance(world)
     setup.skills = {"OA": oa, "GH": gh}
     setup.tables = {"OA": np.ascontiguousarray(oa.table()), "GH": np.ascontiguousarray(gh.table())}
     for name, skill in (extra_skills or {}).items():
         setup = with_skill(setup, name, skill)
-    setup.gh_steps = int(steps)
+    setup.gh_steps = int(gh.metadata["learning_steps"])
     return setup
 
 

@@ -73,38 +73,36 @@ STOP_CERTIFIED = 2
 
 # The library's formulas, compiled from their own source (priorlab.jit.compiled), not rewritten.
 index_from_uniform = compiled(sampling.index_from_uniform)
-categorical = compiled(sampling.categorical, "gridworld", index_from_uniform=index_from_uniform)
+categorical = compiled(sampling.categorical, index_from_uniform=index_from_uniform)
 uniform_argmax = compiled(sampling.uniform_argmax)
 greedy_distribution = compiled(tabular.greedy_distribution)
 epsilon_greedy_distribution = compiled(
-    tabular.epsilon_greedy_distribution, "gridworld", greedy_distribution=greedy_distribution
+    tabular.epsilon_greedy_distribution, greedy_distribution=greedy_distribution
 )
 boltzmann_distribution = compiled(skills.boltzmann_distribution)
 mixture_distribution = compiled(base.mixture_distribution)
 select_action = compiled(
-    mixture.select_action, "gridworld", categorical=categorical, uniform_argmax=uniform_argmax
+    mixture.select_action, categorical=categorical, uniform_argmax=uniform_argmax
 )
 q_learning_target = compiled(tabular.q_learning_target)
-q_learning_update = compiled(
-    tabular.q_learning_update, "gridworld", q_learning_target=q_learning_target
-)
+q_learning_update = compiled(tabular.q_learning_update, q_learning_target=q_learning_target)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def p0_row(q_row: np.ndarray, kind: int, epsilon: float, out: np.ndarray) -> None:
+def p0_row(q_row: np.ndarray, kind: int, p0_parameter: float, out: np.ndarray) -> None:
     """Write the learner's own distribution ``p_0(.|s)`` of code ``kind`` into ``out``.
 
     Args:
         q_row: ``Q(s, .)``.
         kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
-        epsilon: The epsilon of :data:`P0_EPSILON_GREEDY`, or the temperature of
-            :data:`P0_BOLTZMANN`.
+        p0_parameter: The epsilon of :data:`P0_EPSILON_GREEDY`, or the temperature of
+            :data:`P0_BOLTZMANN` (unused by :data:`P0_GREEDY`).
         out: ``p_0(.|s)``, written.
     """
     if kind == P0_BOLTZMANN:
-        boltzmann_distribution(q_row, epsilon, out)
-    elif kind == P0_EPSILON_GREEDY:  # the library's form returns a new row (no ``out``)
-        out[:] = epsilon_greedy_distribution(q_row, epsilon)
+        boltzmann_distribution(q_row, p0_parameter, out)
+    elif kind == P0_EPSILON_GREEDY:
+        epsilon_greedy_distribution(q_row, p0_parameter, out)
     else:
         greedy_distribution(q_row, out)
 
@@ -288,7 +286,7 @@ def run_agent(
     gamma: float,
     q0: float,
     p0_kind: int,
-    p0_epsilon: float,
+    p0_parameter: float,
     rule: int,
     epsilon: float,
     budget: int,
@@ -313,7 +311,8 @@ def run_agent(
         gamma: Discount factor.
         q0: Initial Q value.
         p0_kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
-        p0_epsilon: Epsilon of an epsilon-greedy ``p_0``, or the temperature of a Boltzmann one.
+        p0_parameter: Epsilon of an epsilon-greedy ``p_0``, or the temperature of a Boltzmann
+            one (unused by a greedy one).
         rule: :data:`RULE_SAMPLE` or :data:`RULE_EPSILON_GREEDY`.
         epsilon: Epsilon of the epsilon-greedy selection rule.
         budget: Learning steps (actions taken) in the run.
@@ -349,7 +348,7 @@ def run_agent(
                 break
         if t >= budget:
             break
-        p0_row(q[s], p0_kind, p0_epsilon, p_sources[0])
+        p0_row(q[s], p0_kind, p0_parameter, p_sources[0])
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]

@@ -4,17 +4,21 @@
   env, a :class:`~priorlab.learners.tabular.QLearner` with the paper's replay (Eq. (1)), a
   :class:`~priorlab.ecm.Mixture` (Sec. 4.2.1) over the learner's own ``p_0`` and the skills;
 * :func:`run_fast` -- the same run through the compiled loop,
-  :func:`priorlab.experiments.gridworld.kernel.run_agent`: the skills stacked into one array,
-  the settings turned into the kernel's codes, nothing more per run.
+  :func:`priorlab.experiments.gridworld.kernel.run_agent`: the skills stacked into one array
+  (:func:`skill_stack`), the settings turned into the kernel's codes (:func:`kernel_codes`),
+  nothing more per run.
 
 Both consume the run's generator in the same order, so for the same seed they return the same
 evaluations and Q-table. Around them: the evaluation of Sec. 4.2.3 (:func:`evaluate_greedy`,
-:func:`greedy_path`), the early-stopping certificate (:func:`certified`) and ``V*``
-(:func:`optimal_values`), and :class:`Setup`, the prepared world a run reads.
+:func:`greedy_path`, and :func:`evaluate_point` with the early-stopping certificate
+:func:`certified`), ``V*`` (:func:`optimal_values`), the learner's own ``p_0``
+(:func:`p0_distribution`), and :class:`Setup`, the prepared world a run reads. The ablations'
+loops are built from the same pieces.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -135,6 +139,37 @@ def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, c
     return len(states)
 
 
+def evaluate_point(
+    q: np.ndarray,
+    world: GridWorld,
+    rng: np.random.Generator,
+    cap: int,
+    dist: np.ndarray,
+    v_star: np.ndarray,
+    stops: bool,
+) -> tuple[int, bool]:
+    """An evaluation point: the greedy policy's steps to G, and whether the run may stop.
+
+    Reference form of :func:`priorlab.experiments.gridworld.kernel.evaluate_point`: the
+    evaluation run (:func:`evaluate_greedy`, which alone draws from ``rng``), then, if the run
+    stops early at all, the certificate (:func:`certified`).
+
+    Args:
+        q: The Q-table.
+        world: The world.
+        rng: The generator that breaks ties.
+        cap: The most steps of the evaluation run.
+        dist: Distance to G of every state.
+        v_star: ``V*`` of every state (:func:`optimal_values`).
+        stops: Whether the run stops at the certificate.
+
+    Returns:
+        ``(steps, stop)``: steps to G (or ``cap``), and whether the run stops here.
+    """
+    steps = evaluate_greedy(q, world, rng, cap)
+    return steps, stops and certified(q, world, dist, v_star)
+
+
 def greedy_path(
     q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int = 200
 ) -> tuple[list[int], bool]:
@@ -168,7 +203,6 @@ def run_reference(
     config: GridConfig,
     rng: np.random.Generator,
     budget: int,
-    world: GridWorld | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """One run, readable form: the algorithm's story top to bottom.
 
@@ -178,12 +212,11 @@ def run_reference(
         config: Shared settings.
         rng: The run's generator; every random choice draws from it.
         budget: Learning steps (actions taken).
-        world: The world to act in (default ``setup.world``).
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)`` as :func:`run_fast`.
     """
-    env = world or setup.world
+    env = setup.world
     learner = QLearner(
         env.n_states, 3, alpha=config.alpha, gamma=config.gamma, q0=config.q0, replay=True
     )
@@ -196,14 +229,17 @@ def run_reference(
     t = ep_len = 0
     while True:
         if t % config.eval_every == 0:  # evaluate the greedy policy, no learning
+            steps, stop = evaluate_point(
+                learner.q, env, rng, config.eval_cap, setup.dist, setup.v_star, config.stops_early
+            )
             eval_t.append(t)
-            eval_steps.append(evaluate_greedy(learner.q, env, rng, config.eval_cap))
-            if config.stops_early and certified(learner.q, env, setup.dist, setup.v_star):
+            eval_steps.append(steps)
+            if stop:
                 break
         if t >= budget:
             break
         # the ECM mixes the learner's own distribution with the skills' (Sec. 4.2.1)
-        p_sources = np.array([_p0_distribution(learner, s, config)] + [k(s) for k in skills])
+        p_sources = np.array([p0_distribution(learner, s, config)] + [k(s) for k in skills])
         a = ecm.select(rng, p_sources)
         s_next, r, terminated, _, _ = env.step(a)
         learner.update(s, a, r, s_next, terminated)  # Eq. (1), remembered for replay
@@ -218,15 +254,35 @@ def run_reference(
     return np.array(eval_t), np.array(eval_steps), learner.q, t
 
 
-def _p0_distribution(learner: QLearner, s: int, config: GridConfig) -> np.ndarray:
-    """The learner's own distribution ``p_0^t(.|s)`` chosen by ``config.p0``."""
+def p0_distribution(learner: QLearner, s: int, config: GridConfig) -> np.ndarray:
+    """The learner's own distribution ``p_0^t(.|s)`` chosen by ``config.p0``.
+
+    Reference form of :func:`priorlab.experiments.gridworld.kernel.p0_row`, with the code and
+    number :func:`kernel_codes` gives it.
+
+    Args:
+        learner: The learner (its Q-table is read).
+        s: The state.
+        config: Its ``p0``, ``p0_epsilon`` and ``p0_temperature`` are used.
+
+    Returns:
+        ``p_0^t(.|s)``.
+    """
     if config.p0 == "boltzmann":
         return softmax(learner.q[s], config.p0_temperature)
     return learner.distribution(s, config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0)
 
 
-def _codes(config: GridConfig) -> dict[str, Any]:
-    """The kernel's codes and numbers for ``config``'s ``p_0``, selection rule and stop rule."""
+def kernel_codes(config: GridConfig) -> dict[str, Any]:
+    """The compiled loops' codes and numbers for ``config``'s ``p_0``, selection rule and stop.
+
+    Args:
+        config: Shared settings.
+
+    Returns:
+        ``p0_kind`` (``kernel.P0_*``), ``p0_parameter`` (its epsilon or temperature),
+        ``rule`` (``kernel.RULE_*``) and ``stop_rule`` (``kernel.STOP_*``).
+    """
     p0_kind = {
         "greedy": kernel.P0_GREEDY,
         "epsilon_greedy": kernel.P0_EPSILON_GREEDY,
@@ -240,12 +296,20 @@ def _codes(config: GridConfig) -> dict[str, Any]:
     }
 
 
-def _skill_stack(setup: Setup, agent: AgentSpec) -> np.ndarray:
-    """The agent's skill tables stacked as ``(K, S, 3)`` (``K = 0`` for the tabula rasa agent)."""
+def skill_stack(setup: Setup, names: Sequence[str]) -> np.ndarray:
+    """The named skill tables stacked as ``(K, S, 3)`` (``K = 0`` for the tabula rasa agent).
+
+    Args:
+        setup: The prepared world.
+        names: Skill names, in the order of the ECM's sources 1..K (e.g. ``agent.skills``).
+
+    Returns:
+        The compiled loops' ``skills`` array.
+    """
     n = setup.world.n_states
-    if not agent.skills:
+    if not names:
         return np.zeros((0, n, 3))
-    return np.ascontiguousarray(np.stack([setup.tables[name] for name in agent.skills]))
+    return np.ascontiguousarray(np.stack([setup.tables[name] for name in names]))
 
 
 def run_fast(
@@ -254,11 +318,8 @@ def run_fast(
     config: GridConfig,
     rng: np.random.Generator,
     budget: int,
-    world: GridWorld | None = None,
-    dist: np.ndarray | None = None,
-    v_star: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """One run, compiled form: exactly :func:`run_reference`, about 100x faster.
+    """One run, compiled form: exactly :func:`run_reference`, several hundred times faster.
 
     Args:
         setup: The prepared world (its skill tables are used by name).
@@ -266,24 +327,20 @@ def run_fast(
         config: Shared settings.
         rng: The run's generator; every random choice draws from it.
         budget: Learning steps (actions taken).
-        world: The world to act in (default ``setup.world``).
-        dist: Distance to G of every state for the certificate (default ``setup.dist``).
-        v_star: ``V*`` for the certificate (default ``setup.v_star``).
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, steps to
         G there, the final Q-table, and the learning steps taken.
     """
-    env = world or setup.world
-    m = env.model
-    codes = _codes(config)
+    m = setup.world.model
+    codes = kernel_codes(config)
     return kernel.run_agent(
         rng,
         m.next_state,
         m.reward,
         m.terminal,
         m.start,
-        _skill_stack(setup, agent),
+        skill_stack(setup, agent.skills),
         np.asarray(agent.weights, dtype=float),
         float(config.alpha),
         float(config.gamma),
@@ -296,7 +353,7 @@ def run_fast(
         int(config.eval_every),
         int(config.eval_cap),
         int(config.episode_cap or 0),
-        setup.dist if dist is None else dist,
-        setup.v_star if v_star is None else v_star,
+        setup.dist,
+        setup.v_star,
         codes["stop_rule"],
     )

@@ -34,16 +34,14 @@ from priorlab.learners.tabular import (
 __all__ = ["learn"]
 
 _index_from_uniform = compiled(sampling.index_from_uniform)
-_categorical = compiled(sampling.categorical, key="mdp", index_from_uniform=_index_from_uniform)
+_categorical = compiled(sampling.categorical, index_from_uniform=_index_from_uniform)
 _uniform_argmax = compiled(sampling.uniform_argmax)
-_select = compiled(
-    select_action, key="mdp", categorical=_categorical, uniform_argmax=_uniform_argmax
-)
+_select = compiled(select_action, categorical=_categorical, uniform_argmax=_uniform_argmax)
 _p_ecm = compiled(mixture_distribution)
 _greedy = compiled(greedy_distribution)
-_epsilon_greedy = compiled(epsilon_greedy_distribution, key="mdp", greedy_distribution=_greedy)
+_epsilon_greedy = compiled(epsilon_greedy_distribution, greedy_distribution=_greedy)
 _target = compiled(q_learning_target)
-_update = compiled(q_learning_update, key="mdp", q_learning_target=_target)
+_update = compiled(q_learning_update, q_learning_target=_target)
 
 #: The fields of a :class:`~priorlab.learners.QLearner` that its ``step_size`` reads: compiled
 #: code reads them from this named tuple as the method reads them from the learner.
@@ -106,7 +104,7 @@ def learn(
     q_records[0] = q
     k = 1
     for t in range(1, steps + 1):
-        p_sources[0] = _epsilon_greedy(q[s], epsilon)
+        _epsilon_greedy(q[s], epsilon, p_sources[0])
         _p_ecm(weights, p_sources, p_ecm)
         a = _select(rng, p_ecm, rule, rule_epsilon)
         s_next = _categorical(rng, P[s, a])

@@ -35,7 +35,7 @@ The files of this package:
   returning DataFrames (:func:`run_experiment`, :func:`run_method`, :func:`record_games`);
 * ``kernel.py``: the compiled loop that :func:`play_games` drives;
 * ``variants.py``: the experiment with other curricula and settings (:func:`compare_curriculum`,
-  :func:`quick_comparison`, :func:`sensitivity`);
+  :func:`sensitivity`);
 * ``scripted.py``: hand-written Runners (:func:`straight_in`, :func:`dodger`,
   :func:`scripted_score_rates`), how the game's open parameters were chosen;
 * ``analysis.py``: rows -> :func:`summarise`, :func:`sensitivity_table` and the figures
@@ -74,7 +74,9 @@ from priorlab.experiments.tag.sweep import (
     EXPLORATION_BASE_SEED,
     METHOD_LABELS,
     METHODS,
+    SENSITIVITY_BASE_SEED,
     SENSITIVITY_POINTS,
+    SENSITIVITY_SEEDS,
     TUNING_BASE_SEED,
     Increment,
     LearningConfig,
@@ -83,8 +85,7 @@ from priorlab.experiments.tag.sweep import (
     paper_curriculum,
     tabula_rasa_curriculum,
 )
-from priorlab.experiments.tag.variants import compare_curriculum, quick_comparison, sensitivity
-from priorlab.stats import wilson_interval
+from priorlab.experiments.tag.variants import compare_curriculum, sensitivity
 
 __all__ = [
     "Increment",
@@ -93,7 +94,6 @@ __all__ = [
     "paper_curriculum",
     "tabula_rasa_curriculum",
     "custom_curriculum",
-    "wilson_interval",
     "N_FEATURES",
     "play_games",
     "play_games_reference",
@@ -103,7 +103,6 @@ __all__ = [
     "run_experiment",
     "run_method",
     "compare_curriculum",
-    "quick_comparison",
     "summarise",
     "figure_9",
     "figure_10",
@@ -115,6 +114,8 @@ __all__ = [
     "dodger",
     "scripted_score_rates",
     "SENSITIVITY_POINTS",
+    "SENSITIVITY_BASE_SEED",
+    "SENSITIVITY_SEEDS",
     "sensitivity",
     "sensitivity_table",
     "figure_sensitivity",

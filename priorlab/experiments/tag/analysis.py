@@ -15,7 +15,6 @@ and runs no agent:
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -23,7 +22,13 @@ import pandas as pd
 
 from priorlab.experiments.tag.sweep import METHOD_LABELS, METHODS
 from priorlab.paper import paper_facts
-from priorlab.stats import paired_permutation_test, sign_test, t_interval, wilson_interval
+from priorlab.stats import (
+    paired_permutation_test,
+    sign_test,
+    t_interval,
+    t_statistic,
+    wilson_interval,
+)
 
 __all__ = [
     "summarise",
@@ -98,9 +103,8 @@ def _paired_difference(diff: np.ndarray) -> dict[str, Any]:
         "seeds": n,
     }
     if n > 1:
-        sd = float(diff.std(ddof=1))
         stats["ci95_seeds"] = list(t_interval(diff)[1:])
-        stats["t"] = float(diff.mean() / (sd / math.sqrt(n))) if sd > 0 else None
+        stats["t"] = t_statistic(diff)
     return stats
 
 

@@ -32,7 +32,7 @@ from priorlab.envs.tag import (
     TagGame,
     game_outcome,
 )
-from priorlab.experiments.common import Progress, map_in_threads, quiet
+from priorlab.experiments.common import Progress, check_seed, map_in_threads, quiet
 from priorlab.experiments.tag import kernel
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
@@ -264,14 +264,21 @@ def run_curriculum(
                 "games": inc.games,
                 "steps": int(steps.sum()),
                 "sim_seconds": float(steps.sum() * g.dt),
-                "scored": int(np.sum(outcomes == SCORED)),
-                "tagged": int(np.sum(outcomes == TAGGED)),
-                "out": int(np.sum(outcomes == OUT)),
-                "draws": int(np.sum(outcomes == NONE)),
+                **_outcome_counts(outcomes),
             }
         )
         prior = w
     return w, pd.DataFrame(rows)
+
+
+def _outcome_counts(outcomes: np.ndarray) -> dict[str, int]:
+    """How many games ended each way: ``{"scored", "tagged", "out", "draws"}``, in that order."""
+    return {
+        "scored": int(np.sum(outcomes == SCORED)),
+        "tagged": int(np.sum(outcomes == TAGGED)),
+        "out": int(np.sum(outcomes == OUT)),
+        "draws": int(np.sum(outcomes == NONE)),
+    }
 
 
 def evaluate(
@@ -285,10 +292,7 @@ def evaluate(
     outcomes, steps, _ = play_games(rng, game, w, None, n_games, LearningConfig(), learn=False)
     return {
         "games": int(n_games),
-        "scored": int(np.sum(outcomes == SCORED)),
-        "tagged": int(np.sum(outcomes == TAGGED)),
-        "out": int(np.sum(outcomes == OUT)),
-        "draws": int(np.sum(outcomes == NONE)),
+        **_outcome_counts(outcomes),
         "steps": int(steps.sum()),
     }
 
@@ -356,9 +360,10 @@ def run_experiment(
         learning_sim_days, learning_scored``.
     """
     config = config if config is not None else TagExperimentConfig()
-    if int(seed) < 0 or int(workers) < 1:
-        raise ValueError(f"seed must be >= 0 and workers >= 1; got {seed}, {workers}")
-    seqs = np.random.SeedSequence(int(seed)).spawn(config.seeds)
+    seed = check_seed(seed)
+    if int(workers) < 1:
+        raise ValueError(f"workers must be >= 1; got {workers}")
+    seqs = np.random.SeedSequence(seed).spawn(config.seeds)
     _warm_up()
     rows: list[dict] = []
     for seed_rows in map_in_threads(
@@ -420,10 +425,11 @@ def run_method(
     config = config if config is not None else TagExperimentConfig()
     field_name = "curriculum" if method == "incremental" else "baseline"
     config = replace(config, **{field_name: tuple(increments)})
-    if int(seed) < 0 or int(workers) < 1:
-        raise ValueError(f"seed must be >= 0 and workers >= 1; got {seed}, {workers}")
+    seed = check_seed(seed)
+    if int(workers) < 1:
+        raise ValueError(f"workers must be >= 1; got {workers}")
     increments = config.methods()[method]
-    seqs = np.random.SeedSequence(int(seed)).spawn(config.seeds)
+    seqs = np.random.SeedSequence(seed).spawn(config.seeds)
     _warm_up()
     rows = map_in_threads(
         lambda job: _method_row(config, method, increments, job[0], *job[1].spawn(2)),

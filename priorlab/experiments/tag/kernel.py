@@ -7,9 +7,9 @@ own linear Q-learner after every step. It is the fast twin of
 environment, :class:`~priorlab.learners.linear_q.LinearQ` and
 :class:`~priorlab.ecm.multiplexor.Multiplexor` objects; the two consume the random generator in
 the same order (start bearings, then one draw per Runner per step) and give the same numbers
-bit for bit (tested). Geometry, Q-values, the update, the switching rule, the learner's
-epsilon-greedy distribution and the sampling are the library's own functions, compiled, not
-rewritten.
+bit for bit (tested). Geometry, the active inputs, Q-values, the update, the switching rule,
+the learner's epsilon-greedy distribution and the sampling are the library's own functions,
+compiled, not rewritten.
 """
 
 from __future__ import annotations
@@ -18,17 +18,21 @@ import numpy as np
 
 from priorlab.ecm.multiplexor import active_source
 from priorlab.envs.tag import (
-    ABSENT,
     BINS_PER_OBJECT,
     NONE,
+    REWARD_OF_OUTCOME,
     advance,
     game_outcome,
     sense,
     start_positions,
 )
 from priorlab.jit import compiled, njit
-from priorlab.learners.linear_q import q_values_jit, update_jit
-from priorlab.learners.tabular import epsilon_greedy_distribution, greedy_distribution
+from priorlab.learners.linear_q import fill_active_bins, linear_q_update, q_values
+from priorlab.learners.tabular import (
+    epsilon_greedy_distribution,
+    greedy_distribution,
+    q_learning_target,
+)
 from priorlab.sampling import index_from_uniform
 
 __all__ = ["play_games"]
@@ -36,19 +40,13 @@ __all__ = ["play_games"]
 
 _active_source = compiled(active_source)
 _greedy = compiled(greedy_distribution)
-_epsilon_greedy = compiled(epsilon_greedy_distribution, greedy_distribution=_greedy, key="tag")
+_epsilon_greedy = compiled(epsilon_greedy_distribution, greedy_distribution=_greedy)
 _index_from_uniform = compiled(index_from_uniform)
-
-
-@njit(cache=True)
-def _active_bins(codes: np.ndarray, out: np.ndarray) -> int:
-    """Active inputs of one observation row into ``out``; returns how many (as ``active_bins``)."""
-    n = 0
-    for j in range(codes.shape[0]):
-        if codes[j] != ABSENT:
-            out[n] = j * BINS_PER_OBJECT + codes[j]
-            n += 1
-    return n
+_active_bins = compiled(fill_active_bins)
+_q_values = compiled(q_values)
+_update = compiled(
+    linear_q_update, q_values=_q_values, q_learning_target=compiled(q_learning_target)
+)
 
 
 @njit(cache=True, nogil=True)
@@ -112,8 +110,8 @@ def play_games(
     actions = np.zeros(n_runners, dtype=np.int64)
     outcome = np.zeros(n_runners, dtype=np.int64)
     q = np.zeros(n_actions)
+    p = np.zeros(n_actions)
     scratch = np.zeros(n_actions)
-    reward_of = np.array([0.0, 1.0, -1.0, -1.0])
     t = t0
     for g in range(n_games):
         start_positions(rng, geometry[0], runners)
@@ -121,18 +119,18 @@ def play_games(
         defender[1] = 0.0
         for i in range(n_runners):
             sense(runners, defender, has_defender, i, edges, n_wedges, codes[i])
-            n_act[i] = _active_bins(codes[i], act[i])
+            n_act[i] = _active_bins(codes[i], act[i], BINS_PER_OBJECT)
         k = 0
         over = False
         while not over and k < max_steps:
             for i in range(n_runners):
                 source = _active_source(t, periods, start_source) if learn else 0
                 if source == 0:
-                    q_values_jit(w[i], act[i], n_act[i], q)
-                    p = _epsilon_greedy(q, epsilon)
+                    _q_values(w[i], act[i], n_act[i], q)
+                    _epsilon_greedy(q, epsilon, p)
                 else:
-                    q_values_jit(priors[source - 1, i], act[i], n_act[i], q)
-                    p = _greedy(q)
+                    _q_values(priors[source - 1, i], act[i], n_act[i], q)
+                    _greedy(q, p)
                 actions[i] = _index_from_uniform(p, rng.random())
             over = advance(
                 runners,
@@ -150,14 +148,14 @@ def play_games(
             k += 1
             for i in range(n_runners):
                 sense(runners, defender, has_defender, i, edges, n_wedges, codes[i])
-                n_act_next[i] = _active_bins(codes[i], act_next[i])
+                n_act_next[i] = _active_bins(codes[i], act_next[i], BINS_PER_OBJECT)
                 if learn:
-                    update_jit(
+                    _update(
                         w[i],
                         act[i],
                         n_act[i],
                         actions[i],
-                        reward_of[outcome[i]],
+                        REWARD_OF_OUTCOME[outcome[i]],
                         act_next[i],
                         n_act_next[i],
                         over,

@@ -28,7 +28,9 @@ from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
     METHOD_LABELS,
     METHODS,
+    SENSITIVITY_BASE_SEED,
     SENSITIVITY_POINTS,
+    SENSITIVITY_SEEDS,
     TUNING_BASE_SEED,
     TagExperimentConfig,
 )
@@ -37,6 +39,10 @@ from priorlab.io import ensure_dir, write_csv, write_figure, write_json
 from priorlab.paper import paper_facts
 
 __all__ = ["reproduce", "reproduce_sensitivity", "report_section"]
+
+#: Fields of :class:`TagExperimentConfig` left out of ``summary.json``'s ``"config"`` (each
+#: method's summary counts its ``"seeds"``; the evaluation setup is the target task's).
+_NOT_IN_SUMMARY_CONFIG = ("eval_setup", "seeds")
 
 
 def reproduce(
@@ -67,14 +73,7 @@ def reproduce(
     summary = summarise(results)
     summary["base_seed"] = base_seed
     summary["tuning_base_seed"] = TUNING_BASE_SEED
-    summary["config"] = {
-        "game": config.game.as_dict(),
-        "learning": asdict(config.learning),
-        "curriculum": [asdict(i) for i in config.curriculum],
-        "baseline": [asdict(i) for i in config.baseline],
-        "eval_games": int(config.eval_games),
-        "carry_weights": config.carry_weights,
-    }
+    summary["config"] = {k: v for k, v in asdict(config).items() if k not in _NOT_IN_SUMMARY_CONFIG}
     write_csv(folder / "results.csv", results)
     write_figure(folder / "figure_9.png", figure_9(results, paper))
     write_figure(folder / "figure_10.png", figure_10(results, paper))
@@ -83,7 +82,10 @@ def reproduce(
 
 
 def reproduce_sensitivity(
-    out_dir: Path, seeds: int = 4, seed: int = 1000, progress: Progress = quiet
+    out_dir: Path,
+    seeds: int = SENSITIVITY_SEEDS,
+    seed: int = SENSITIVITY_BASE_SEED,
+    progress: Progress = quiet,
 ) -> pd.DataFrame:
     """The sensitivity grid (:data:`SENSITIVITY_POINTS`), written to ``tag_sensitivity/``.
 
@@ -92,8 +94,9 @@ def reproduce_sensitivity(
 
     Args:
         out_dir: Output folder (``tag_sensitivity/`` is made in it).
-        seeds: Seeds per point.
-        seed: Base seed (default: neither the tuning nor the reported seeds).
+        seeds: Seeds per point (default :data:`SENSITIVITY_SEEDS`).
+        seed: Base seed (default :data:`SENSITIVITY_BASE_SEED`: neither the tuning nor the
+            reported seeds).
         progress: Called once per point.
 
     Returns:

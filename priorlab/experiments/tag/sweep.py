@@ -10,7 +10,8 @@
   evaluation games, seeds);
 * the seeds: the open parameters were tuned on base seed :data:`TUNING_BASE_SEED`, the reported
   runs use :data:`EVALUATION_BASE_SEED`, trying things out uses :data:`EXPLORATION_BASE_SEED`;
-* :data:`SENSITIVITY_POINTS` is the grid of :func:`priorlab.experiments.tag.sensitivity`.
+* :data:`SENSITIVITY_POINTS` is the grid of :func:`priorlab.experiments.tag.sensitivity`, run
+  on :data:`SENSITIVITY_SEEDS` seeds of base :data:`SENSITIVITY_BASE_SEED`.
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ __all__ = [
     "LearningConfig",
     "TagExperimentConfig",
     "SENSITIVITY_POINTS",
+    "SENSITIVITY_BASE_SEED",
+    "SENSITIVITY_SEEDS",
 ]
 
 #: The two methods compared in Figs. 9 and 10.
@@ -230,3 +233,8 @@ def custom_curriculum(solo: int, vs_defender: int, two_runners: int) -> tuple[In
 #: The sensitivity grid of ``reproduce_sensitivity``: (Defender speed, alpha) around our choice
 #: (0.6, 0.2).
 SENSITIVITY_POINTS = ((0.5, 0.2), (0.6, 0.2), (0.7, 0.2), (0.6, 0.1), (0.6, 0.4))
+#: Base seed of the sensitivity grid (``SeedSequence(1000).spawn(seeds)`` at every point):
+#: neither the tuning, the reported nor the exploration seeds.
+SENSITIVITY_BASE_SEED = 1000
+#: Seeds per point of the sensitivity grid (``priorlab reproduce tag --sensitivity-seeds``).
+SENSITIVITY_SEEDS = 4

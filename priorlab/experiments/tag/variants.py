@@ -2,35 +2,34 @@
 
 * :func:`compare_curriculum` sets a curriculum against tabula rasa with as many games, on the
   reported seeds, each method's rows cached (notebook 03 and its curriculum widget);
-* :func:`quick_comparison` is a smaller such run, summarised;
 * :func:`sensitivity` runs both methods at other Defender speeds and step sizes.
 
-All return the rows of :func:`~priorlab.experiments.tag.run_experiment` (or their summary); they
-run agents and draw nothing.
+All return the rows of :func:`~priorlab.experiments.tag.run_experiment`; they run agents and
+draw nothing.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import lru_cache
-from typing import Any
 
 import pandas as pd
 
 from priorlab.envs.tag import TagConfig
 from priorlab.experiments.common import Progress, quiet
-from priorlab.experiments.tag.analysis import summarise
 from priorlab.experiments.tag.experiment import run_experiment, run_method
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
+    SENSITIVITY_BASE_SEED,
     SENSITIVITY_POINTS,
+    SENSITIVITY_SEEDS,
     Increment,
     LearningConfig,
     TagExperimentConfig,
 )
 from priorlab.paper import paper_facts
 
-__all__ = ["compare_curriculum", "quick_comparison", "sensitivity"]
+__all__ = ["compare_curriculum", "sensitivity"]
 
 
 @lru_cache(maxsize=128)
@@ -93,43 +92,11 @@ def compare_curriculum(
     return pd.concat([baseline, mine], ignore_index=True)
 
 
-def quick_comparison(
-    curriculum: Sequence[Increment],
-    period: int | None = None,
-    seeds: int = 2,
-    eval_games: int = 500,
-    seed: int = 0,
-) -> dict[str, Any]:
-    """A smaller experiment: ``curriculum`` vs tabula rasa with as many games (for widgets).
-
-    Args:
-        curriculum: The incremental method's increments.
-        period: Multiplexor period (default: :class:`LearningConfig`'s).
-        seeds: Seeds.
-        eval_games: Evaluation games per method and seed.
-        seed: Base seed.
-
-    Returns:
-        :func:`summarise` of the run.
-    """
-    curriculum = tuple(curriculum)
-    learning = LearningConfig() if period is None else LearningConfig(period=int(period))
-    total = sum(i.games for i in curriculum)
-    config = TagExperimentConfig(
-        learning=learning,
-        curriculum=curriculum,
-        baseline=(Increment(2, True, total),),
-        eval_games=int(eval_games),
-        seeds=int(seeds),
-    )
-    return summarise(run_experiment(config, seed=seed))
-
-
 def sensitivity(
     points: Sequence[tuple[float, float]] = SENSITIVITY_POINTS,
-    seeds: int = 4,
+    seeds: int = SENSITIVITY_SEEDS,
     eval_games: int = 500,
-    seed: int = 1000,
+    seed: int = SENSITIVITY_BASE_SEED,
     progress: Progress = quiet,
 ) -> pd.DataFrame:
     """Both methods at other Defender speeds and step sizes: how much hangs on our choices?
@@ -139,9 +106,9 @@ def sensitivity(
 
     Args:
         points: ``(defender_speed, alpha)`` pairs.
-        seeds: Seeds per point.
+        seeds: Seeds per point (default :data:`SENSITIVITY_SEEDS`).
         eval_games: Evaluation games per method and seed.
-        seed: Base seed (default: not the main run's seeds).
+        seed: Base seed (default :data:`SENSITIVITY_BASE_SEED`: not the main run's seeds).
         progress: Called once per point.
 
     Returns:
