@@ -33,6 +33,15 @@ def test_update_by_hand_in_both_forms(update):
     np.testing.assert_allclose(terminal, [1.0 + 0.1 * (0.5 - 1.0), 2.0])
 
 
+@pytest.mark.parametrize("update", [semi_gradient_td_update, kernel._semi_gradient_td_update])
+def test_update_in_place_in_both_forms(update):
+    """With ``out=w`` the same step is written into ``w`` (as the compiled loop does)."""
+    w = np.array([1.0, 2.0])
+    x_t, x_tp1 = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    assert update(w, x_t, 0.5, x_tp1, 0.9, 0.1, 2.0, False, w) is None
+    np.testing.assert_allclose(w, [1.0 + 0.1 * 2.0 * 1.3, 2.0])
+
+
 @pytest.mark.parametrize("error", [td_error, kernel._td_error])
 def test_td_error_by_hand_in_both_forms(error):
     """delta = r + gamma x'.w - x.w = 0.5 + 0.9 * 2 - 1 = 1.3, and r - x.w when terminal."""

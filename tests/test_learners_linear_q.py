@@ -3,7 +3,16 @@
 import numpy as np
 import pytest
 
-from priorlab.learners.linear_q import LinearQ, active_bins, q_values_jit, update_jit
+from priorlab.jit import compiled
+from priorlab.learners.linear_q import (
+    LinearQ,
+    active_bins,
+    fill_active_bins,
+    linear_q_update,
+    q_values,
+    q_values_jit,
+    update_jit,
+)
 from priorlab.learners.tabular import q_learning_target as td_target
 from priorlab.learners.tabular import q_learning_update
 
@@ -12,6 +21,40 @@ def test_active_bins_skip_absent_objects():
     """Object j's bin b is input j * 64 + b; an absent object (code 64) has none."""
     assert active_bins([45, 64, 18]).tolist() == [45, 146]
     assert active_bins([0, 63, 0]).tolist() == [0, 127, 128]
+
+
+FILL = pytest.mark.parametrize("fill", [fill_active_bins, compiled(fill_active_bins)])
+Q_VALUES = pytest.mark.parametrize("q_values_form", [q_values, q_values_jit])
+UPDATE = pytest.mark.parametrize("update", [linear_q_update, update_jit])
+
+
+@FILL
+def test_fill_active_bins_by_hand_in_both_forms(fill):
+    """Codes (45, 64, 18): bins 45 and 2 * 64 + 18 = 146; the absent object adds none."""
+    out = np.full(3, -1, dtype=np.int64)
+    assert fill(np.array([45, 64, 18]), out, 64) == 2
+    assert out[:2].tolist() == [45, 146]
+
+
+@Q_VALUES
+def test_q_values_by_hand_in_both_forms(q_values_form):
+    """Q(s, .) = columns 1 and 3 summed: (2 + 4, 0.5 + 2) = (6, 2.5)."""
+    w = np.array([[1.0, 2.0, 3.0, 4.0], [-1.0, 0.5, 0.0, 2.0]])
+    out = np.full(2, np.nan)
+    q_values_form(w, np.array([1, 3, 0]), 2, out)
+    assert out.tolist() == [6.0, 2.5]
+
+
+@UPDATE
+def test_linear_q_update_by_hand_in_both_forms(update):
+    """Q(s={0}, 0) = 0.2, max Q(s'={1, 2}, .) = 1: delta = 0.9 - 0.2 = 0.7, w[0, 0] += 0.35."""
+    w = np.array([[0.2, 0.0, 1.0], [0.0, 0.4, 0.0]])
+    scratch = np.zeros(2)
+    delta = update(w, np.array([0]), 1, 0, 0.0, np.array([1, 2]), 2, False, 0.5, 0.9, scratch)
+    assert delta == pytest.approx(0.7)
+    np.testing.assert_allclose(w, [[0.55, 0.0, 1.0], [0.0, 0.4, 0.0]])
+    delta = update(w, np.array([1]), 1, 1, 1.0, np.array([0]), 1, True, 0.5, 0.9, scratch)
+    assert delta == pytest.approx(0.6)  # terminal: target r = 1, Q(s={1}, 1) = 0.4
 
 
 def test_q_values_sum_the_active_columns():

@@ -66,6 +66,14 @@ def test_epsilon_greedy_distribution_by_hand(epsilon_greedy):
     np.testing.assert_allclose(epsilon_greedy(np.array([5.0, 5.0]), 0.5), [0.5, 0.5])
 
 
+@EPSILON_GREEDY
+def test_epsilon_greedy_distribution_writes_into_out(epsilon_greedy):
+    """With ``out`` the row is written in place and nothing returned: the same numbers."""
+    out = np.full(3, np.nan)
+    assert epsilon_greedy(np.array([1.0, 3.0, 2.0]), 0.3, out) is None
+    np.testing.assert_allclose(out, [0.1, 0.8, 0.1])
+
+
 def test_both_forms_give_the_same_bits():
     """The readable and the compiled form agree exactly on random rows (the kernels rely on it)."""
     rng = np.random.default_rng(0)
