@@ -11,7 +11,36 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["categorical", "uniform_argmax", "index_from_uniform"]
+__all__ = ["categorical", "uniform_argmax", "index_from_uniform", "check_rng"]
+
+
+def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
+    """Check at the door that ``rng`` is a ``np.random.Generator``; return it.
+
+    Randomness comes only through a passed generator, so an int (a seed), ``None`` (fresh
+    entropy: a different result every run) or a bare bit generator such as ``PCG64`` is refused
+    with a message saying what to pass, instead of an ``AttributeError`` deep inside a run.
+
+    Args:
+        rng: The value given.
+        name: Its name, for the message.
+
+    Returns:
+        ``rng``, unchanged.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
+    """
+    if isinstance(rng, np.random.Generator):
+        return rng
+    hint = (
+        f"np.random.default_rng({rng!r})"
+        if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)
+        else "np.random.default_rng(seed)"
+    )
+    raise ValueError(
+        f"{name} must be a np.random.Generator (for example {hint}); got {type(rng).__name__}"
+    )
 
 
 def index_from_uniform(p: np.ndarray, u: float) -> int:

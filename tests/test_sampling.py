@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from priorlab.jit import compiled
-from priorlab.sampling import categorical, index_from_uniform, uniform_argmax
+from priorlab.sampling import categorical, check_rng, index_from_uniform, uniform_argmax
 
 # Each function on both forms: the readable function and its compiled twin (priorlab.jit).
 _INDEX = compiled(index_from_uniform)
@@ -64,3 +64,21 @@ def test_uniform_argmax_breaks_ties_uniformly():
     picks = np.array([uniform_argmax(rng, values) for _ in range(10_000)])
     assert set(picks.tolist()) == {1, 2}
     assert abs((picks == 1).mean() - 0.5) < 0.02
+
+
+@pytest.mark.parametrize(
+    "bad", [0, np.int64(3), None, True, 1.5, "0", np.random.PCG64(0), np.random.RandomState(0)]
+)
+def test_check_rng_refuses_what_is_not_a_generator(bad):
+    """A seed, None, a bit generator or the legacy RandomState is refused, naming the type."""
+    message = f"rng must be a np.random.Generator.*{type(bad).__name__}"
+    with pytest.raises(ValueError, match=message):
+        check_rng(bad)
+
+
+def test_check_rng_returns_the_generator():
+    """A Generator passes through unchanged; an int is told how to make one from it."""
+    rng = np.random.default_rng(0)
+    assert check_rng(rng) is rng
+    with pytest.raises(ValueError, match=r"default_rng\(7\)"):
+        check_rng(7)
