@@ -1,7 +1,11 @@
 """priorlab as a wheel: what a non-editable install (Colab, a JupyterHub image) gets.
 
-The wheel is built from this clone and unpacked into a folder outside it; Python then runs from
-another folder with that copy first on its path, so nothing can be read from the clone.
+The wheel is built from this clone and installed by pip into a new virtual environment outside
+it (``pip --python VENV install --no-deps``, so no registry is asked); that environment's own
+``priorlab`` command and Python then run from another folder. The dependencies (numpy, numba,
+...) come from the test's own environment through ``PYTHONPATH``: a path entry processes no
+``.pth`` file, so the clone's editable install stays out of sight and nothing can be read from
+the clone.
 """
 
 import ast
@@ -9,6 +13,7 @@ import json
 import os
 import subprocess
 import sys
+import sysconfig
 import tomllib
 import zipfile
 from pathlib import Path
@@ -30,7 +35,7 @@ def test_listed_packages_are_the_package_folders():
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
-    """The wheel, built from the clone and unpacked into a folder outside it."""
+    """The wheel, built from the clone, and a new venv outside it with the wheel installed."""
     out = tmp_path_factory.mktemp("wheel")
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(out), str(ROOT)],
@@ -38,16 +43,30 @@ def installed(tmp_path_factory):
         capture_output=True,
     )
     (wheel,) = out.glob("priorlab-*.whl")
-    target = tmp_path_factory.mktemp("site")
-    with zipfile.ZipFile(wheel) as archive:
-        archive.extractall(target)
-    return wheel, target
+    venv = tmp_path_factory.mktemp("venv")
+    subprocess.run(
+        [sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, capture_output=True
+    )
+    python = venv / "bin" / "python"
+    subprocess.run(
+        [sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps"]
+        + ["--no-index", str(wheel)],
+        check=True,
+        capture_output=True,
+    )
+    return wheel, venv
 
 
-def _run(target, cwd, *args):
-    env = dict(os.environ, PYTHONPATH=str(target), NUMBA_CACHE_DIR=str(cwd / "numba-cache"))
+def _run(venv, cwd, *args, command="python"):
+    deps = sysconfig.get_paths()["purelib"]
+    env = dict(os.environ, PYTHONPATH=deps, NUMBA_CACHE_DIR=str(cwd / "numba-cache"))
     return subprocess.run(
-        [sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600
+        [str(venv / "bin" / command), *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
 
 
@@ -77,28 +96,19 @@ def _notebook_imports():
 
 
 def test_wheel_runs_reproduce_and_the_notebook_imports(installed, tmp_path):
-    """From another folder: the package is the wheel's, reproduce gridworld runs, imports work."""
-    _, target = installed
+    """From another folder: the venv's package and ``priorlab`` command run; the imports work."""
+    _, venv = installed
     probe = "import priorlab, priorlab.paper as p; print(priorlab.__file__); print(p.data_dir())"
-    result = _run(target, tmp_path, "-c", probe)
+    result = _run(venv, tmp_path, "-c", probe)
     assert result.returncode == 0, result.stderr
     package, data = result.stdout.split()
-    assert Path(package).is_relative_to(target) and Path(data).is_relative_to(target)
-    result = _run(
-        target,
-        tmp_path,
-        "-m",
-        "priorlab",
-        "reproduce",
-        "gridworld",
-        "--runs",
-        "1",
-        "--out",
-        str(tmp_path / "out"),
-    )
+    assert Path(package).is_relative_to(venv) and Path(data).is_relative_to(venv)
+    out = tmp_path / "out"
+    args = ("reproduce", "gridworld", "--runs", "1", "--out", str(out))
+    result = _run(venv, tmp_path, *args, command="priorlab")
     assert result.returncode == 0, result.stderr
-    assert json.loads((tmp_path / "out" / "gridworld" / "summary.json").read_text())
+    assert json.loads((out / "gridworld" / "summary.json").read_text())["seed"] == 0
     imports = "\n".join(_notebook_imports())
-    result = _run(target, tmp_path, "-c", imports + "\nimport priorlab; print(priorlab.__file__)")
+    result = _run(venv, tmp_path, "-c", imports + "\nimport priorlab; print(priorlab.__file__)")
     assert result.returncode == 0, result.stderr
-    assert Path(result.stdout.split()[-1]).is_relative_to(target)
+    assert Path(result.stdout.split()[-1]).is_relative_to(venv)
