@@ -22,6 +22,7 @@ from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.base import ECM
 from priorlab.ecm.mixture import Mixture
 from priorlab.learners.tabular import QLearner
+from priorlab.sampling import check_rng
 from priorlab.skills.base import Skill, check_distribution, check_skill_states
 
 __all__ = ["ECMAgent", "AdaptiveECMAgent", "run_episodes"]
@@ -78,8 +79,19 @@ class ECMAgent:
         return np.stack(rows)
 
     def act(self, rng: np.random.Generator, observation: int) -> int:
-        """Choose the executed action by the ECM at the current learning step."""
-        return self.ecm.select(rng, self.sources(observation), self.t, check=False)
+        """Choose the executed action by the ECM at the current learning step.
+
+        Args:
+            rng: Random generator.
+            observation: The current state.
+
+        Returns:
+            The action.
+
+        Raises:
+            ValueError: If ``rng`` is not a ``np.random.Generator``.
+        """
+        return self.ecm.select(check_rng(rng), self.sources(observation), self.t, check=False)
 
 
 class AdaptiveECMAgent(ECMAgent):
@@ -104,7 +116,20 @@ class AdaptiveECMAgent(ECMAgent):
         super().__post_init__()
 
     def act(self, rng: np.random.Generator, observation: int) -> int:
-        """Update the ECM's weights from the learner's Q in ``observation``, then choose."""
+        """Update the ECM's weights from the learner's Q in ``observation``, then choose.
+
+        Args:
+            rng: Random generator.
+            observation: The current state.
+
+        Returns:
+            The action.
+
+        Raises:
+            ValueError: If ``rng`` is not a ``np.random.Generator`` (checked before the ECM's
+                weights change).
+        """
+        check_rng(rng)
         p = self.sources(observation)
         self.ecm.observe(observation, self.learner.q[int(observation)], p)
         return self.ecm.select(rng, p, self.t, check=False)
@@ -139,9 +164,10 @@ def run_episodes(
         (cumulative actions taken).
 
     Raises:
-        ValueError: If the spaces are not discrete or do not match the learner, or
-            ``episodes < 1``.
+        ValueError: If ``rng`` is not a ``np.random.Generator``, the spaces are not discrete
+            or do not match the learner, or ``episodes < 1``.
     """
+    check_rng(rng)
     n_obs = _discrete_size(env.observation_space, "observation")
     n_act = _discrete_size(env.action_space, "action")
     if (n_obs, n_act) != (agent.learner.n_states, agent.learner.n_actions):

@@ -88,7 +88,8 @@ def stop_signals_raise(restore: bool = True) -> Iterator[StopRequest]:
 
     Args:
         restore: Put the previous handlers back when the block ends (``False`` for the console
-            command, whose process ends right after, so that no window is left open).
+            command, whose process ends right after: the stop signals are then ignored, so
+            that no window is left open while Python shuts down).
 
     Yields:
         The block's stop request.
@@ -123,6 +124,13 @@ def stop_signals_raise(restore: bool = True) -> Iterator[StopRequest]:
             for sig, old in previous.items():
                 signal.signal(sig, old)
             sys.unraisablehook = previous_hook
+        else:
+            # The process ends next. While Python shuts down it puts the default action back
+            # for every signal that has a Python handler, and a signal after that would kill
+            # a finished run (exit -2, not 0); an ignored signal it leaves ignored. (Blocking
+            # is not enough: threads of numpy's BLAS would still take the signal.)
+            for sig in STOP_SIGNALS:
+                signal.signal(sig, signal.SIG_IGN)
 
 
 class _Parser(argparse.ArgumentParser):

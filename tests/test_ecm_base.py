@@ -1,14 +1,19 @@
 """Tests of the ECM interface and the mixture's door checks and selection rules (Sec. 4.2.1)."""
 
+import gymnasium
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from priorlab.ecm.base import check_source_distributions, mixture_distribution
+from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
+from priorlab.ecm import AdaptiveMixture, Multiplexor
+from priorlab.ecm.base import MAX_STEP, check_source_distributions, check_step, mixture_distribution
 from priorlab.ecm.mixture import Mixture, check_weights
 from priorlab.jit import compiled
+from priorlab.learners import QLearner
+from priorlab.skills import UniformSkill
 
 # p_ECM on both forms: the readable function and its compiled twin (priorlab.jit).
 _MIXTURE = compiled(mixture_distribution)
@@ -106,3 +111,73 @@ def test_bad_rule_epsilon_and_sources():
         Mixture([1.0, 1.0]).distribution(np.ones((3, 2)) / 2)
     with pytest.raises(ValueError, match="sums to"):
         check_source_distributions(np.array([[0.5, 0.6]]), 1)
+
+
+@pytest.mark.parametrize("t", [0, 1, np.int64(7), np.uint32(3), MAX_STEP - 1])
+def test_check_step_accepts_integers_below_the_cap(t):
+    """Python and numpy integers in [0, 2**62) are learning steps, returned as int."""
+    assert check_step(t) == int(t) and type(check_step(t)) is int
+
+
+@pytest.mark.parametrize(
+    ("t", "message"),
+    [
+        (-1, ">= 0"),
+        (MAX_STEP, "below MAX_STEP"),
+        (2**70, "below MAX_STEP"),
+        (2.0, "non-negative integer"),
+        (np.float64(2.0), "non-negative integer"),
+        (True, "non-negative integer"),
+        (np.bool_(False), "non-negative integer"),
+        (None, "non-negative integer"),
+        ("2", "non-negative integer"),
+    ],
+)
+def test_check_step_refuses_everything_else(t, message):
+    """A negative, too large, float, bool, None or string step is a ValueError."""
+    with pytest.raises(ValueError, match=message):
+        check_step(t)
+
+
+def _ecms():
+    """One of each of this package's ECMs for a learner and one uniform skill (two sources)."""
+    return {
+        "mixture": Mixture([1.0, 1.0]),
+        "mixture-epsilon-greedy": Mixture([2.0, 1.0], rule="epsilon_greedy", epsilon=0.2),
+        "schedule": Mixture(lambda t: [1.0, 1.0 / (1 + t)], n_sources=2),
+        "multiplexor": Multiplexor(periods=(3, 2)),
+        "multiplexor-numpy": Multiplexor(periods=np.array([1, 4]), start=np.int64(0)),
+    }
+
+
+@pytest.mark.parametrize("name", list(_ecms()))
+def test_every_ecm_runs_inside_the_agent(name):
+    """Each ECM picks the actions of an ECMAgent on FrozenLake, reproducibly, step by step."""
+
+    def run(seed):
+        env = gymnasium.make("FrozenLake-v1", is_slippery=False, max_episode_steps=30)
+        agent = ECMAgent(
+            QLearner(16, 4, alpha=0.5, gamma=0.9, replay=True),
+            _ecms()[name],
+            [UniformSkill(4)],
+            epsilon=0.1,
+        )
+        return run_episodes(env, agent, 8, np.random.default_rng(seed)), agent
+
+    frame, agent = run(3)
+    again, _ = run(3)
+    assert frame.equals(again)
+    assert agent.t == frame["length"].sum() > 0
+    assert np.all(np.isfinite(agent.learner.q))
+    assert agent.learner.visits.sum() == 2 * agent.t  # every step learned, then replayed
+
+
+def test_the_adaptive_ecm_runs_inside_its_agent():
+    """The adaptive mixture, whose prior weights pass check_weights, runs in its agent."""
+    env = gymnasium.make("FrozenLake-v1", is_slippery=False, max_episode_steps=30)
+    ecm = AdaptiveMixture([1.0, 1.0], n_states=16)
+    agent = AdaptiveECMAgent(QLearner(16, 4), ecm, [UniformSkill(4)], epsilon=0.1)
+    frame = run_episodes(env, agent, 5, np.random.default_rng(0))
+    assert agent.t == frame["length"].sum() > 0
+    with pytest.raises(ValueError, match="sum overflows"):
+        AdaptiveMixture([1e308, 1e308], n_states=16)

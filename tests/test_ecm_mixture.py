@@ -138,3 +138,126 @@ def test_wrong_number_of_weights_is_refused():
     """A weight per source: the wrong length is refused."""
     with pytest.raises(ValueError):
         Mixture([1.0, 1.0], n_sources=3)
+
+
+@pytest.mark.parametrize(
+    ("weights", "message"),
+    [
+        ([1e308, 1e308], "sum overflows"),
+        ([1.7e308, 1.7e308, 1.0], "sum overflows"),
+        ([5e-324, 5e-324], "below the smallest normal float"),
+        ([1e-310, 0.0], "below the smallest normal float"),
+    ],
+)
+def test_weights_whose_sum_overflows_or_underflows_are_refused(weights, message):
+    """Such weights gave p_ECM = 0 everywhere (and select always 0); the message says rescale."""
+    with pytest.raises(ValueError, match=message) as info:
+        Mixture(weights)
+    assert "only on the ratios" in str(info.value) and "rescale" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "weights",
+    [
+        [1e308, 0.0],
+        [8.9e307, 8.9e307],
+        [1e-300, 1e-300],
+        [2.3e-308, 0.0],
+        [1.0, 5e-324],
+        [5e-324, 1.5, 1.0],
+        [1e300, 1e-300],
+    ],
+)
+def test_weights_at_the_edges_of_the_float_range_still_mix(weights):
+    """A finite normal sum passes, and p_ECM is then the ratios' mixture, a distribution."""
+    w = np.array(weights)
+    p = np.eye(w.size)
+    np.testing.assert_allclose(Mixture(weights).distribution(p), w / w.sum())
+
+
+def test_rescaled_weights_give_the_same_p_ecm():
+    """p_ECM depends only on the ratios: (1, 3) and (1e-300, 3e-300) mix alike."""
+    p = np.array([[0.2, 0.8], [0.6, 0.4]])
+    np.testing.assert_allclose(
+        Mixture([1e-300, 3e-300]).distribution(p), Mixture([1.0, 3.0]).distribution(p)
+    )
+
+
+@pytest.mark.parametrize(
+    "weights",
+    [[1.0, 0.0, 2.0], (1, 1), np.array([3, 0, 1]), [np.float32(0.5), np.int64(2)], [0.0, 7.5]],
+)
+def test_ordinary_weights_are_kept_exactly(weights):
+    """Ordinary weights (zeros for some sources, ints, numpy scalars) pass, unchanged."""
+    np.testing.assert_array_equal(check_weights(weights), np.asarray(weights, dtype=float))
+
+
+@pytest.mark.parametrize(
+    "weights", [[True, False], ["1", "2"], "12", [None, 1.0], [[1.0], [1.0, 2.0]], [10**400, 1.0]]
+)
+def test_weights_that_are_not_real_numbers_are_refused(weights):
+    """Bools, strings, None, ragged lists and ints too large for a float: ValueError."""
+    with pytest.raises(ValueError, match="weights must be a sequence of real numbers"):
+        Mixture(weights)
+
+
+def test_a_schedule_is_checked_on_every_call():
+    """A schedule's weights pass through check_weights at each step, the overflow included."""
+    mix = Mixture(lambda t: [1.0, 1.0] if t < 2 else [1e308, 1e308], n_sources=2)
+    p = np.array([[1.0, 0.0], [0.0, 1.0]])
+    np.testing.assert_array_equal(mix.distribution(p, 1), [0.5, 0.5])
+    with pytest.raises(ValueError, match="sum overflows"):
+        mix.distribution(p, 2)
+    with pytest.raises(ValueError, match="sum overflows"):
+        Mixture(lambda t: [1e308, 1e308], n_sources=2)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"epsilon": None}, "epsilon must be a real number"),
+        ({"epsilon": "0.1"}, "epsilon must be a real number"),
+        ({"epsilon": True}, "epsilon must be a real number"),
+        ({"epsilon": 1 + 1e-12}, r"epsilon must lie in \[0, 1\]"),
+        ({"epsilon": float("nan")}, "epsilon must be a finite"),
+        ({"rule": None}, "rule must be one of"),
+        ({"n_sources": "2"}, "n_sources must be an integer"),
+        ({"n_sources": 2.0}, "n_sources must be an integer"),
+    ],
+)
+def test_bad_mixture_arguments_name_the_parameter(kwargs, message):
+    """None, strings and bools for numbers are ValueErrors naming them (no TypeError)."""
+    with pytest.raises(ValueError, match=message):
+        Mixture([1.0, 1.0], **kwargs)
+
+
+@pytest.mark.parametrize("epsilon", [0, 0.0, 1, 1.0, np.float64(0.25)])
+def test_epsilon_at_the_ends_passes(epsilon):
+    """epsilon exactly 0 or 1, int or numpy float, is allowed and stored as a float."""
+    mix = Mixture([1.0], rule="epsilon_greedy", epsilon=epsilon)
+    assert mix.epsilon == float(epsilon) and type(mix.epsilon) is float
+
+
+@pytest.mark.parametrize("t", [-1, 1.0, True, None, 2**62])
+def test_bad_learning_steps_are_refused(t):
+    """weights_at and select refuse a step that is not an integer in [0, 2**62)."""
+    mix = Mixture([1.0, 1.0])
+    with pytest.raises(ValueError, match="learning step t"):
+        mix.weights_at(t)
+    with pytest.raises(ValueError, match="learning step t"):
+        mix.select(np.random.default_rng(0), np.eye(2), t)
+
+
+@pytest.mark.parametrize("rng", [0, None, np.random.PCG64(0)])
+def test_select_needs_a_generator(rng):
+    """Mixture.select refuses anything but a np.random.Generator."""
+    with pytest.raises(ValueError, match="rng must be a np.random.Generator"):
+        Mixture([1.0, 1.0]).select(rng, np.eye(2))
+    with pytest.raises(ValueError, match="rng must be a np.random.Generator"):
+        Mixture([1.0, 1.0], rule="epsilon_greedy").select(rng, np.eye(2))
+
+
+def test_select_by_rule_names_an_unknown_rule():
+    """An unknown rule name is refused with the list of rules."""
+    with pytest.raises(ValueError, match="rule must be one of"):
+        select_by_rule(np.random.default_rng(0), np.array([0.5, 0.5]), "softmax", 0.1)

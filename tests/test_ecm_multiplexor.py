@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from priorlab.ecm import ECM, Mixture, Multiplexor
-from priorlab.ecm.multiplexor import active_source
+from priorlab.ecm.base import MAX_STEP
+from priorlab.ecm.multiplexor import MAX_CYCLE, active_source
 from priorlab.jit import compiled
 
 ACTIVE = pytest.mark.parametrize(
@@ -107,3 +108,86 @@ def test_bad_calls():
         mux.active(-1)
     with pytest.raises(ValueError, match="shape"):
         mux.distribution(np.ones((3, 2)) / 2, 0)
+
+
+def test_huge_periods_are_refused_before_they_overflow():
+    """Periods (2**62, 2**62) made cycle negative; now the constructor refuses them."""
+    with pytest.raises(ValueError, match="below MAX_CYCLE"):
+        Multiplexor([2**62, 2**62])
+    with pytest.raises(ValueError, match="below MAX_CYCLE"):
+        Multiplexor(2**61)  # two sources of 2**61 each: the sum is 2**62
+    with pytest.raises(ValueError, match="below MAX_CYCLE"):
+        Multiplexor([2**62 - 1, 1])
+    with pytest.raises(ValueError, match="sequence of ints"):
+        Multiplexor([10**400, 1.0e400])
+
+
+@ACTIVE
+def test_the_largest_allowed_cycle_works(active):
+    """A cycle of 2**62 - 1 steps passes; the last allowed step 2**62 - 1 is the learner's."""
+    assert MAX_CYCLE == MAX_STEP == 2**62
+    mux = Multiplexor([2**62 - 2, 1])
+    assert mux.cycle == 2**62 - 1 and mux.cycle > 0
+    assert mux.active(0) == 1
+    assert mux.active(1) == 0
+    assert mux.active(2**62 - 2) == 0
+    assert mux.active(2**62 - 1) == 1  # one full cycle later
+    assert active(2**62 - 1, mux.periods, 1) == 1
+    assert Multiplexor([2**62 - 1]).active(2**62 - 1) == 0
+
+
+@pytest.mark.parametrize(
+    ("t", "message"),
+    [
+        (2**70, "below MAX_STEP"),
+        (2**62, "below MAX_STEP"),
+        (-1, ">= 0"),
+        (1.0, "non-negative integer"),
+        (True, "non-negative integer"),
+        (None, "non-negative integer"),
+        ("3", "non-negative integer"),
+    ],
+)
+def test_bad_steps_are_value_errors(t, message):
+    """active(2**70) raised OverflowError; a float step was truncated; now ValueError."""
+    mux = Multiplexor(periods=(2, 3))
+    with pytest.raises(ValueError, match=message):
+        mux.active(t)
+    with pytest.raises(ValueError, match=message):
+        mux.weights_at(t)
+    with pytest.raises(ValueError, match=message):
+        mux.select(np.random.default_rng(0), np.eye(2), t)
+
+
+def test_numpy_integers_are_steps_periods_and_starts():
+    """np.int64 steps, periods and start are accepted; integer-valued float periods too."""
+    mux = Multiplexor(np.array([2, 3]), start=np.int64(1))
+    assert [mux.active(np.int64(t)) for t in range(6)] == [1, 1, 1, 0, 0, 1]
+    assert Multiplexor(np.int64(4)).periods.tolist() == [4, 4]
+    assert Multiplexor([2.0, 3.0]).periods.tolist() == [2, 3]
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"periods": ["2", "3"]},
+        {"periods": [True, True]},
+        {"periods": None},
+        {"periods": [2, None]},
+        {"periods": [2, float("nan")]},
+        {"periods": (2, 2), "start": 1.0},
+        {"periods": (2, 2), "start": "1"},
+        {"periods": (2, 2), "start": -1},
+    ],
+)
+def test_non_integers_are_refused(kw):
+    """Strings, bools, None and NaN as periods, and a non-index start: ValueError."""
+    with pytest.raises(ValueError, match="periods must be|start must be"):
+        Multiplexor(**kw)
+
+
+@pytest.mark.parametrize("rng", [0, None, np.random.PCG64(0)])
+def test_select_needs_a_generator(rng):
+    """select refuses anything but a np.random.Generator."""
+    with pytest.raises(ValueError, match="rng must be a np.random.Generator"):
+        Multiplexor(periods=2).select(rng, np.eye(2), 0)

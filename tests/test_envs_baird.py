@@ -123,3 +123,28 @@ def test_tsitsiklis_van_roy_chain_and_closed_form():
     for bad in (0.0, 1.5):
         with pytest.raises(ValueError, match="epsilon"):
             tsitsiklis_van_roy_mdp(bad)
+
+
+@pytest.mark.parametrize(
+    "action", [SOLID, np.int64(SOLID), np.int8(SOLID), np.array(SOLID), np.array(SOLID, np.uint8)]
+)
+def test_every_valid_action_type_steps_like_an_int(action):
+    """An int, a numpy integer scalar and a 0-d integer array all take the solid action."""
+    env = BairdEnv()
+    env.reset(seed=1)
+    obs, reward, terminated, truncated, info = env.step(action)
+    assert (obs, reward, terminated, truncated) == (6, 0.0, False, False)
+    np.testing.assert_array_equal(info["features"], baird_features()[6])
+
+
+@pytest.mark.parametrize(
+    "action",
+    [True, False, np.bool_(False), 1.0, np.float64(0.0), "0", None, np.array([1]),
+     np.array([[0]]), np.array(1.0), np.array(True), -1, 2, np.uint8(2)],
+)  # fmt: skip
+def test_invalid_actions_are_refused_naming_value_and_range(action):
+    """Bools (Python counts True as 1), floats, strings, None, shaped arrays, out of range."""
+    env = BairdEnv()
+    env.reset(seed=1)
+    with pytest.raises(ValueError, match=r"action must be an integer in 0\.\.1; got"):
+        env.step(action)

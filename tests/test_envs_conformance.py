@@ -45,3 +45,25 @@ def test_seeded_rollouts_are_deterministic(env_id):
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x, y)
     assert state_a == state_b
+
+
+@pytest.mark.parametrize("env_id", sorted(ENV_IDS))
+def test_one_action_rule_for_every_environment(env_id):
+    """Every env takes a sampled action as int, numpy integer or 0-d array; none takes a bool."""
+    env = gymnasium.make(env_id).unwrapped
+    env.reset(seed=0)
+    sample = env.action_space.sample()
+    if isinstance(env.action_space, gymnasium.spaces.Discrete):
+        good = [int(sample), np.int64(sample), np.array(sample)]
+        bad = [True, np.bool_(False), float(sample), str(sample), None, np.array([sample])]
+    else:  # one action per Runner (the tag game)
+        good = [sample, [int(a) for a in sample], tuple(np.int64(a) for a in sample)]
+        bad = [[True] * len(sample), [float(a) for a in sample], sample.astype(float), None]
+    for action in good:
+        env.reset(seed=0)
+        env.step(action)
+    for action in bad:
+        env.reset(seed=0)
+        with pytest.raises(ValueError, match="action"):
+            env.step(action)
+    env.close()

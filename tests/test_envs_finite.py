@@ -63,3 +63,28 @@ def test_bad_arguments():
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
         env.step(np.int64(7))
+
+
+VALID_ACTIONS = [1, np.int64(1), np.int32(1), np.uint16(1), np.array(1), np.array(1, np.int8)]
+INVALID_ACTIONS = [True, False, np.bool_(True), 1.0, np.float32(1.0), "1", None, np.array([1]),
+                   np.array(1.0), np.array(True), -1, 2, np.int64(2), np.array(2)]  # fmt: skip
+
+
+@pytest.mark.parametrize("action", VALID_ACTIONS)
+def test_every_valid_action_type_samples_like_an_int(action):
+    """An int, a numpy integer scalar and a 0-d integer array give what int 1 gives, same seed."""
+    env = FiniteMDPEnv()
+    env.reset(seed=5)
+    expected = [env.step(1) for _ in range(5)]
+    env.reset(seed=5)
+    assert [env.step(action) for _ in range(5)] == expected
+
+
+@pytest.mark.parametrize("action", INVALID_ACTIONS)
+def test_invalid_actions_are_refused_naming_value_and_range(action):
+    """Bools, floats, strings, None, shaped arrays and out-of-range values raise ValueError."""
+    env = FiniteMDPEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action must be an integer in 0\.\.1; got") as info:
+        env.step(action)
+    assert repr(action) in str(info.value)

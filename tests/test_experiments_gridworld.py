@@ -373,3 +373,16 @@ def test_prepare_learns_goal_homing_by_learn_goal_homing(small):
     np.testing.assert_array_equal(small.tables["GH"], skill.table())
     assert small.skills["GH"].metadata == skill.metadata
     assert small.gh_steps == skill.metadata["learning_steps"] > 0
+
+
+def test_goal_homing_failure_says_what_happened_for_python_and_the_cli():
+    """Too few steps: the message names the world, the limit, GridConfig and the map cap."""
+    homing = gw.GridWorld.from_text(gw.homing_map_text(SMALL))
+    config = replace(gw.GridConfig(), gh_max_steps=10)
+    with pytest.raises(ValueError) as info:
+        gw.learn_goal_homing(homing, np.random.default_rng(0), config)
+    message = str(info.value)
+    assert "did not converge on the 7x5 homing world" in message
+    assert "within 10 learning steps" in message and "too large" in message
+    assert "GridConfig(gh_max_steps=20)" in message and "command line" in message
+    assert "MAX_MAP_CELLS = 25,000" in message and "raise gh_max_steps" not in message

@@ -161,3 +161,141 @@ def test_map_name_is_a_shipped_name_never_a_path(name):
     """A map name that is a path (or no map's name) is refused; nothing outside data/maps/ loads."""
     with pytest.raises(ValueError, match="unknown map"):
         GridWorld(map_name=name)
+
+
+def _room(width, height):
+    """A walled room map of ``width`` x ``height`` cells, S top left and G bottom right."""
+    rows = ["#" * width] + ["#" + "." * (width - 2) + "#" for _ in range(height - 2)]
+    rows[1] = "#S" + "." * (width - 3) + "#"
+    rows.append("#" * width)
+    rows[-2] = "#" + "." * (width - 3) + "G#"
+    return "\n".join(rows) + "\n"
+
+
+def test_map_at_the_cell_cap_builds_and_one_cell_over_is_refused(tmp_path):
+    """MAX_MAP_CELLS cells build, as text and as a file; one more cell is refused, saying why."""
+    from priorlab.envs.gridworld import MAX_MAP_CELLS
+
+    assert MAX_MAP_CELLS == 100 * 250 == 25_000
+    world = GridWorld(map_text=_room(100, 250))
+    assert (world.width, world.height) == (100, 250)
+    path = tmp_path / "cap.txt"
+    path.write_text(_room(250, 100), encoding="utf-8")
+    assert GridWorld.from_file(path).n_states == MAX_MAP_CELLS * 8
+    over = _room(23, 1087)  # 25,001 cells
+    with pytest.raises(ValueError, match=r"23 x 1087 = 25,001 cells.*MAX_MAP_CELLS = 25,000"):
+        GridWorld(map_text=over)
+    with pytest.raises(ValueError, match="MAX_MAP_CELLS"):
+        parse_map(over)
+    path.write_text(over, encoding="utf-8")
+    with pytest.raises(ValueError, match=r"cap\.txt: the map is 23 x 1087"):
+        GridWorld.from_file(path)
+
+
+def test_the_cell_cap_counts_the_widest_row_and_refuses_a_huge_map_at_once():
+    """A 1000x1000 map, or one long row on a small map, is refused before any model is built."""
+    with pytest.raises(ValueError, match=r"1000 x 1000 = 1,000,000 cells"):
+        GridWorld(map_text=_room(1000, 1000))
+    ragged = TINY + "." * 30_000 + "\n"
+    with pytest.raises(ValueError, match=r"30000 x 5 = 150,000 cells"):
+        GridWorld.from_text(ragged)
+
+
+def test_map_file_at_the_byte_cap_loads_and_one_byte_over_is_refused_unread(tmp_path):
+    """A file of exactly MAX_MAP_BYTES (blank-line padding) loads; one byte more is refused."""
+    from priorlab.envs.gridworld import MAX_MAP_BYTES
+
+    body = TINY.encode("utf-8")
+    pad = MAX_MAP_BYTES - 2 * len(body)
+    path = tmp_path / "big.txt"
+    path.write_bytes(b"\n" * (pad // 2) + body + b" " * len(body) + b"\n" * (pad - pad // 2))
+    assert path.stat().st_size == MAX_MAP_BYTES
+    assert GridWorld.from_file(path).free_cells == 5
+    path.write_bytes(path.read_bytes() + b"\n")
+    with pytest.raises(ValueError, match=r"big\.txt is 262,145 bytes.*MAX_MAP_BYTES = 262,144"):
+        GridWorld.from_file(path)
+
+
+def test_map_paths_that_are_not_files_are_named_not_called_missing(tmp_path):
+    """A folder, a FIFO, a dangling link and a link loop each get their own reason."""
+    import os
+
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    dangling = tmp_path / "dangling.txt"
+    dangling.symlink_to(tmp_path / "gone.txt")
+    loop = tmp_path / "loop.txt"
+    loop.symlink_to(loop)
+    cases = [(folder, "is a folder"), (dangling, "dangling symbolic link"), (loop, "loop.txt: ")]
+    if hasattr(os, "mkfifo"):
+        fifo = tmp_path / "fifo.txt"
+        os.mkfifo(fifo)  # opening it would block: the check must refuse it unopened
+        cases.append((fifo, "FIFO"))
+    for path, reason in cases:
+        with pytest.raises(ValueError, match=reason) as info:
+            GridWorld.from_file(path)
+        assert "does not exist" not in str(info.value) and str(path) in str(info.value)
+    with pytest.raises(ValueError, match="nope.txt does not exist"):
+        GridWorld.from_file(tmp_path / "nope.txt")
+
+
+def test_a_leading_bom_is_accepted_and_one_elsewhere_is_named(tmp_path):
+    """A UTF-8 BOM at the start is ignored (file and text); elsewhere it is named with its cell."""
+    path = tmp_path / "bom.txt"
+    path.write_text(TINY.lstrip(), encoding="utf-8-sig")
+    assert path.read_bytes().startswith(b"\xef\xbb\xbf")
+    world = GridWorld.from_file(path)
+    assert world.map_text == TINY.lstrip() and world.free_cells == 5
+    assert GridWorld.from_text("\ufeff" + TINY).render_text() == GridWorld(TINY).render_text()
+    with pytest.raises(ValueError, match=r"row 1, column 2: a byte-order mark \(U\+FEFF\)"):
+        GridWorld.from_text("#####\n#S\ufeff.#\n#.#G#\n#####\n")
+    path.write_text("\n\ufeff" + TINY.lstrip(), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"bom\.txt: row 0, column 0: a byte-order mark"):
+        GridWorld.from_file(path)
+
+
+def test_a_tab_inside_a_row_is_named_not_a_length_mismatch(tmp_path):
+    """A tab is reported with its row and column, not as a row of the wrong length."""
+    with pytest.raises(ValueError, match="row 1, column 2: a tab; maps use one character per"):
+        GridWorld.from_text("#####\n#S\t#\n#.#G#\n#####\n")
+    path = tmp_path / "tab.txt"
+    path.write_text("\t#####\n#S..#\n#.#G#\n#####\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=r"tab\.txt: row 0, column 0: a tab"):
+        GridWorld.from_file(path)
+    assert GridWorld.from_text("#####\t\n#S..#\n#.#G#\n#####\n").free_cells == 5  # trailing
+
+
+def test_map_files_with_crlf_and_bad_bytes(tmp_path):
+    """CRLF line ends load to the same map text as LF; a non-UTF-8 file says so and where."""
+    path = tmp_path / "crlf.txt"
+    path.write_bytes(TINY.encode("utf-8").replace(b"\n", b"\r\n"))
+    assert GridWorld.from_file(path).map_text == TINY
+    path.write_bytes(b"#####\n#S\xff.#\n")
+    with pytest.raises(ValueError, match=r"crlf\.txt is not UTF-8 text \(byte 8 is 0xff\)"):
+        GridWorld.from_file(path)
+
+
+@pytest.mark.parametrize(
+    "action", [1, np.int64(1), np.int32(1), np.uint8(1), np.array(1), np.array(1, dtype=np.int8)]
+)
+def test_every_valid_action_type_steps_like_an_int(action):
+    """An int, a numpy integer scalar and a 0-d integer array give exactly what int 1 gives."""
+    world = GridWorld.from_text(TINY)
+    world.reset(seed=0)
+    expected = world.step(1)
+    world.reset(seed=0)
+    assert world.step(action) == expected
+
+
+@pytest.mark.parametrize(
+    "action",
+    [True, False, np.bool_(True), 1.0, np.float64(1.0), "1", None, np.array([1]),
+     np.array(1.0), np.array(True), -1, 3, np.int64(3), np.array(3)],
+)  # fmt: skip
+def test_invalid_actions_are_refused_naming_value_and_range(action):
+    """Bools, floats, strings, None, shaped arrays and out-of-range values raise ValueError."""
+    world = GridWorld.from_text(TINY)
+    world.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action must be 0 \(FWD\), 1 \(CW\) or 2 \(CCW\); got"):
+        world.step(action)
+    assert world.state == world.start_state

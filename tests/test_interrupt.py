@@ -142,3 +142,34 @@ def test_stop_signals_raise_in_process():
         with pytest.raises(Interrupted):
             signal.raise_signal(signal.SIGHUP)
         signal.raise_signal(signal.SIGHUP)  # the second one is ignored: clean-up goes on
+
+
+@pytest.mark.parametrize(
+    "sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=lambda s: s.name
+)
+def test_a_signal_while_python_shuts_down_after_the_work(sig):
+    """A stop signal after the command has returned, while Python shuts down, changes nothing.
+
+    Python puts the default action back for handled signals during its shutdown; the command
+    leaves its stop signals ignored instead, so a finished run keeps its exit code (here the
+    bare command's 2) rather than dying of the signal (-2).
+    """
+    script = f"""
+import os, signal, sys, time
+from priorlab.cli import main
+
+class Late:  # deleted while Python shuts down, after main() has returned
+    def __del__(self):
+        os.kill(os.getpid(), {int(sig)})
+        time.sleep(0.1)
+        sys.stderr.write("survived\\n")
+
+late = Late()
+sys.argv = ["priorlab"]
+sys.exit(main())
+"""
+    result = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.strip().endswith("survived"), result.stderr

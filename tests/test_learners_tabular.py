@@ -147,3 +147,176 @@ def test_bad_learner_arguments(kwargs, message):
     args = {"n_states": 2, "n_actions": 2} | kwargs
     with pytest.raises(ValueError, match=message):
         QLearner(**args)
+
+
+def test_replay_updates_count_and_use_the_decayed_step():
+    """alpha 1, decay 1: the n-th update of Q(s, a) steps 1/n, replayed updates included.
+
+    Three states, one action, gamma 0.5; the episode is (0 -> 1), (0 -> 1), (1 -> end, r = 1).
+    Online: Q(0) = 0 (step 1), Q(0) = 0 (step 1/2), Q(1) = 1 (step 1).
+    Reverse replay: Q(1) = 1 (step 1/2); Q(0) = (2/3) 0 + (1/3)(0.5 * 1) = 1/6 (step 1/3, the
+    third update of Q(0, 0)); Q(0) = (3/4)(1/6) + (1/4)(0.5) = 1/4 (step 1/4). A replay with
+    the constant alpha = 1 would leave Q(0) = 1/2.
+    """
+    learner = QLearner(3, 1, alpha=1.0, gamma=0.5, alpha_decay=1.0, replay=True)
+    for s, r, s_next, terminal in ((0, 0.0, 1, False), (0, 0.0, 1, False), (1, 1.0, 2, True)):
+        learner.update(s, 0, r, s_next, terminal)
+    assert learner.q[0, 0] == 0.0 and learner.q[1, 0] == 1.0
+    assert learner.step_size(0, 0) == pytest.approx(1 / 3)
+    learner.end_episode()
+    assert learner.q[1, 0] == 1.0
+    assert learner.q[0, 0] == pytest.approx(0.25)
+    np.testing.assert_array_equal(learner.visits[:, 0], [4, 2, 0])
+    assert learner.step_size(0, 0) == pytest.approx(1 / 5)
+
+
+def test_step_sizes_by_hand_online_and_replayed():
+    """alpha 0.8, decay 1: online steps 0.8, 0.4, 0.8 / 3; the replay makes updates 4 to 6.
+
+    So after the episode the next update is the seventh, with step 0.8 / 7.
+    """
+    learner = QLearner(2, 1, alpha=0.8, gamma=0.9, alpha_decay=1.0, replay=True)
+    steps = []
+    for _ in range(3):
+        steps.append(learner.step_size(0, 0))
+        learner.update(0, 0, 1.0, 1, True)
+    learner.end_episode()
+    steps.append(learner.step_size(0, 0))
+    assert steps == pytest.approx([0.8, 0.4, 0.8 / 3, 0.8 / 7])
+    assert learner.visits[0, 0] == 6
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.3, 0.7, 1.0])
+def test_no_decay_replays_with_exactly_alpha(alpha):
+    """alpha_decay 0: every step is alpha itself, so replay computes today's bits exactly."""
+    learner = QLearner(3, 2, alpha=alpha, gamma=0.9, replay=True)
+    q = learner.q.copy()
+    episode = ((0, 1, 0.3, 1, False), (1, 0, -0.7, 2, False), (2, 1, 1.0, 0, True))
+    for transition in episode:
+        learner.update(*transition)
+        q_learning_update(q, *transition, alpha, 0.9)
+    assert learner.step_size(0, 1) == alpha and type(learner.step_size(0, 1)) is float
+    learner.end_episode()
+    for transition in reversed(episode):
+        q_learning_update(q, *transition, alpha, 0.9)
+    np.testing.assert_array_equal(learner.q, q)
+
+
+def test_numpy_integers_and_floats_are_accepted():
+    """States and actions may be numpy integers, the reward a numpy float, terminal np.bool_."""
+    learner = QLearner(np.int64(3), np.int64(2), alpha=np.float64(0.5), gamma=np.float32(0.5))
+    learner.update(np.int64(0), np.int32(1), np.float64(2.0), np.int64(2), np.bool_(True))
+    assert learner.q[0, 1] == 1.0
+    np.testing.assert_array_equal(learner.distribution(np.int64(0), np.float64(0.0)), [0, 1])
+    assert learner.act(np.random.default_rng(0), np.uint8(0)) == 1
+
+
+@pytest.mark.parametrize("epsilon", [0, 0.0, 1, 1.0, np.float64(0.5)])
+def test_epsilon_at_the_ends_of_its_interval_passes(epsilon):
+    """epsilon exactly 0 and 1 (int or float) are allowed: greedy and uniform."""
+    p = QLearner(1, 4).distribution(0, epsilon)
+    assert np.all(p >= 0) and p.sum() == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(
+    ("epsilon", "message"),
+    [
+        (2.0, r"epsilon must lie in \[0, 1\]"),
+        (1 + 1e-12, r"epsilon must lie in \[0, 1\]"),
+        (-1e-12, r"epsilon must lie in \[0, 1\]"),
+        (float("nan"), "epsilon must be a finite"),
+        (None, "epsilon must be a real number"),
+        ("0.1", "epsilon must be a real number"),
+        (True, "epsilon must be a real number"),
+    ],
+)
+def test_bad_epsilon_is_refused(epsilon, message):
+    """An epsilon outside [0, 1] (which gave negative probabilities) or not a number."""
+    learner = QLearner(2, 3)
+    with pytest.raises(ValueError, match=message):
+        learner.distribution(0, epsilon)
+    with pytest.raises(ValueError, match=message):
+        learner.act(np.random.default_rng(0), 0, epsilon)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        ((-1, 0, 0.0, 0, False), "s must be an integer >= 0"),
+        ((3, 0, 0.0, 0, False), "s must be an integer >= 0 and < 3"),
+        ((0, 0, 0.0, -1, False), "s_next must be"),
+        ((0, 0, 0.0, 3, False), "s_next must be"),
+        ((0, 2, 0.0, 0, False), "a must be an integer >= 0 and < 2"),
+        ((0, -1, 0.0, 0, False), "a must be"),
+        ((True, 0, 0.0, 0, False), "s must be an integer"),
+        ((0.0, 0, 0.0, 0, False), "s must be an integer"),
+        ((0, 1.0, 0.0, 0, False), "a must be an integer"),
+        ((0, None, 0.0, 0, False), "a must be an integer"),
+        ((0, 0, float("nan"), 0, False), "r must be a finite"),
+        ((0, 0, float("inf"), 0, False), "r must be a finite"),
+        ((0, 0, None, 0, False), "r must be a real number"),
+        ((0, 0, "1", 0, False), "r must be a real number"),
+        ((0, 0, 0.0, 0, "no"), "terminal must be a bool"),
+        ((0, 0, 0.0, 0, 2), "terminal must be a bool"),
+    ],
+)
+def test_bad_transitions_are_refused_and_change_nothing(args, message):
+    """A state -1 no longer means the last one; a NaN reward never reaches Q."""
+    learner = QLearner(3, 2, replay=True)
+    with pytest.raises(ValueError, match=message):
+        learner.update(*args)
+    np.testing.assert_array_equal(learner.q, np.zeros((3, 2)))
+    assert learner.visits.sum() == 0
+    learner.end_episode()
+    np.testing.assert_array_equal(learner.q, np.zeros((3, 2)))
+
+
+@pytest.mark.parametrize("s", [-1, 2, 1.0, True, None, "0"])
+def test_bad_state_for_the_distribution_is_refused(s):
+    """distribution and act check the state like update does."""
+    learner = QLearner(2, 2)
+    with pytest.raises(ValueError, match="s must be an integer"):
+        learner.distribution(s)
+    with pytest.raises(ValueError, match="s must be an integer"):
+        learner.act(np.random.default_rng(0), s)
+
+
+@pytest.mark.parametrize("rng", [0, None, np.random.PCG64(0), np.random.RandomState(0)])
+def test_act_needs_a_generator(rng):
+    """act refuses a seed, None or a bit generator, with check_rng's message."""
+    with pytest.raises(ValueError, match="rng must be a np.random.Generator"):
+        QLearner(1, 2).act(rng, 0)
+
+
+@pytest.mark.parametrize("name", ["alpha", "gamma", "q0", "alpha_decay", "n_states", "n_actions"])
+@pytest.mark.parametrize("value", [None, "1", True, [1.0]])
+def test_non_numbers_are_refused_by_name(name, value):
+    """None, a string, a bool or a list for a number: ValueError naming it, not a TypeError."""
+    args = {"n_states": 2, "n_actions": 2} | {name: value}
+    with pytest.raises(ValueError, match=name):
+        QLearner(**args)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"n_states": 2.0}, "n_states must be an integer"),
+        ({"n_actions": 0}, "n_actions must be an integer >= 1"),
+        ({"alpha": float("nan")}, "alpha must be a finite"),
+        ({"gamma": 1 + 1e-12}, "gamma must lie in"),
+        ({"q0": float("inf")}, "q0 must be a finite"),
+        ({"alpha_decay": -1e-12}, "alpha_decay must lie in"),
+        ({"replay": "yes"}, "replay must be a bool"),
+    ],
+)
+def test_more_bad_learner_arguments(kwargs, message):
+    """Near misses of the ranges, non-finite values and non-integer sizes are refused."""
+    with pytest.raises(ValueError, match=message):
+        QLearner(**({"n_states": 2, "n_actions": 2} | kwargs))
+
+
+def test_range_ends_pass():
+    """alpha and gamma exactly 1, alpha_decay exactly 0 and 1, a negative q0: all allowed."""
+    learner = QLearner(1, 1, alpha=1, gamma=1, q0=-2, alpha_decay=1)
+    assert (learner.alpha, learner.gamma, learner.q0, learner.alpha_decay) == (1.0, 1.0, -2.0, 1.0)
+    assert QLearner(1, 1, alpha=1e-300, alpha_decay=0).alpha == 1e-300

@@ -2,7 +2,9 @@
 
 import json
 import pickle
+import sys
 import zipfile
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -153,7 +155,7 @@ def test_truncated_and_foreign_files_are_refused(homing, tmp_path):
     np.savez(other, x=np.zeros(3))
     with pytest.raises(ValueError, match="not a priorlab skill"):
         load_skill(other)
-    with pytest.raises(ValueError, match="does not exist"):
+    with pytest.raises(ValueError, match="missing.npz cannot be read: no such file"):
         load_skill(tmp_path / "missing.npz")
 
 
@@ -181,3 +183,83 @@ def test_goal_homing_checks_its_table():
         GoalHoming(np.full((4, 3), np.nan))
     with pytest.raises(ValueError, match="temperature"):
         GoalHoming(np.zeros((4, 3)), temperature=0.0)
+
+
+@pytest.mark.parametrize(
+    "temperature",
+    [None, "1.0", [1.0], True, np.True_, 1 + 0j, np.nan, np.inf, -np.inf, 0, 0.0, -1.0, 10**400],
+    ids=repr,
+)
+def test_goal_homing_refuses_a_bad_temperature(temperature):
+    """None, strings, lists, bools, complex, non-finite and non-positive temperatures: refused."""
+    gh = GoalHoming(np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="temperature must be a"):
+        GoalHoming(np.zeros((2, 3)), temperature=temperature)
+    with pytest.raises(ValueError, match="temperature must be a"):
+        gh.with_temperature(temperature)
+
+
+def test_goal_homing_accepts_real_temperatures():
+    """Ints, numpy floats and fractions are real numbers; the stored temperature is a float."""
+    for temperature in (2, np.float32(0.5), np.int64(3), Fraction(1, 4)):
+        gh = GoalHoming(np.array([[0.5, 0.45, 0.45]]), temperature=temperature)
+        assert type(gh.temperature) is float and gh.temperature == float(temperature)
+
+
+def test_a_temperature_too_small_for_the_table_is_refused():
+    """T = 1e-320 makes Q/T overflow and the Boltzmann rows NaN: refused, at the door."""
+    q = np.array([[0.5, 0.45, 0.45]])
+    with np.errstate(all="ignore"):
+        assert np.isnan(softmax(q, 1e-320)).any()  # what the check prevents
+    with pytest.raises(ValueError, match="too small for this Q-table"):
+        GoalHoming(q, temperature=1e-320)
+    with pytest.raises(ValueError, match="too small for this Q-table"):
+        GoalHoming(q).with_temperature(1e-320)
+    tiny = GoalHoming(np.zeros((2, 3)), temperature=1e-320)  # Q/T = 0: rows are uniform
+    np.testing.assert_array_equal(tiny.table(), np.full((2, 3), 1 / 3))
+
+
+def test_the_temperature_bound_near_miss():
+    """Largest Q = float max: T = 1 keeps Q/T finite (rows finite); one ulp below 1 is refused."""
+    big = sys.float_info.max
+    q = np.array([[big, 0.0, -big], [-big, 0.0, 0.0]])
+    with np.errstate(over="ignore"):  # -max - max = -inf inside a row; exp(-inf) = 0
+        table = GoalHoming(q, temperature=1.0).table()
+    assert np.all(np.isfinite(table))
+    np.testing.assert_array_equal(table.sum(axis=1), 1.0)
+    with pytest.raises(ValueError, match="too small"):
+        GoalHoming(q, temperature=np.nextafter(1.0, 0.0))
+
+
+@pytest.mark.parametrize(
+    "q",
+    [
+        np.zeros((2, 3), dtype=complex),
+        np.ones((2, 3), dtype=bool),
+        [["0.5", "1", "2"]],
+        np.array([[None, 0, 0]], dtype=object),
+        np.zeros((2, 3), dtype="datetime64[s]"),
+    ],
+    ids=lambda q: str(np.asarray(q).dtype),
+)
+def test_goal_homing_refuses_a_table_that_is_not_real_numbers(q):
+    """Complex (imaginary part dropped), bool, strings, objects, dates: refused, not converted."""
+    with pytest.raises(ValueError, match="q must hold real numbers"):
+        GoalHoming(q)
+
+
+def test_goal_homing_table_and_metadata_checks():
+    """Integer tables are converted to float; ragged tables and list metadata are refused."""
+    gh = GoalHoming(np.array([[1, 2, 3]]))
+    assert gh.q.dtype == np.float64 and gh.q.tolist() == [[1.0, 2.0, 3.0]]
+    with pytest.raises(ValueError, match="q must"):
+        GoalHoming([[1.0, 2.0, 3.0], [1.0]])
+    with pytest.raises(ValueError, match="metadata must be a dict"):
+        GoalHoming(np.zeros((1, 3)), metadata=[("a", 1)])
+
+
+def test_save_refuses_metadata_that_is_not_json(tmp_path):
+    """Metadata that JSON cannot hold is refused by name before a file is written."""
+    with pytest.raises(ValueError, match="metadata is not JSON"):
+        GoalHoming(np.zeros((1, 3)), metadata={"rng": object()}).save(tmp_path / "gh.npz")
+    assert not (tmp_path / "gh.npz").exists()

@@ -263,3 +263,47 @@ def test_sensor_drawing_names_each_objects_bin():
     assert labels[1] == f"goal: ring {goal // 8}, wedge {goal % 8}" == "goal: ring 5, wedge 5"
     assert labels[2] == "defender: ring 0, wedge 2"  # 1 m due north
     plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    "action",
+    [[1, 2], (1, 2), [np.int64(1), np.uint8(2)], [np.array(1), 2], np.array([1, 2]),
+     np.array([1, 2], dtype=np.uint8), np.array([1, 2], dtype=np.int32)],
+)  # fmt: skip
+def test_every_valid_action_type_steps_like_an_int_array(action):
+    """Lists, tuples and integer arrays of per-Runner actions all play the same step."""
+    env = _game()
+    expected = env.step(np.array([1, 2]))
+    env = _game()
+    obs, reward, terminated, truncated, info = env.step(action)
+    np.testing.assert_array_equal(obs, expected[0])
+    assert (reward, terminated, truncated) == expected[1:4]
+    np.testing.assert_array_equal(info["rewards"], expected[4]["rewards"])
+
+
+@pytest.mark.parametrize(
+    ("action", "problem"),
+    [([True, 0], "integers in 0..7"), ([1.0, 2], "integers in 0..7"), (["1", 2], "integers"),
+     ([None, 2], "integers"), ([1, 8], "integers in 0..7"), (np.array([True, False]), "integers"),
+     (np.array([1.0, 2.0]), "integers"), (np.array([-1, 2]), "integers in 0..7"),
+     ([1, 2, 3], "one per Runner"), (np.array([[1, 2]]), "one per Runner"),
+     (3, "one per Runner"), (None, "one per Runner")],
+)  # fmt: skip
+def test_invalid_actions_are_refused_naming_value_and_range(action, problem):
+    """Bools, floats, strings, None, wrong shapes and out-of-range actions raise ValueError."""
+    env = _game()
+    with pytest.raises(ValueError, match=problem):
+        env.step(action)
+
+
+def test_one_runner_takes_a_single_action_by_the_same_rule():
+    """With one Runner an int, numpy integer, 0-d array or one-item list all work; True fails."""
+    results = []
+    for action in (3, np.int64(3), np.array(3), [3], np.array([3])):
+        env = _game(n_runners=1)
+        results.append(env.step(action)[0])
+    for obs in results[1:]:
+        np.testing.assert_array_equal(obs, results[0])
+    for bad in (True, np.bool_(True), 3.0, np.array(3.0), 8):
+        with pytest.raises(ValueError, match=r"actions must be integers in 0\.\.7; got"):
+            _game(n_runners=1).step(bad)

@@ -9,9 +9,38 @@ time; the mixture (Sec. 4.2.1) is the case of fixed (or scheduled) weights.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
-__all__ = ["ECM", "check_source_distributions", "mixture_distribution"]
+__all__ = ["ECM", "MAX_STEP", "check_source_distributions", "check_step", "mixture_distribution"]
+
+#: One past the largest learning step ``t`` an ECM accepts (``2 ** 62``): far beyond any run,
+#: and small enough that the compiled kernels' 64-bit step arithmetic cannot overflow.
+MAX_STEP = 2**62
+
+
+def check_step(t: object) -> int:
+    """Check at the door that a learning step ``t`` is an integer in ``[0, MAX_STEP)``.
+
+    Args:
+        t: The value given (Python's and numpy's integers pass; a bool or a float does not).
+
+    Returns:
+        ``t`` as an int.
+
+    Raises:
+        ValueError: If ``t`` is not an integer, is negative, or is not below :data:`MAX_STEP`.
+    """
+    if type(t) is not int:
+        if isinstance(t, bool | np.bool_) or not isinstance(t, numbers.Integral):
+            raise ValueError(
+                f"learning step t must be a non-negative integer; got {t!r} ({type(t).__name__})"
+            )
+        t = int(t)
+    if not 0 <= t < MAX_STEP:
+        raise ValueError(f"learning step t must be >= 0 and below MAX_STEP = 2**62; got {t}")
+    return t
 
 
 def mixture_distribution(

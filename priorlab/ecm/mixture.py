@@ -6,13 +6,17 @@ own distribution at time ``t``. Actions are selected from it by one of the paper
 
 from __future__ import annotations
 
+import math
+import numbers
+import reprlib
+import sys
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from priorlab.ecm.base import ECM
-from priorlab.learners.tabular import epsilon_greedy_distribution
-from priorlab.sampling import categorical, uniform_argmax
+from priorlab.ecm.base import ECM, check_step
+from priorlab.learners.tabular import check_integer, check_real, epsilon_greedy_distribution
+from priorlab.sampling import categorical, check_rng, uniform_argmax
 
 __all__ = [
     "Mixture",
@@ -34,22 +38,49 @@ RULE_SAMPLE = 0
 RULE_EPSILON_GREEDY = 1
 
 
+def _real_vector(name: str, values: object) -> np.ndarray:
+    """``values`` as a float array, refused unless every entry is a real number (not a bool)."""
+    if isinstance(values, str | bytes):
+        raise ValueError(f"{name} must be a sequence of real numbers; got {reprlib.repr(values)}")
+    try:
+        raw = np.asarray(values)
+        if raw.dtype.kind == "O":
+            for x in raw.ravel().tolist():
+                if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real):
+                    raise TypeError(x)
+        elif raw.dtype.kind not in "fiu":
+            raise TypeError(raw.dtype)
+        return np.asarray(raw, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(
+            f"{name} must be a sequence of real numbers (no bools, strings or None); got {values!r}"
+        ) from None
+
+
 def check_weights(
     weights: Sequence[float] | np.ndarray, n_sources: int | None = None
 ) -> np.ndarray:
     """Check mixture weights at the door.
 
+    ``p_ECM = w^T p / sum_j w_j`` depends only on the ratios ``w_j / sum_j w_j``, so weights
+    that are all huge or all tiny are refused rather than rounded: their sum (added in the
+    order :func:`~priorlab.ecm.base.mixture_distribution` adds it) must be a finite, positive,
+    normal float (from about ``2.2e-308`` to ``1.8e308``). Rescaling the weights (e.g.
+    dividing them by the largest) gives the same ``p_ECM`` and passes. A weight negligible next
+    to the others (``1e-300`` beside ``1``) is allowed: its share merely rounds away.
+
     Args:
-        weights: Candidate weights ``w_0..w_N``.
+        weights: Candidate weights ``w_0..w_N``: real numbers, not bools.
         n_sources: Expected number of weights, if known.
 
     Returns:
         The weights as a float array.
 
     Raises:
-        ValueError: If a weight is negative or not finite, all are zero, or the length is wrong.
+        ValueError: If a weight is not a real number, negative or not finite, all are zero,
+            their sum overflows or is not a normal float, or the length is wrong.
     """
-    w = np.asarray(weights, dtype=float)
+    w = _real_vector("weights", weights)
     if w.ndim != 1 or w.size == 0:
         raise ValueError(f"weights must be a 1-D sequence w_0..w_N; got shape {w.shape}")
     if n_sources is not None and w.size != n_sources:
@@ -62,6 +93,21 @@ def check_weights(
         raise ValueError(f"weights must be >= 0 (Sec. 4.2.1); got {w.tolist()}")
     if not np.any(w > 0):
         raise ValueError("weights must not all be zero: p_ECM would be 0/0")
+    total = 0.0
+    for x in w.tolist():
+        total += x
+    if not total < math.inf:
+        raise ValueError(
+            f"the weights' sum overflows to {total}; p_ECM depends only on the ratios "
+            f"w_j / sum w, so rescale the weights (e.g. divide them by the largest); "
+            f"got {w.tolist()}"
+        )
+    if total < sys.float_info.min:
+        raise ValueError(
+            f"the weights' sum {total!r} is below the smallest normal float "
+            f"({sys.float_info.min:.3g}); p_ECM depends only on the ratios w_j / sum w, so "
+            f"rescale the weights (e.g. divide them by the largest); got {w.tolist()}"
+        )
     return w
 
 
@@ -70,20 +116,17 @@ def check_rule(rule: str, epsilon: float) -> float:
 
     Args:
         rule: One of :data:`SELECTION_RULES`.
-        epsilon: Epsilon of the epsilon-greedy rule.
+        epsilon: Epsilon of the epsilon-greedy rule, a real number in ``[0, 1]``.
 
     Returns:
         ``epsilon`` as a float.
 
     Raises:
-        ValueError: If the rule is unknown or ``epsilon`` lies outside ``[0, 1]``.
+        ValueError: If the rule is unknown or ``epsilon`` is not a real number in ``[0, 1]``.
     """
-    if rule not in SELECTION_RULES:
+    if not isinstance(rule, str) or rule not in SELECTION_RULES:
         raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
-    epsilon = float(epsilon)
-    if not 0.0 <= epsilon <= 1.0:
-        raise ValueError(f"epsilon must lie in [0, 1]; got {epsilon}")
-    return epsilon
+    return check_real("epsilon", epsilon, 0.0, 1.0)
 
 
 def select_action(rng: np.random.Generator, p: np.ndarray, rule: int, epsilon: float) -> int:
@@ -114,7 +157,8 @@ def select_action(rng: np.random.Generator, p: np.ndarray, rule: int, epsilon: f
 def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: float) -> int:
     """The selection rule named ``rule`` on a distribution ``p``: :func:`select_action`.
 
-    :meth:`Mixture.select` and the other ECMs call it.
+    :meth:`Mixture.select` and the other ECMs call it, after checking their ``rng`` at their
+    own door; ``rng`` is not checked here (anything with a ``random()`` method draws).
 
     Args:
         rng: Random generator.
@@ -128,7 +172,11 @@ def select_by_rule(rng: np.random.Generator, p: np.ndarray, rule: str, epsilon: 
     Raises:
         ValueError: If ``rule`` is not one of :data:`SELECTION_RULES`.
     """
-    return select_action(rng, p, SELECTION_RULES.index(rule), epsilon)
+    if rule == "sample":
+        return select_action(rng, p, RULE_SAMPLE, epsilon)
+    if rule == "epsilon_greedy":
+        return select_action(rng, p, RULE_EPSILON_GREEDY, epsilon)
+    raise ValueError(f"rule must be one of {SELECTION_RULES}; got {rule!r}")
 
 
 def selection_probabilities(p: np.ndarray, rule: str, epsilon: float) -> np.ndarray:
@@ -193,9 +241,11 @@ class Mixture(ECM):
                 raise ValueError("a weight schedule needs n_sources")
             self._schedule = weights
             self._weights = None
-            self.n_sources = int(n_sources)
+            self.n_sources = check_integer("n_sources", n_sources, low=1)
             check_weights(weights(0), self.n_sources)
         else:
+            if n_sources is not None:
+                n_sources = check_integer("n_sources", n_sources, low=1)
             self._schedule = None
             self._weights = check_weights(weights, n_sources)
             self.n_sources = self._weights.size
@@ -208,7 +258,18 @@ class Mixture(ECM):
         return self._weights
 
     def weights_at(self, t: int) -> np.ndarray:
-        """Weights at learning step ``t``."""
+        """Weights at learning step ``t``.
+
+        Args:
+            t: Learning step, an integer in ``[0, MAX_STEP)`` (:func:`~.base.check_step`).
+
+        Returns:
+            The weights, checked by :func:`check_weights` (a schedule's on every call).
+
+        Raises:
+            ValueError: If ``t`` is not a learning step or a schedule's weights are bad.
+        """
+        t = check_step(t)
         if self._schedule is None:
             return self._weights
         return check_weights(self._schedule(t), self.n_sources)
@@ -226,7 +287,12 @@ class Mixture(ECM):
 
         Returns:
             The action index.
+
+        Raises:
+            ValueError: If ``rng`` is not a ``np.random.Generator``, or as
+                :meth:`ECM.distribution`.
         """
+        check_rng(rng)
         return select_by_rule(rng, self.distribution(p_sources, t, check), self.rule, self.epsilon)
 
     def __repr__(self) -> str:

@@ -13,14 +13,32 @@ mixture whose weights are one-hot on the active source and switch over time.
 
 from __future__ import annotations
 
+import math
+import numbers
 from collections.abc import Sequence
 
 import numpy as np
 
-from priorlab.ecm.base import ECM
-from priorlab.sampling import categorical
+from priorlab.ecm.base import ECM, check_step
+from priorlab.sampling import categorical, check_rng
 
-__all__ = ["Multiplexor", "active_source"]
+__all__ = ["MAX_CYCLE", "Multiplexor", "active_source"]
+
+#: The periods' sum (one cycle) must be below this (``2 ** 62``): with a learning step below
+#: :data:`~priorlab.ecm.base.MAX_STEP` (also ``2 ** 62``) the switching rule's sums and
+#: remainders stay within 64-bit integers, in the readable and the compiled form alike.
+MAX_CYCLE = 2**62
+
+
+def _period(v: object) -> int:
+    """One period as an int: an integer, or a float with an integer value (``3.0``)."""
+    if isinstance(v, bool | np.bool_):
+        raise TypeError(v)
+    if isinstance(v, numbers.Integral):
+        return int(v)
+    if isinstance(v, numbers.Real) and math.isfinite(v) and float(v) == int(v):
+        return int(v)
+    raise TypeError(v)
 
 
 def active_source(t: int, periods: np.ndarray, start: int) -> int:
@@ -64,8 +82,9 @@ class Multiplexor(ECM):
             With a single source it must be 0.
 
     Raises:
-        ValueError: If a period is not a positive integer, there are no sources, or ``start`` is
-            not a source index.
+        ValueError: If a period is not a positive integer, the periods' sum is not below
+            :data:`MAX_CYCLE` (``2 ** 62``), there are no sources, or ``start`` is not a source
+            index.
 
     Example:
         >>> mux = Multiplexor(periods=(2, 3))  # learner 2 steps, prior 3 steps, prior first
@@ -75,12 +94,14 @@ class Multiplexor(ECM):
 
     def __init__(self, periods: int | Sequence[int], start: int | None = None) -> None:
         if isinstance(periods, int | np.integer) and not isinstance(periods, bool):
-            periods = (int(periods), int(periods))
+            periods = (periods, periods)
+        if isinstance(periods, str | bytes):
+            raise ValueError(
+                f"periods must be an int or a sequence of ints, one per source; got {periods!r}"
+            )
         try:
-            p = [int(v) for v in periods]
-            if any(float(v) != int(v) for v in periods):
-                raise TypeError
-        except (TypeError, ValueError):
+            p = [_period(v) for v in periods]
+        except TypeError:
             raise ValueError(
                 f"periods must be an int or a sequence of ints, one per source; got {periods!r}"
             ) from None
@@ -88,12 +109,21 @@ class Multiplexor(ECM):
             raise ValueError("periods must name at least one source (the learner)")
         if any(v < 1 for v in p):
             raise ValueError(f"every period must be >= 1 learning step; got {p}")
+        if sum(p) >= MAX_CYCLE:
+            raise ValueError(
+                f"the periods' sum (the cycle) must be below MAX_CYCLE = 2**62 learning steps, "
+                f"so that the switching rule's 64-bit arithmetic cannot overflow; got {sum(p)}"
+            )
         self.periods = np.asarray(p, dtype=np.int64)
         self.periods.setflags(write=False)
         self.n_sources = len(p)
         if start is None:
             start = 1 if self.n_sources > 1 else 0
-        if isinstance(start, bool) or not 0 <= int(start) < self.n_sources:
+        if (
+            isinstance(start, bool | np.bool_)
+            or not isinstance(start, numbers.Integral)
+            or not 0 <= start < self.n_sources
+        ):
             raise ValueError(
                 f"start must be a source index in 0..{self.n_sources - 1}; got {start!r}"
             )
@@ -101,18 +131,23 @@ class Multiplexor(ECM):
 
     @property
     def cycle(self) -> int:
-        """Length of one full cycle through all sources, in learning steps."""
+        """Length of one full cycle through all sources, in learning steps (below 2**62)."""
         return int(self.periods.sum())
 
     def active(self, t: int) -> int:
         """The source in control at learning step ``t`` (see :func:`active_source`).
 
+        Args:
+            t: Learning step, an integer in ``[0, MAX_STEP)``
+                (:func:`~priorlab.ecm.base.check_step`; numpy's integers pass).
+
+        Returns:
+            The index of the active source.
+
         Raises:
-            ValueError: If ``t`` is negative.
+            ValueError: If ``t`` is not an integer, is negative, or is not below ``MAX_STEP``.
         """
-        if int(t) < 0:
-            raise ValueError(f"learning step t must be >= 0; got {t}")
-        return active_source(int(t), self.periods, self.start)
+        return active_source(check_step(t), self.periods, self.start)
 
     def weights_at(self, t: int) -> np.ndarray:
         """One-hot weights on the source in control at step ``t``."""
@@ -134,7 +169,12 @@ class Multiplexor(ECM):
 
         Returns:
             The action index.
+
+        Raises:
+            ValueError: If ``rng`` is not a ``np.random.Generator``, ``t`` not a learning step
+                (:meth:`active`) or ``p_sources`` not a stack of distributions.
         """
+        check_rng(rng)
         return categorical(rng, self.distribution(p_sources, t, check))
 
     def __repr__(self) -> str:

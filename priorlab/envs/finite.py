@@ -9,9 +9,9 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium
-import numpy as np
 from gymnasium import spaces
 
+from priorlab.envs.spaces import check_action
 from priorlab.mdp import FiniteMDP, three_state_mdp
 from priorlab.sampling import categorical
 
@@ -80,10 +80,14 @@ class FiniteMDPEnv(gymnasium.Env):
         return self._state, {}
 
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
-        """Take ``action``: sample the next state, return the 5-tuple of Gymnasium."""
-        if not (isinstance(action, int | np.integer) and 0 <= action < self.mdp.n_actions):
-            raise ValueError(f"action must lie in 0..{self.mdp.n_actions - 1}; got {action!r}")
-        s, a = self._state, int(action)
+        """Take ``action``: sample the next state, return the 5-tuple of Gymnasium.
+
+        Raises:
+            ValueError: If ``action`` is not an integer in ``0..A-1`` (see
+                :func:`priorlab.envs.spaces.check_action`: bools and floats are refused).
+        """
+        a = check_action(action, self.mdp.n_actions)
+        s = self._state
         s_next = categorical(self.np_random, self.mdp.P[s, a])
         reward = float(self.mdp.R[s, a, s_next])
         self._state = s_next

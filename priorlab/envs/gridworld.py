@@ -21,7 +21,15 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from priorlab.envs.gridworld_maps import homing_map_text, map_path, parse_map
+from priorlab.envs.gridworld_maps import (
+    MAX_MAP_BYTES,
+    MAX_MAP_CELLS,
+    homing_map_text,
+    map_path,
+    parse_map,
+    read_map_file,
+)
+from priorlab.envs.spaces import check_action
 
 __all__ = [
     "GridWorld",
@@ -35,6 +43,9 @@ __all__ = [
     "parse_map",
     "homing_map_text",
     "map_path",
+    "read_map_file",
+    "MAX_MAP_BYTES",
+    "MAX_MAP_CELLS",
 ]
 
 #: The eight orientations of Fig. 12, clockwise from North: orientation ``o`` is ORIENTATIONS[o].
@@ -117,7 +128,8 @@ class GridWorld(gymnasium.Env):
             ``map_text`` is not given.
 
     Raises:
-        ValueError: For a bad map (saying where), orientation, step cap or render mode.
+        ValueError: For a bad map (saying where; one of more than ``MAX_MAP_CELLS`` cells is
+            refused before anything is built), orientation, step cap or render mode.
     """
 
     metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 8}
@@ -139,7 +151,7 @@ class GridWorld(gymnasium.Env):
         elif map_name is not None:
             raise ValueError("give map_text or map_name, not both")
         self.blocked, self.start_cell, self.goal_cell = parse_map(map_text)
-        self.map_text = map_text
+        self.map_text = map_text.removeprefix("\ufeff")
         self.height, self.width = self.blocked.shape
         self.start_orientation = _orientation_index(start_orientation)
         self.diagonal_past_corners = bool(diagonal_past_corners)
@@ -178,16 +190,17 @@ class GridWorld(gymnasium.Env):
     def from_file(cls, path: str | Path, **kwargs: Any) -> GridWorld:
         """Build a world from a map file.
 
+        The file is read by :func:`~priorlab.envs.gridworld_maps.read_map_file`: a folder,
+        FIFO or broken link is named as such and never opened, and a file over
+        ``MAX_MAP_BYTES`` is refused unread; its text must then pass :func:`parse_map`
+        (``MAX_MAP_CELLS`` included).
+
         Raises:
-            ValueError: If the file does not exist or is not a valid map.
+            ValueError: Naming the file, if it does not exist, is not a readable regular file,
+                is too large, is not UTF-8, or is not a valid map.
         """
         path = Path(path)
-        if not path.is_file():
-            raise ValueError(f"map file {path} does not exist")
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise ValueError(f"map file {path} is not UTF-8 text") from exc
+        text = read_map_file(path)
         try:
             return cls(map_text=text, **kwargs)
         except ValueError as exc:
@@ -347,13 +360,14 @@ class GridWorld(gymnasium.Env):
         return self._state, {}
 
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
-        """Take ``action`` (0 FWD, 1 CW, 2 CCW); return Gymnasium's 5-tuple."""
-        ok = isinstance(action, int | np.integer) and not isinstance(action, bool)
-        if not ok and isinstance(action, np.ndarray) and action.shape == ():
-            ok = np.issubdtype(action.dtype, np.integer)
-        if not ok or not 0 <= int(action) < 3:
-            raise ValueError(f"action must be 0 (FWD), 1 (CW) or 2 (CCW); got {action!r}")
-        s, a = self._state, int(action)
+        """Take ``action`` (0 FWD, 1 CW, 2 CCW); return Gymnasium's 5-tuple.
+
+        Raises:
+            ValueError: If ``action`` is not 0, 1 or 2 as an integer (see
+                :func:`priorlab.envs.spaces.check_action`: bools and floats are refused).
+        """
+        a = check_action(action, 3, ACTIONS)
+        s = self._state
         self._state = int(self.model.next_state[s, a])
         self._steps += 1
         reward = float(self.model.reward[s, a])

@@ -5,27 +5,62 @@ the goal (both free cells). Rows are read top to bottom, so ``x`` is the column 
 and ``y`` the row (growing South); North is up. Everything outside the map counts as wall, so
 a map may draw its outer wall or leave it out.
 
+A UTF-8 byte-order mark at the very start of the text is ignored (some editors write one); a
+tab, or a byte-order mark anywhere else, is refused with its row and column, since a map has
+exactly one character per cell.
+
 The paper's maps are in ``data/maps/`` (:func:`map_path`); the homing world of a map (Fig. 13)
-is the map with its interior obstacles cleared (:func:`homing_map_text`).
+is the map with its interior obstacles cleared (:func:`homing_map_text`). A map file is read by
+:func:`read_map_file`.
+
+Two caps keep a wrong or huge input from running for minutes with no word: building the tabular
+model of a world (8 states and 3 actions per cell, plus the shortest-path search) costs about
+50 microseconds and a few kilobytes per cell, so 1,000 x 1,000 cells take ~40 s and 1.5 GB.
+
+* :data:`MAX_MAP_CELLS` (25,000 cells, e.g. 158 x 158; the paper's maps are 10 x 10 and
+  25 x 25): a world at the cap builds in about 1.0-1.5 s (``GridWorld(map_text=...)`` and
+  ``GridWorld.from_file``). It applies to every map text, from a file or not. It bounds the
+  build only: learning goal homing on a world that large usually needs more than the default
+  ``GridConfig.gh_max_steps`` (open rooms converged reliably up to about 110 x 110, with S
+  and G in opposite corners), and the experiment says so when it happens.
+* :data:`MAX_MAP_BYTES` (256 KiB): a map file's size, checked before the file is read; a map
+  at the cell cap is about 25 kB, and the rest is room for CRLF line ends, trailing spaces and
+  blank lines.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
 
+from priorlab.io import input_problem
 from priorlab.paper import data_dir
 
-__all__ = ["parse_map", "homing_map_text", "map_path"]
+__all__ = [
+    "MAX_MAP_BYTES",
+    "MAX_MAP_CELLS",
+    "parse_map",
+    "homing_map_text",
+    "map_path",
+    "read_map_file",
+]
+
+#: The most cells (width x height, the widest row counted) a map may have.
+MAX_MAP_CELLS = 25_000
+#: The largest map file, in bytes, that :func:`read_map_file` reads.
+MAX_MAP_BYTES = 256 * 1024
 
 _MAP_CHARS = "#.SG"
+_BOM = "\ufeff"
 
 
 def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
     """Parse a map text into an obstacle grid and the start and goal cells.
 
-    Leading and trailing blank lines and trailing spaces are ignored.
+    Leading and trailing blank lines and trailing spaces are ignored, and so is a byte-order
+    mark at the very start.
 
     Args:
         text: The map, one row per line, characters ``#``, ``.``, ``S``, ``G``.
@@ -35,7 +70,8 @@ def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
         there is an obstacle), and the ``(x, y)`` cells of ``S`` and ``G``.
 
     Raises:
-        ValueError: Naming the row and column of an unknown character, the first row whose
+        ValueError: For a map of more than :data:`MAX_MAP_CELLS` cells; naming the row and
+            column of a tab, a byte-order mark or an unknown character, the first row whose
             length differs, or a missing or repeated ``S`` or ``G``.
     """
     if not isinstance(text, str):
@@ -43,9 +79,11 @@ def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
     lines = _map_lines(text)
     if not lines:
         raise ValueError("the map is empty; expected rows of '#', '.', 'S' and 'G'")
+    _check_size(lines)
     width = len(lines[0])
     found: dict[str, list[tuple[int, int]]] = {"S": [], "G": []}
     for y, line in enumerate(lines):
+        _check_no_tab_or_bom(line, y)
         if len(line) != width:
             raise ValueError(
                 f"map row {y} has {len(line)} characters, expected {width} like row 0 "
@@ -72,13 +110,90 @@ def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
 
 
 def _map_lines(text: str) -> list[str]:
-    """The map's rows: trailing spaces and leading/trailing blank lines removed."""
-    lines = [line.rstrip() for line in text.splitlines()]
-    while lines and not lines[0]:
-        lines.pop(0)
-    while lines and not lines[-1]:
-        lines.pop()
-    return lines
+    """The map's rows: a leading BOM, trailing spaces, leading/trailing blank lines removed."""
+    lines = [line.rstrip() for line in text.removeprefix(_BOM).splitlines()]
+    first = next((i for i, line in enumerate(lines) if line), len(lines))
+    last = next((i for i in range(len(lines) - 1, -1, -1) if lines[i]), -1)
+    return lines[first : last + 1]
+
+
+def _check_size(lines: list[str]) -> None:
+    """Refuse a map of more than :data:`MAX_MAP_CELLS` cells, before anything is built."""
+    height, width = len(lines), max(len(line) for line in lines)
+    if width * height > MAX_MAP_CELLS:
+        raise ValueError(
+            f"the map is {width} x {height} = {width * height:,} cells; the limit is "
+            f"MAX_MAP_CELLS = {MAX_MAP_CELLS:,} cells (e.g. 158 x 158), since a larger world "
+            "takes more than a few seconds and much memory to build (the paper's maps are "
+            "10 x 10 and 25 x 25)"
+        )
+
+
+def _check_no_tab_or_bom(line: str, y: int) -> None:
+    """Refuse a tab or a byte-order mark in row ``y``, naming its column."""
+    tab, bom = line.find("\t"), line.find(_BOM)
+    if tab >= 0:
+        raise ValueError(
+            f"row {y}, column {tab}: a tab; maps use one character per cell "
+            "('#', '.', 'S' or 'G'), so write every cell out instead of a tab"
+        )
+    if bom >= 0:
+        raise ValueError(
+            f"row {y}, column {bom}: a byte-order mark (U+FEFF); it is allowed only as the "
+            "very first character of a map"
+        )
+
+
+def read_map_file(path: str | Path) -> str:
+    """The text of a map file, read only after checking what the path is and its size.
+
+    A folder, a FIFO, a device, a dangling symbolic link or a link loop is named as such
+    (:func:`priorlab.io.input_problem`) and never opened; a file of more than
+    :data:`MAX_MAP_BYTES` bytes is refused before it is read. Line ends (CRLF, CR) become
+    newlines, as in :meth:`pathlib.Path.read_text`; the text is not parsed (see :func:`parse_map`).
+
+    Args:
+        path: The map file.
+
+    Returns:
+        The file's text.
+
+    Raises:
+        ValueError: Naming the file, if it does not exist, is not a readable regular file, is
+            larger than :data:`MAX_MAP_BYTES`, or is not UTF-8 text.
+    """
+    path = Path(path)
+    problem = input_problem(path)
+    if problem == "no such file":
+        raise ValueError(f"map file {path} does not exist")
+    if problem:
+        raise ValueError(f"map file {path}: {problem}")
+    size = os.stat(path).st_size
+    if size > MAX_MAP_BYTES:
+        raise ValueError(_too_big(path, size))
+    try:
+        with open(path, "rb") as stream:
+            data = stream.read(MAX_MAP_BYTES + 1)
+    except OSError as exc:
+        raise ValueError(f"map file {path}: {exc.strerror or exc}") from exc
+    if len(data) > MAX_MAP_BYTES:  # it grew after the check
+        raise ValueError(_too_big(path, len(data)))
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(
+            f"map file {path} is not UTF-8 text (byte {exc.start} is {data[exc.start]:#04x})"
+        ) from exc
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def _too_big(path: Path, size: int) -> str:
+    """The message for a map file over :data:`MAX_MAP_BYTES`."""
+    return (
+        f"map file {path} is {size:,} bytes; the limit is MAX_MAP_BYTES = {MAX_MAP_BYTES:,} "
+        f"bytes, since a map may have at most MAX_MAP_CELLS = {MAX_MAP_CELLS:,} cells (one "
+        "byte each); is this a map file?"
+    )
 
 
 def homing_map_text(text: str) -> str:

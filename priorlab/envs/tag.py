@@ -21,6 +21,7 @@ import numpy as np
 from gymnasium import spaces
 
 from priorlab.envs import tag_rules
+from priorlab.envs.spaces import check_actions
 from priorlab.envs.tag_draw import draw_arena
 from priorlab.envs.tag_rules import *  # noqa: F403
 from priorlab.envs.tag_rules import (
@@ -138,7 +139,9 @@ class TagGame(gymnasium.Env):
         """Move every Runner by its action, then the Defender; score, tag, out, or go on.
 
         Args:
-            action: One action ``0..7`` per Runner (a sequence or array of ``n_runners``).
+            action: One action ``0..7`` per Runner: a list, tuple or integer array of
+                ``n_runners`` (one Runner may also give a single action). Each follows the
+                rule of :func:`priorlab.envs.spaces.check_action` (bools and floats refused).
 
         Returns:
             ``(observations, sum of rewards, terminated, truncated, info)`` with
@@ -147,21 +150,13 @@ class TagGame(gymnasium.Env):
         Raises:
             ValueError: If the actions have the wrong shape or an action is out of range.
         """
-        a = np.asarray(action)
-        n = self.config.n_runners
-        if a.shape not in ((n,), ()) or (a.shape == () and n != 1):
-            raise ValueError(f"expected {n} action(s), one per Runner; got {action!r}")
-        a = a.reshape(n)
-        if not np.issubdtype(a.dtype, np.integer) or np.any((a < 0) | (a >= self.config.n_actions)):
-            raise ValueError(
-                f"actions must be integers in 0..{self.config.n_actions - 1}; got {action!r}"
-            )
         c = self.config
+        a = check_actions(action, c.n_actions, c.n_runners)
         terminated = advance(
             self.runners,
             self.defender,
             c.defender,
-            a.astype(np.int64),
+            a,
             c.runner_step,
             c.defender_step,
             c.goal_radius,

@@ -150,8 +150,12 @@ def world_seeds(
 
     Returns:
         ``(goal_homing_seed, runs_seed)``.
+
+    Raises:
+        ValueError: If ``seed`` or ``world_index`` is not an integer >= 0 (:func:`check_seed`).
     """
-    gh_seed, runs_seed = np.random.SeedSequence([int(seed), int(world_index)]).spawn(2)
+    seed, world_index = check_seed(seed), check_seed(world_index, "world_index")
+    gh_seed, runs_seed = np.random.SeedSequence([seed, world_index]).spawn(2)
     return gh_seed, runs_seed
 
 

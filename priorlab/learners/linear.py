@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from priorlab.mdp import FiniteMDP, policy_chain, policy_matrix, stationary_distribution
-from priorlab.sampling import categorical
+from priorlab.sampling import categorical, check_rng
 
 __all__ = [
     "linear_value",
@@ -331,8 +331,10 @@ def run_off_policy_td(
         The weights after each update, ``w_0`` first: shape ``(n_steps + 1, d)``.
 
     Raises:
-        ValueError: If an argument is malformed (shapes, distributions, coverage, alpha).
+        ValueError: If ``rng`` is not a ``np.random.Generator``, or an argument is malformed
+            (shapes, distributions, coverage, alpha).
     """
+    check_rng(rng)
     features, target, behaviour, w, start = _check_run(
         mdp, features, target, behaviour, w0, alpha, n_steps, start
     )

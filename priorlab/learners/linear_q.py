@@ -32,7 +32,7 @@ import numpy as np
 
 from priorlab.jit import compiled
 from priorlab.learners.tabular import epsilon_greedy_distribution, q_learning_target
-from priorlab.sampling import categorical
+from priorlab.sampling import categorical, check_rng
 
 __all__ = [
     "LinearQ",
@@ -255,5 +255,17 @@ class LinearQ:
         return epsilon_greedy_distribution(self.q_values(active), epsilon)
 
     def act(self, rng: np.random.Generator, active: np.ndarray, epsilon: float = 0.0) -> int:
-        """Sample an action from :meth:`distribution` (one ``rng.random()`` draw)."""
-        return categorical(rng, self.distribution(active, epsilon))
+        """Sample an action from :meth:`distribution` (one ``rng.random()`` draw).
+
+        Args:
+            rng: Random generator.
+            active: Active bins of ``s``.
+            epsilon: Exploration rate of the epsilon-greedy distribution.
+
+        Returns:
+            The action.
+
+        Raises:
+            ValueError: If ``rng`` is not a ``np.random.Generator`` or ``active`` is malformed.
+        """
+        return categorical(check_rng(rng), self.distribution(active, epsilon))

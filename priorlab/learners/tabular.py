@@ -8,11 +8,13 @@ kernels), so both compute exactly the same numbers.
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from priorlab.sampling import categorical
+from priorlab.sampling import categorical, check_rng
 
 __all__ = [
     "q_learning_target",
@@ -20,6 +22,8 @@ __all__ = [
     "greedy_distribution",
     "epsilon_greedy_distribution",
     "QLearner",
+    "check_real",
+    "check_integer",
 ]
 
 
@@ -139,13 +143,87 @@ def epsilon_greedy_distribution(
     return None
 
 
-def _check_unit(name: str, value: float, low_open: bool) -> float:
-    value = float(value)
-    ok = (0.0 < value <= 1.0) if low_open else (0.0 <= value <= 1.0)
-    if not ok:
-        interval = "(0, 1]" if low_open else "[0, 1]"
+def check_real(
+    name: str,
+    value: object,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+) -> float:
+    """Check at the door that ``value`` is a finite real number, optionally in a range.
+
+    A bool, a string, ``None`` or any other non-number is refused with a message naming the
+    parameter, instead of a ``TypeError`` (or a silent conversion) deep inside a formula.
+    numpy's scalars (``np.float64``, ``np.int64``, ...) are real numbers.
+
+    Args:
+        name: The parameter's name, for the message.
+        value: The value given.
+        low: Smallest allowed value (``None``: no lower bound).
+        high: Largest allowed value (``None``: no upper bound); always included.
+        low_open: Whether ``low`` itself is excluded.
+
+    Returns:
+        ``value`` as a float.
+
+    Raises:
+        ValueError: If ``value`` is not a finite real number or lies outside the range.
+    """
+    if type(value) is not float:
+        if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+            raise ValueError(
+                f"{name} must be a real number; got {value!r} ({type(value).__name__})"
+            )
+        try:
+            value = float(value)
+        except OverflowError:
+            raise ValueError(f"{name} must be a finite real number; got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite real number; got {value}")
+    too_low = low is not None and (value <= low if low_open else value < low)
+    if too_low or (high is not None and value > high):
+        left = "-inf" if low is None else f"{low:g}"
+        right = "inf)" if high is None else f"{high:g}]"
+        interval = f"{'(' if low_open or low is None else '['}{left}, {right}"
         raise ValueError(f"{name} must lie in {interval}; got {value}")
     return value
+
+
+def check_integer(name: str, value: object, low: int = 0, high: int | None = None) -> int:
+    """Check at the door that ``value`` is an integer in ``[low, high)``.
+
+    Python's and numpy's integers pass; a bool, a float (even ``2.0``), a string or ``None``
+    is refused, so that a state ``-1`` cannot silently mean the last one.
+
+    Args:
+        name: The parameter's name, for the message.
+        value: The value given.
+        low: Smallest allowed value.
+        high: One past the largest allowed value (``None``: no upper bound).
+
+    Returns:
+        ``value`` as an int.
+
+    Raises:
+        ValueError: If ``value`` is not an integer or lies outside ``[low, high)``.
+    """
+    if type(value) is not int:
+        if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+            raise ValueError(f"{name} must be an integer; got {value!r} ({type(value).__name__})")
+        value = int(value)
+    if value < low or (high is not None and value >= high):
+        upper = "" if high is None else f" and < {high}"
+        raise ValueError(f"{name} must be an integer >= {low}{upper}; got {value}")
+    return value
+
+
+def _check_terminal(terminal: object) -> bool:
+    """``terminal`` as a bool: a bool, a numpy bool or the integer 0 or 1."""
+    if isinstance(terminal, bool | np.bool_):
+        return bool(terminal)
+    if isinstance(terminal, numbers.Integral) and terminal in (0, 1):
+        return bool(terminal)
+    raise ValueError(f"terminal must be a bool; got {terminal!r} ({type(terminal).__name__})")
 
 
 @dataclass
@@ -154,7 +232,12 @@ class QLearner:
 
     The learner updates after every step; if ``replay`` is on, at the end of each episode it
     replays every transition of that episode again, last first. Replay in reverse carries a
-    reward found at the goal back along the whole path in one pass.
+    reward found at the goal back along the whole path in one pass. A replayed update is an
+    update like any other: it counts in ``visits`` and uses the decayed step size.
+
+    Every argument is checked at the door (the constructor and each method): hyper-parameters
+    must be real numbers in their ranges, states and actions integers in range (numpy's
+    integers included; a bool, a float or a negative index is refused), rewards finite.
 
     Attributes:
         n_states: Number of states.
@@ -162,12 +245,17 @@ class QLearner:
         alpha: Step size of Eq. (1), in ``(0, 1]``. The paper does not give it.
         gamma: Discount factor, in ``(0, 1]``. The paper does not give it.
         q0: Initial value of every ``Q(s, a)``. The paper does not give it.
-        alpha_decay: Step-size decay ``omega``: the ``n``-th update of ``Q(s, a)`` uses
-            ``alpha / n ** omega``. 0 (the default) is the paper's constant ``alpha``; a value in
-            ``(0.5, 1]`` meets the Robbins-Monro conditions under which Q-learning converges
-            exactly in a stochastic MDP (a constant step leaves a noise floor).
+        alpha_decay: Step-size decay ``omega``: the ``n``-th update of ``Q(s, a)`` (online or
+            replayed) uses ``alpha / n ** omega``. 0 (the default) is the paper's constant
+            ``alpha``, exactly; a value in ``(0.5, 1]`` meets the Robbins-Monro conditions under
+            which Q-learning converges exactly in a stochastic MDP (a constant step leaves a
+            noise floor).
         replay: Replay the whole last episode in reverse order when it ends.
         q: The Q-table, shape ``(n_states, n_actions)``.
+        visits: Updates made so far of each ``Q(s, a)``, online and replayed.
+
+    Raises:
+        ValueError: Naming the argument that is not a number of the right kind or in range.
     """
 
     n_states: int
@@ -184,42 +272,113 @@ class QLearner:
     )
 
     def __post_init__(self) -> None:
-        if int(self.n_states) < 1 or int(self.n_actions) < 1:
-            raise ValueError(
-                f"n_states and n_actions must be >= 1; got {self.n_states}, {self.n_actions}"
-            )
-        self.alpha = _check_unit("alpha", self.alpha, low_open=True)
-        self.gamma = _check_unit("gamma", self.gamma, low_open=True)
-        if not np.isfinite(self.q0):
-            raise ValueError(f"q0 must be finite; got {self.q0}")
-        if not 0.0 <= float(self.alpha_decay) <= 1.0:
-            raise ValueError(f"alpha_decay must lie in [0, 1]; got {self.alpha_decay}")
-        self.q = np.full((int(self.n_states), int(self.n_actions)), float(self.q0))
-        self.visits = np.zeros((int(self.n_states), int(self.n_actions)), dtype=np.int64)
+        """Check every argument, then make the Q-table and the visit counts."""
+        self.n_states = check_integer("n_states", self.n_states, low=1)
+        self.n_actions = check_integer("n_actions", self.n_actions, low=1)
+        self.alpha = check_real("alpha", self.alpha, 0.0, 1.0, low_open=True)
+        self.gamma = check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
+        self.q0 = check_real("q0", self.q0)
+        self.alpha_decay = check_real("alpha_decay", self.alpha_decay, 0.0, 1.0)
+        if not isinstance(self.replay, bool | np.bool_):
+            raise ValueError(f"replay must be a bool; got {self.replay!r}")
+        self.replay = bool(self.replay)
+        self.q = np.full((self.n_states, self.n_actions), self.q0)
+        self.visits = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
 
     def step_size(self, s: int, a: int) -> float:
-        """The step size of the next update of ``Q(s, a)``: ``alpha / n ** alpha_decay``."""
+        """The step size of the next update of ``Q(s, a)``: ``alpha / n ** alpha_decay``.
+
+        ``n`` is the update's number, ``visits[s, a] + 1``; with ``alpha_decay = 0`` it is
+        ``alpha`` itself, with no arithmetic. Compiled as it stands by the ``mdp`` kernel, so
+        ``s`` and ``a`` are not checked here (the methods that call it check them).
+
+        Args:
+            s: State.
+            a: Action.
+
+        Returns:
+            The step size.
+        """
         if self.alpha_decay == 0.0:
             return self.alpha
         return self.alpha / (self.visits[s, a] + 1) ** self.alpha_decay
 
-    def update(self, s: int, a: int, r: float, s_next: int, terminal: bool) -> None:
-        """Learn from one transition (Eq. 1) and remember it for replay."""
+    def _state(self, name: str, s: object) -> int:
+        """``s`` checked as a state index."""
+        if type(s) is int and 0 <= s < self.n_states:
+            return s
+        return check_integer(name, s, 0, self.n_states)
+
+    def _learn(self, s: int, a: int, r: float, s_next: int, terminal: bool) -> None:
+        """One update of Eq. (1) with the step size of its number, counted in ``visits``."""
         q_learning_update(self.q, s, a, r, s_next, terminal, self.step_size(s, a), self.gamma)
         self.visits[s, a] += 1
+
+    def update(self, s: int, a: int, r: float, s_next: int, terminal: bool) -> None:
+        """Learn from one transition (Eq. 1) and remember it for replay.
+
+        Args:
+            s: State the action was taken in, in ``0..n_states - 1``.
+            a: Action taken, in ``0..n_actions - 1``.
+            r: Reward received, a finite real number.
+            s_next: Resulting state, in ``0..n_states - 1``.
+            terminal: Whether the episode ended on this transition.
+
+        Raises:
+            ValueError: If a state or the action is not an integer in range, the reward is
+                not finite, or ``terminal`` is not a bool.
+        """
+        s = self._state("s", s)
+        s_next = self._state("s_next", s_next)
+        if not (type(a) is int and 0 <= a < self.n_actions):
+            a = check_integer("a", a, 0, self.n_actions)
+        r = check_real("r", r)
+        terminal = _check_terminal(terminal)
+        self._learn(s, a, r, s_next, terminal)
         if self.replay:
             self._episode.append((s, a, r, s_next, terminal))
 
     def end_episode(self) -> None:
-        """End the episode: replay it in reverse order if ``replay`` is on, then forget it."""
+        """End the episode: replay it in reverse order if ``replay`` is on, then forget it.
+
+        Each replayed transition is one more update of its ``Q(s, a)``: it uses the step size
+        of its number (:meth:`step_size`) and counts in ``visits``.
+        """
         for s, a, r, s_next, terminal in reversed(self._episode):
-            q_learning_update(self.q, s, a, r, s_next, terminal, self.alpha, self.gamma)
+            self._learn(s, a, r, s_next, terminal)
         self._episode.clear()
 
     def distribution(self, s: int, epsilon: float = 0.0) -> np.ndarray:
-        """The learner's own action distribution ``p_0(.|s)``: epsilon-greedy on ``Q(s, .)``."""
+        """The learner's own action distribution ``p_0(.|s)``: epsilon-greedy on ``Q(s, .)``.
+
+        Args:
+            s: State, in ``0..n_states - 1``.
+            epsilon: Exploration rate, a real number in ``[0, 1]``.
+
+        Returns:
+            ``p_0(.|s)``, shape ``(n_actions,)``.
+
+        Raises:
+            ValueError: If ``s`` is not a state index or ``epsilon`` not in ``[0, 1]``.
+        """
+        s = self._state("s", s)
+        if not (type(epsilon) is float and 0.0 <= epsilon <= 1.0):
+            epsilon = check_real("epsilon", epsilon, 0.0, 1.0)
         return epsilon_greedy_distribution(self.q[s], epsilon)
 
     def act(self, rng: np.random.Generator, s: int, epsilon: float = 0.0) -> int:
-        """Sample an action from :meth:`distribution`."""
+        """Sample an action from :meth:`distribution`.
+
+        Args:
+            rng: Random generator (one draw).
+            s: State, in ``0..n_states - 1``.
+            epsilon: Exploration rate, in ``[0, 1]``.
+
+        Returns:
+            The action index.
+
+        Raises:
+            ValueError: If ``rng`` is not a ``np.random.Generator``, or as :meth:`distribution`.
+        """
+        check_rng(rng)
         return categorical(rng, self.distribution(s, epsilon))

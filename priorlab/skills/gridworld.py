@@ -8,14 +8,21 @@
   with temperature ``T = 1`` as in the paper.
 
 A learned skill saves to ``.npz`` (arrays and JSON metadata, never pickle) with
-:meth:`GoalHoming.save` and loads with :func:`load_skill`.
+:meth:`GoalHoming.save` and loads with :func:`load_skill`; :mod:`priorlab.skills.files` reads
+and writes the file, with caps on its size checked before any array is read.
+
+The checks of a temperature (a real number, finite, ``> 0``, and large enough that ``Q/T`` does
+not overflow for the skill's table) are made where a user gives one: :class:`GoalHoming` and
+:meth:`GoalHoming.with_temperature`. The formula functions :func:`boltzmann_distribution` and
+:func:`oa_rule`, compiled by the experiment kernels, are left as they are.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import zipfile
+import numbers
+import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +30,7 @@ import numpy as np
 
 from priorlab.envs.gridworld import CCW, CW, FWD, HEADINGS, GridWorld
 from priorlab.skills.base import Skill
+from priorlab.skills.files import read_skill_file, write_skill_file
 
 __all__ = [
     "ObstacleAvoidance",
@@ -32,9 +40,6 @@ __all__ = [
     "softmax",
     "load_skill",
 ]
-
-_FORMAT = "priorlab-skill"
-_FORMAT_VERSION = 1
 
 
 def oa_rule(occupied: Any) -> np.ndarray:
@@ -182,11 +187,37 @@ def softmax(q_rows: np.ndarray, temperature: float) -> np.ndarray:
     return p
 
 
-def _check_temperature(temperature: float) -> float:
-    temperature = float(temperature)
-    if not (np.isfinite(temperature) and temperature > 0.0):
-        raise ValueError(f"temperature must be a finite number > 0; got {temperature}")
-    return temperature
+def _check_temperature(temperature: Any) -> float:
+    """``temperature`` as a float, if it is a real number (not a bool), finite and ``> 0``."""
+    if isinstance(temperature, bool | np.bool_) or not isinstance(temperature, numbers.Real):
+        raise ValueError(
+            "temperature must be a real number > 0 (the paper's is 1.0); "
+            f"got {temperature!r} ({type(temperature).__name__})"
+        )
+    try:
+        value = float(temperature)
+    except OverflowError:
+        value = math.inf
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"temperature must be a finite number > 0; got {temperature!r}")
+    return value
+
+
+def _check_boltzmann_finite(q: np.ndarray, temperature: float) -> None:
+    """Refuse a temperature at which ``Q/T`` overflows, so that a Boltzmann row would be NaN.
+
+    :func:`boltzmann_distribution` computes ``exp(Q(s,a)/T - max_a' Q(s,a')/T)``: if every
+    ``Q/T`` is finite each exponent is at most 0 (and exactly 0 for the largest), so every row
+    is finite and sums to 1; an infinite ``Q/T`` gives ``inf - inf = NaN``. ``|Q|/T`` is
+    finite for every entry exactly when ``max |Q| / T`` is (division rounds monotonically).
+    """
+    peak = float(np.max(np.abs(q)))
+    if not math.isfinite(peak / temperature):
+        raise ValueError(
+            f"temperature {temperature!r} is too small for this Q-table: max |Q| / T = "
+            f"{peak:g} / {temperature!r} overflows, so the Boltzmann probabilities would be "
+            f"NaN; use a temperature of at least about {peak / sys.float_info.max:.3g}"
+        )
 
 
 def _state_index(state: Any, world: GridWorld) -> int:
@@ -213,7 +244,11 @@ class GoalHoming(Skill):
         metadata: What made the table (JSON-serialisable), saved with it.
 
     Raises:
-        ValueError: If ``q`` is not a finite ``(S, 3)`` table or ``temperature <= 0``.
+        ValueError: If ``q`` is not a finite ``(S, 3)`` table of real numbers (floating or
+            integer; bool, complex, strings and objects are refused), ``temperature`` is not a
+            real number (``None``, a bool, a string), is not finite or ``<= 0``, or is so
+            small that ``Q/T`` overflows (the Boltzmann rows would be NaN), or ``metadata`` is
+            not a dict.
     """
 
     name = "GH"
@@ -221,21 +256,44 @@ class GoalHoming(Skill):
     def __init__(
         self, q: np.ndarray, temperature: float = 1.0, metadata: dict[str, Any] | None = None
     ) -> None:
-        arr = np.asarray(q, dtype=float)
+        try:
+            arr = np.asarray(q)
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"q must be an (S, 3) table of numbers: {exc}") from None
+        if arr.dtype.kind not in "fiu":
+            raise ValueError(
+                f"q must hold real numbers (a floating or integer dtype); got dtype {arr.dtype}"
+            )
+        with np.errstate(over="ignore"):  # a long double too large for float64: inf, refused
+            arr = arr.astype(float)
         if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < 1:
             raise ValueError(f"q must have shape (S, 3); got {arr.shape}")
         if not np.all(np.isfinite(arr)):
             raise ValueError("q must be finite")
-        arr = arr.copy()
+        if metadata is not None and not isinstance(metadata, Mapping):
+            raise ValueError(f"metadata must be a dict or None; got {type(metadata).__name__}")
+        temperature = _check_temperature(temperature)
+        _check_boltzmann_finite(arr, temperature)
         arr.setflags(write=False)
         self.q = arr
-        self.temperature = _check_temperature(temperature)
-        self.metadata = dict(metadata or {})
+        self.temperature = temperature
+        self.metadata = {} if metadata is None else dict(metadata)
         self.n_actions = 3
         self.n_states = arr.shape[0]
 
     def with_temperature(self, temperature: float) -> GoalHoming:
-        """The same Q-table at another temperature."""
+        """The same Q-table at another temperature.
+
+        Args:
+            temperature: The new ``T``, checked as by the constructor.
+
+        Returns:
+            A new skill with the same table and metadata.
+
+        Raises:
+            ValueError: If ``temperature`` is not a finite real number ``> 0``, or is so small
+                that ``Q/T`` overflows for this table.
+        """
         return GoalHoming(self.q, temperature, self.metadata)
 
     def probabilities(self, state: int) -> np.ndarray:
@@ -257,25 +315,20 @@ class GoalHoming(Skill):
 
         Returns:
             The path written.
-        """
-        from priorlab.io import atomic_write
 
-        path = Path(path)
-        if path.suffix != ".npz":
-            path = path.with_name(path.name + ".npz")
-        header = {
-            "format": _FORMAT,
-            "version": _FORMAT_VERSION,
-            "class": "GoalHoming",
-            "temperature": self.temperature,
-            "metadata": self.metadata,
-        }
-        arrays = {"q": np.asarray(self.q), "header": np.array(json.dumps(header))}
-        return atomic_write(path, lambda f: np.savez(f, **arrays), binary=True)
+        Raises:
+            ValueError: If the metadata is not JSON-serialisable, or the table is larger than
+                :func:`load_skill` reads (:data:`priorlab.skills.files.MAX_SKILL_STATES`).
+        """
+        return write_skill_file(path, np.asarray(self.q), self.temperature, self.metadata)
 
 
 def load_skill(path: str | Path) -> GoalHoming:
-    """Load a skill saved by :meth:`GoalHoming.save` (``allow_pickle=False``: never unpickles).
+    """Load a skill saved by :meth:`GoalHoming.save`; never unpickles, never opens a FIFO.
+
+    The file is read by :func:`priorlab.skills.files.read_skill_file`, which checks its size,
+    its unpacked size and each array's header against the caps of that module before any
+    array is read; the table and temperature are then checked by :class:`GoalHoming`.
 
     Args:
         path: The ``.npz`` file.
@@ -284,38 +337,13 @@ def load_skill(path: str | Path) -> GoalHoming:
         The skill, with its metadata.
 
     Raises:
-        ValueError: If the file is missing, truncated, not an ``.npz``, holds pickled objects,
-            or is not a priorlab skill file.
+        ValueError: Naming the file and the problem: it is missing, a folder, a FIFO or a
+            dangling link; over a cap; truncated or corrupt; not an ``.npz``; holds pickled
+            objects; is not a priorlab skill file; or its table or temperature is refused by
+            :class:`GoalHoming`.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"skill file {path} does not exist")
+    contents = read_skill_file(path)
     try:
-        with np.load(path, allow_pickle=False) as data:
-            names = set(data.files)
-            if not {"q", "header"} <= names:
-                raise ValueError(
-                    f"{path} is not a priorlab skill file: expected arrays 'q' and 'header', "
-                    f"found {sorted(names)}"
-                )
-            header = json.loads(str(data["header"][()]))
-            q = np.array(data["q"])
+        return GoalHoming(contents.q, temperature=contents.temperature, metadata=contents.metadata)
     except ValueError as exc:
-        if str(path) in str(exc):
-            raise
-        # numpy's own message here suggests loading with allow_pickle=True: never do that with
-        # a file you did not write, so the advice is not passed on.
-        raise ValueError(
-            f"{path} is not a priorlab skill file (a priorlab skill is an .npz archive of "
-            "arrays; files holding pickled objects are refused, since loading them could run code)"
-        ) from exc
-    except (OSError, EOFError, zipfile.BadZipFile, KeyError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path} is truncated or not an .npz skill file: {exc}") from exc
-    if not isinstance(header, dict) or header.get("format") != _FORMAT:
-        raise ValueError(f"{path} is not a priorlab skill file (no '{_FORMAT}' header)")
-    if header.get("version") != _FORMAT_VERSION or header.get("class") != "GoalHoming":
-        raise ValueError(
-            f"{path}: unsupported skill {header.get('class')!r} version {header.get('version')!r}; "
-            f"expected GoalHoming version {_FORMAT_VERSION}"
-        )
-    return GoalHoming(q, temperature=header["temperature"], metadata=header.get("metadata"))
+        raise ValueError(f"{Path(path)}: {exc}") from None

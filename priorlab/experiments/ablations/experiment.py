@@ -24,7 +24,7 @@ from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
 from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.common import map_in_threads, quiet, world_seeds
+from priorlab.experiments.common import check_seed, map_in_threads, quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.experiments.gridworld.loop import (
     evaluate_point,
@@ -33,6 +33,7 @@ from priorlab.experiments.gridworld.loop import (
     skill_stack,
 )
 from priorlab.learners.tabular import QLearner
+from priorlab.sampling import check_rng
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
 
 from . import kernel as akernel
@@ -99,8 +100,10 @@ def misplaced_goal_homing(
         The skill, named ``"GH-WRONG"``.
 
     Raises:
-        ValueError: If ``goal_cell`` is not a valid goal.
+        ValueError: If ``rng`` is not a ``np.random.Generator`` or ``goal_cell`` is not a valid
+            goal.
     """
+    check_rng(rng)
     skill = gw.learn_goal_homing(
         misplaced_goal_world(world, goal_cell), rng, config, temperature=temperature
     )
@@ -127,7 +130,11 @@ def prepare_world(
     Returns:
         ``(setup, run_seeds)``; ``setup.skills`` / ``setup.tables`` hold OA, GH, WALL, AVOID and
         GH-WRONG.
+
+    Raises:
+        ValueError: If ``seed`` or ``world_index`` is not an integer >= 0.
     """
+    seed, world_index = check_seed(seed), check_seed(world_index, "world_index")
     gh_seed, runs_seed = world_seeds(seed, world_index)
     setup = gw.prepare(spec.map_text, spec.homing_text, config, np.random.default_rng(gh_seed))
     world = setup.world
@@ -184,8 +191,11 @@ def prepare_world_cached(
 
     Returns:
         ``(setup, run_seeds)``, as :func:`prepare_world`.
+
+    Raises:
+        ValueError: If ``seed`` or ``world_index`` is not an integer >= 0.
     """
-    key = (spec, config, int(seed), int(world_index))
+    key = (spec, config, check_seed(seed), check_seed(world_index, "world_index"))
     if key not in _SETUP_CACHE:
         _SETUP_CACHE[key] = prepare_world(spec, config, seed, world_index)
     return copy.deepcopy(_SETUP_CACHE[key])
@@ -231,7 +241,11 @@ def run_reference(
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    check_rng(rng)
     env = setup.world
     q_init, reward = _learner_arrays(setup, condition, config)
     learner = QLearner(env.n_states, 3, alpha=config.alpha, gamma=config.gamma, replay=True)
@@ -289,7 +303,11 @@ def run_fast(
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    check_rng(rng)
     if condition.is_paper_mixture:
         agent = gw.AgentSpec(condition.name, condition.skills, condition.weights)
         return gw.run_fast(setup, agent, config, rng, budget)
@@ -360,7 +378,11 @@ def final_weights(
     Returns:
         ``(local, quality)``: the per-state table ``l_j(s)``, shape ``(S, 1 + N)`` (``(1, 1 + N)``
         without ``per_state``), and the quality factors ``g_j``, shape ``(1 + N,)``.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator`` or the condition not adaptive.
     """
+    check_rng(rng)
     if condition.method != "adaptive":
         raise ValueError(f"condition {condition.name!r} is not adaptive")
     out = _run_rule(setup, condition, config, rng, budget)
@@ -425,7 +447,11 @@ def run_conditions(
     Returns:
         ``(results, setups)``: columns ``world, condition, run, t, steps, optimal, certified``,
         and a copy of each world's setup.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0.
     """
+    seed = check_seed(seed)
     config = gw.GridConfig() if config is None else config
     frames: list[pd.DataFrame] = []
     setups: dict[str, gw.Setup] = {}
@@ -464,7 +490,11 @@ def run_conditions_cached(
     Returns:
         ``(results, setups)`` as :func:`run_conditions`: new frames and copies of the setups,
         so changing them leaves the memo as it was.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0.
     """
+    seed = check_seed(seed)
     config = gw.GridConfig() if config is None else config
     frames: list[pd.DataFrame] = []
     setups: dict[str, gw.Setup] = {}

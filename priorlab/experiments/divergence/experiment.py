@@ -33,6 +33,7 @@ from priorlab.envs.counterexamples import (
     two_state_features,
     two_state_growth_factor,
 )
+from priorlab.experiments.common import check_seed
 from priorlab.experiments.divergence.kernel import off_policy_td
 from priorlab.experiments.divergence.sweep import TWO_STATE_STABLE_GAMMA, DivergenceConfig
 from priorlab.learners.linear import (
@@ -42,6 +43,7 @@ from priorlab.learners.linear import (
     semi_gradient_td_update,
     stationary_distribution,
 )
+from priorlab.sampling import check_rng
 
 __all__ = [
     "ecm_behaviour",
@@ -281,8 +283,17 @@ def run_baird_td(
         ``(len(rngs), n_steps // record_every + 1, 8)``.
 
     Raises:
-        ValueError: If an argument is out of range, or ``rngs`` and ``betas`` differ in length.
+        ValueError: If an entry of ``rngs`` is not a ``np.random.Generator`` (or ``rngs`` is
+            not a sequence), an argument is out of range, or ``rngs`` and ``betas`` differ in
+            length.
     """
+    if not isinstance(rngs, Sequence):
+        raise ValueError(
+            "rngs must be a sequence with one np.random.Generator per run (for example [rng]); "
+            f"got {type(rngs).__name__}"
+        )
+    for r, rng in enumerate(rngs):
+        check_rng(rng, f"rngs[{r}]")
     if len(rngs) != len(betas):
         raise ValueError(f"one beta per generator; got {len(betas)} betas, {len(rngs)} rngs")
     if not float(alpha) > 0.0:
@@ -359,8 +370,9 @@ def run_baird(
         in S&B); ``method`` is ``"semi-gradient TD(0)"`` or ``"semi-gradient DP"``.
 
     Raises:
-        ValueError: If an argument is out of range.
+        ValueError: If ``rng`` is not a ``np.random.Generator``, or an argument is out of range.
     """
+    check_rng(rng)
     problem = baird_counterexample(gamma)
     td = run_baird_td([rng], [_check_beta(beta)], alpha, gamma, n_steps)[0]
     P_pi, r_pi = policy_chain(problem.mdp, problem.target)
@@ -391,14 +403,19 @@ def run_beta_sweep(config: DivergenceConfig, seed: int = 0) -> pd.DataFrame:
 
     Args:
         config: The settings (``betas``, ``runs``, ``sweep_steps``, ``record_every``, ...).
-        seed: The base seed.
+        seed: The base seed, an integer >= 0.
 
     Returns:
         Tidy rows ``beta, run, step, w_norm, value_norm`` every ``record_every`` steps:
         ``w_norm = ||w||``, ``value_norm = ||Phi w||`` (the true values are 0, so this is the
         value error; ``w`` is bounded iff it is, since the part of ``w`` with ``Phi w = 0``
         never changes).
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0 (``None`` would draw fresh entropy, a
+            different sweep every call), or a setting is out of range.
     """
+    seed = check_seed(seed)
     problem = baird_counterexample(config.gamma)
     seeds = np.random.SeedSequence(seed).spawn(config.runs)
     rngs = [np.random.default_rng(s) for _ in config.betas for s in seeds]

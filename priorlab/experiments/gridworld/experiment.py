@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from priorlab.envs.gridworld import GridWorld, homing_map_text
+from priorlab.envs.gridworld import MAX_MAP_CELLS, GridWorld, homing_map_text
 from priorlab.experiments.common import map_in_threads, quiet, world_seeds
 from priorlab.experiments.gridworld import kernel
 from priorlab.experiments.gridworld.loop import Setup, optimal_values, run_fast, run_reference
@@ -69,8 +69,15 @@ def learn_homing_q(
         q, homing.model.next_state, homing.model.terminal, dist, homing.start_state, v_star, True
     ):
         raise ValueError(
-            f"goal homing did not reach an optimal greedy policy from S within {max_steps} "
-            "learning steps; raise gh_max_steps"
+            f"goal homing did not converge on the {homing.width}x{homing.height} homing world "
+            f"(S is {int(dist[homing.start_state])} actions from G): its greedy policy from S "
+            f"was not yet optimal within {max_steps} learning steps (GridConfig.gh_max_steps), "
+            "so the world is too large, or S too far from G, for goal homing to be learned "
+            "within that limit. From Python, pass a larger limit, e.g. "
+            f"GridConfig(gh_max_steps={2 * max_steps}). The command line has no such option: "
+            f"use a smaller map (maps may have up to MAX_MAP_CELLS = {MAX_MAP_CELLS:,} cells, "
+            "but with the default limit goal homing converges reliably only while S and G are "
+            "within about 100 cells of each other; the paper's maps are 10x10 and 25x25)"
         )
     return q, steps
 
@@ -105,7 +112,8 @@ def learn_goal_homing(
         and ``q0 = min(config.q0, 0)``, as trained) and the steps used.
 
     Raises:
-        ValueError: If the greedy policy is not optimal from S within ``max_steps``.
+        ValueError: If the greedy policy is not optimal from S within ``max_steps``; the
+            message says so in terms of ``GridConfig(gh_max_steps=...)`` and the map cap.
     """
     config = GridConfig() if config is None else config
     max_steps = config.gh_max_steps if max_steps is None else max_steps

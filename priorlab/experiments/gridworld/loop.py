@@ -29,7 +29,7 @@ from priorlab.envs.gridworld import GridWorld
 from priorlab.experiments.gridworld import kernel
 from priorlab.experiments.gridworld.sweep import AgentSpec, GridConfig
 from priorlab.learners.tabular import QLearner
-from priorlab.sampling import uniform_argmax
+from priorlab.sampling import check_rng, uniform_argmax
 from priorlab.skills.base import Skill
 from priorlab.skills.gridworld import softmax
 
@@ -134,8 +134,11 @@ def evaluate_greedy(q: np.ndarray, world: GridWorld, rng: np.random.Generator, c
 
     Returns:
         Steps taken to enter G, or ``cap`` if it did not within ``cap`` steps.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
-    states, _ = greedy_path(q, world, rng, cap)
+    states, _ = _greedy_path(q, world, check_rng(rng), cap)
     return len(states)
 
 
@@ -165,9 +168,12 @@ def evaluate_point(
 
     Returns:
         ``(steps, stop)``: steps to G (or ``cap``), and whether the run stops here.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
-    steps = evaluate_greedy(q, world, rng, cap)
-    return steps, stops and certified(q, world, dist, v_star)
+    states, _ = _greedy_path(q, world, check_rng(rng), cap)
+    return len(states), stops and certified(q, world, dist, v_star)
 
 
 def greedy_path(
@@ -184,7 +190,17 @@ def greedy_path(
     Returns:
         ``(states, reached)``: the states in which an action was taken, S first (so
         ``len(states)`` actions were taken), and whether the last action entered G.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    return _greedy_path(q, world, check_rng(rng), cap)
+
+
+def _greedy_path(
+    q: np.ndarray, world: GridWorld, rng: np.random.Generator, cap: int
+) -> tuple[list[int], bool]:
+    """:func:`greedy_path` for a generator already checked (one check per evaluation)."""
     m = world.model
     s = m.start
     path = []
@@ -215,7 +231,11 @@ def run_reference(
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)`` as :func:`run_fast`.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    check_rng(rng)
     env = setup.world
     learner = QLearner(
         env.n_states, 3, alpha=config.alpha, gamma=config.gamma, q0=config.q0, replay=True
@@ -331,7 +351,11 @@ def run_fast(
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, steps to
         G there, the final Q-table, and the learning steps taken.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    check_rng(rng)
     m = setup.world.model
     codes = kernel_codes(config)
     return kernel.run_agent(

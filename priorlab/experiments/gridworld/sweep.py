@@ -8,6 +8,7 @@ runs (Sec. 4.2.3) and budgets (ours) of its two worlds, which :func:`paper_world
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +20,19 @@ from priorlab.envs.gridworld import map_path
 P0_KINDS = ("greedy", "epsilon_greedy", "boltzmann")
 #: When a run stops: at the certificate of an optimal greedy policy, or never.
 STOP_RULES = ("certified", "never")
+#: The fields of :class:`GridConfig` that must be real numbers (numpy's scalars pass; a bool,
+#: a string or ``None`` does not).
+_REAL_FIELDS = (
+    "alpha",
+    "gamma",
+    "q0",
+    "p0_epsilon",
+    "p0_temperature",
+    "epsilon",
+    "gh_temperature",
+)
+#: The fields that must be integers (``episode_cap`` and ``workers`` may also be ``None``).
+_INT_FIELDS = ("eval_every", "eval_cap", "episode_cap", "gh_max_steps", "workers")
 
 
 @dataclass(frozen=True)
@@ -57,7 +71,9 @@ class GridConfig:
         workers: Threads running independent runs at once (``None``: one per core, at most 8).
 
     Raises:
-        ValueError: Naming the field that is out of range or not one of its choices.
+        ValueError: Naming the field that is not a number of its kind (a real number, or an
+            integer where a count is meant; never a bool, a string or ``None`` unless allowed),
+            is out of range, or is not one of its choices.
     """
 
     alpha: float = 1.0
@@ -77,6 +93,22 @@ class GridConfig:
     workers: int | None = None
 
     def __post_init__(self) -> None:
+        """Check every field: first its type, then its range or its choices."""
+        for name in _REAL_FIELDS:
+            value = getattr(self, name)
+            if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+                raise ValueError(
+                    f"{name} must be a real number; got {value!r} ({type(value).__name__})"
+                )
+        for name in _INT_FIELDS:
+            value = getattr(self, name)
+            if value is None and name in ("episode_cap", "workers"):
+                continue
+            if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+                none = " or None" if name in ("episode_cap", "workers") else ""
+                raise ValueError(
+                    f"{name} must be an integer{none}; got {value!r} ({type(value).__name__})"
+                )
         for name in ("alpha", "gamma"):
             value = getattr(self, name)
             if not 0.0 < value <= 1.0:
@@ -94,15 +126,15 @@ class GridConfig:
         if self.stop not in STOP_RULES:
             raise ValueError(f"stop must be one of {STOP_RULES}; got {self.stop!r}")
         for name in ("eval_every", "eval_cap", "gh_max_steps"):
-            if int(getattr(self, name)) < 1:
+            if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
-        if self.episode_cap is not None and int(self.episode_cap) < 1:
+        if self.episode_cap is not None and self.episode_cap < 1:
             raise ValueError(f"episode_cap must be >= 1 or None; got {self.episode_cap}")
-        if not self.p0_temperature > 0:
-            raise ValueError(f"p0_temperature must be > 0; got {self.p0_temperature}")
-        if not self.gh_temperature > 0:
-            raise ValueError(f"gh_temperature must be > 0; got {self.gh_temperature}")
-        if self.workers is not None and int(self.workers) < 1:
+        for name in ("p0_temperature", "gh_temperature"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0; got {value}")
+        if self.workers is not None and self.workers < 1:
             raise ValueError(f"workers must be >= 1 or None; got {self.workers}")
 
     @property

@@ -16,7 +16,7 @@ import pandas as pd
 
 from priorlab.ecm.mixture import SELECTION_RULES, Mixture
 from priorlab.envs.finite import FiniteMDPEnv
-from priorlab.experiments.common import spawn_generators
+from priorlab.experiments.common import check_seed, spawn_generators
 from priorlab.experiments.mdp import kernel
 from priorlab.experiments.mdp.sweep import CONTROLLERS, QLearningConfig
 from priorlab.learners.tabular import QLearner
@@ -27,6 +27,7 @@ from priorlab.mdp import (
     three_state_mdp,
     value_iteration,
 )
+from priorlab.sampling import check_rng
 
 __all__ = [
     "controller_ecm",
@@ -114,7 +115,12 @@ def run_q_learning_reference(
 
     Returns:
         The curve (one row per record) and the final Q-table, as :func:`run_q_learning`.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``, or the controller or a learning
+            parameter is out of range.
     """
+    check_rng(rng)
     ecm = controller_ecm(controller)
     env = FiniteMDPEnv(
         mdp.with_gamma(config.gamma),
@@ -168,8 +174,10 @@ def run_q_learning(
         action of ``Q-hat`` is optimal) and the final Q-table.
 
     Raises:
-        ValueError: If the controller or a learning parameter is out of range.
+        ValueError: If ``rng`` is not a ``np.random.Generator``, or the controller or a learning
+            parameter is out of range.
     """
+    check_rng(rng)
     if not fast:
         return run_q_learning_reference(mdp, q_star, controller, config, rng)
     ecm = controller_ecm(controller)
@@ -229,13 +237,22 @@ def run_controllers(
     Args:
         config: Learning parameters.
         runs: Runs per controller.
-        seed: Base seed (each run its own ``SeedSequence`` child, shared across controllers).
+        seed: Base seed, an integer >= 0 (each run its own ``SeedSequence`` child, shared
+            across controllers). ``None`` is refused: it would draw fresh entropy, a different
+            result every call.
         mdp: The MDP (default: :func:`~priorlab.mdp.three_state_mdp`).
         fast: Use the compiled loop (else the reference loop; identical numbers, slower).
 
     Returns:
         Columns ``controller``, ``run``, ``step``, ``max_abs_error``, ``greedy_is_optimal``.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0
+            (:func:`~priorlab.experiments.common.check_seed`) or ``runs`` not one >= 1.
     """
+    seed, runs = check_seed(seed), check_seed(runs, "runs")
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1; got {runs}")
     mdp = (mdp or three_state_mdp()).with_gamma(config.gamma)
     q_star = value_iteration(mdp).q
     frames = []

@@ -42,7 +42,7 @@ from priorlab.experiments.tag.sweep import (
     TagExperimentConfig,
 )
 from priorlab.learners.linear_q import LinearQ, active_bins
-from priorlab.sampling import categorical
+from priorlab.sampling import categorical, check_rng
 from priorlab.stats import wilson_interval
 
 __all__ = [
@@ -100,7 +100,12 @@ def play_games(
     Returns:
         ``(outcomes, steps, t)``: per-game outcome codes and lengths, and the learning step
         reached.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``, or ``w`` or ``priors`` has the
+            wrong shape.
     """
+    check_rng(rng)
     n_r = game.n_runners
     if w.shape != (n_r, game.n_actions, N_FEATURES):
         raise ValueError(f"w must have shape {(n_r, game.n_actions, N_FEATURES)}; got {w.shape}")
@@ -172,7 +177,11 @@ def play_games_reference(
 
     Returns:
         ``(outcomes, steps, t)`` as :func:`play_games`.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    check_rng(rng)
     env = TagGame(game)
     env.np_random = rng
     mux = _multiplexor(len(priors), learning.period)
@@ -240,7 +249,11 @@ def run_curriculum(
         The final learners' weights ``(n_runners, n_actions, n_features)`` and a DataFrame with
         one row per increment: ``increment, n_runners, defender, games, steps, sim_seconds,
         scored, tagged, out, draws`` (outcomes of the learning games).
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator`` or the curriculum is empty.
     """
+    check_rng(rng)
     if not increments:
         raise ValueError("a curriculum needs at least one increment")
     rows = []
@@ -288,7 +301,11 @@ def evaluate(
 
     Returns:
         ``{"games", "scored", "tagged", "out", "draws", "steps"}``.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``, or ``w`` has the wrong shape.
     """
+    check_rng(rng)
     outcomes, steps, _ = play_games(rng, game, w, None, n_games, LearningConfig(), learn=False)
     return {
         "games": int(n_games),
@@ -358,6 +375,9 @@ def run_experiment(
         One row per method x seed: ``method, seed, p_score, ci_low, ci_high, eval_games,
         eval_scored, eval_tagged, eval_out, eval_draws, learning_games, learning_steps,
         learning_sim_days, learning_scored``.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0 or ``workers < 1``.
     """
     config = config if config is not None else TagExperimentConfig()
     seed = check_seed(seed)
@@ -452,7 +472,11 @@ def record_games(
 
     Returns:
         The positions of each game ``(steps + 1, n_objects, 2)`` and the outcome codes.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    check_rng(rng)
     n_r = game.n_runners
     learners = [LinearQ(N_FEATURES, game.n_actions) for _ in range(n_r)]
     if w is not None:
