@@ -11,6 +11,7 @@ from priorlab._lazy import lazy_exports
 _EXPORTS = {
     "FiniteMDPEnv": ".finite",
     "GridWorld": ".gridworld",
+    "random_map": ".gridworld_random",
     "TagGame": ".tag",
     "TagConfig": ".tag",
     "BairdEnv": ".baird",

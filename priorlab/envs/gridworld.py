@@ -29,6 +29,7 @@ from priorlab.envs.gridworld_maps import (
     parse_map,
     read_map_file,
 )
+from priorlab.envs.gridworld_random import random_map
 from priorlab.envs.spaces import check_action
 
 __all__ = [
@@ -41,6 +42,7 @@ __all__ = [
     "CCW",
     "HEADINGS",
     "parse_map",
+    "random_map",
     "homing_map_text",
     "map_path",
     "read_map_file",
