@@ -23,7 +23,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
 
-from priorlab.experiments import EXPERIMENTS, load_experiment
+from priorlab.experiments import EXPERIMENTS, PAPER_EXPERIMENTS, load_experiment
 from priorlab.experiments.common import ReproduceOptions, StderrProgress
 
 __all__ = ["main", "build_parser", "Interrupted"]
@@ -157,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
         description=(
             "Rerun the paper's experiments headless. Each experiment writes OUT/NAME/ "
             "(a tidy CSV, PNG figures and summary.json); OUT/report.md sets every summary "
-            "beside the paper's numbers. With no EXPERIMENT, all of them run in order."
+            "beside the paper's numbers. With no EXPERIMENT, the paper's five run in order."
         ),
     )
     rep.set_defaults(subparser=rep)
@@ -165,7 +165,10 @@ def build_parser() -> argparse.ArgumentParser:
         "experiments",
         nargs="*",
         metavar="EXPERIMENT",
-        help=f"which experiments to run, any of: {', '.join(EXPERIMENTS)} (default: all)",
+        help=(
+            f"which experiments to run, any of: {', '.join(EXPERIMENTS)} (default: the "
+            f"paper's, {', '.join(PAPER_EXPERIMENTS)}; mapfamily runs only when named)"
+        ),
     )
     rep.add_argument(
         "--out",
@@ -187,6 +190,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="N",
         help="independent runs (seeds) per condition (default: the paper's numbers)",
+    )
+    rep.add_argument(
+        "--maps",
+        type=int,
+        default=None,
+        metavar="N",
+        help="mapfamily only: random maps per size (default: 30)",
     )
     rep.add_argument(
         "--map",
@@ -342,12 +352,14 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         remove_stale_temporaries,
     )
 
-    names = args.experiments or list(EXPERIMENTS)
+    names = args.experiments or list(PAPER_EXPERIMENTS)
     unknown = [n for n in names if n not in EXPERIMENTS]
     if unknown:
         parser.error(f"unknown experiment {unknown[0]!r}; choose from {', '.join(EXPERIMENTS)}")
     if (args.map_file or args.homing_map_file) and "gridworld" not in names:
         parser.error("--map and --homing-map apply to the gridworld experiment only")
+    if args.maps is not None and "mapfamily" not in names:
+        parser.error("--maps applies to the mapfamily experiment only")
     if args.homing_map_file and not args.map_file:
         parser.error("--homing-map needs --map")
     if args.sensitivity and "tag" not in names:
@@ -372,6 +384,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
             runs=args.runs,
             map_file=args.map_file,
             homing_map_file=args.homing_map_file,
+            maps=args.maps,
         )
         check_outputs(args.out, folders)
     except ValueError as exc:

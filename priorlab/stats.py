@@ -26,7 +26,7 @@ range widely, only statistics over seeds say whether another run would tell the 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -266,6 +266,7 @@ def bootstrap_ci(
     rng: np.random.Generator,
     n_boot: int = 2000,
     level: float = 0.95,
+    statistic: Callable[..., np.ndarray] | None = None,
 ) -> tuple[float, float]:
     """Percentile bootstrap interval of the mean (Efron & Tibshirani 1993, Ch. 13).
 
@@ -274,6 +275,8 @@ def bootstrap_ci(
         rng: Random generator of the resamples.
         n_boot: Number of resamples (>= 1).
         level: Coverage in ``(0, 1)``.
+        statistic: Another statistic instead of the mean, a numpy reduction called as
+            ``statistic(resamples, axis=1)`` (e.g. ``np.median``).
 
     Returns:
         ``(low, high)``; ``(nan, nan)`` for an empty sample.
@@ -290,7 +293,7 @@ def bootstrap_ci(
     if x.size == 0:
         return float("nan"), float("nan")
     idx = rng.integers(0, x.size, size=(int(n_boot), x.size))
-    means = x[idx].mean(axis=1)
+    means = x[idx].mean(axis=1) if statistic is None else np.asarray(statistic(x[idx], axis=1))
     tail = (1.0 - level) / 2.0
     return float(np.quantile(means, tail)), float(np.quantile(means, 1.0 - tail))
 

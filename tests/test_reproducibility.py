@@ -11,7 +11,7 @@ from priorlab.experiments.common import ReproduceOptions
 @pytest.mark.parametrize("name", list(EXPERIMENTS))
 def test_two_runs_same_summary(tmp_path, name):
     """Two small runs with one seed write identical summary.json files."""
-    options = ReproduceOptions(seed=11, runs=1)
+    options = ReproduceOptions(seed=11, runs=1, maps=2)
     module = load_experiment(name)
     module.reproduce(tmp_path / "a", options)
     module.reproduce(tmp_path / "b", options)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from priorlab.stats import (
+    bootstrap_ci,
     paired_permutation_test,
     sign_test,
     t_cdf,
@@ -106,3 +107,13 @@ def test_t_statistic_by_hand():
     assert t_statistic([0.5, 0.5]) is None
     with pytest.raises(ValueError, match="at least 2 finite"):
         t_statistic([1.0])
+
+
+def test_bootstrap_ci_of_another_statistic():
+    """With statistic=np.median the interval is of the median: an outlier barely moves it."""
+    values = [1.0, 2.0, 3.0, 4.0, 1000.0]
+    low, high = bootstrap_ci(values, np.random.default_rng(0), statistic=np.median)
+    assert 1.0 <= low <= 3.0 <= high <= 1000.0
+    mean_low, _ = bootstrap_ci(values, np.random.default_rng(0))
+    assert mean_low > low  # the mean's interval is pulled up by the outlier
+    assert bootstrap_ci([5.0] * 4, np.random.default_rng(1), statistic=np.median) == (5.0, 5.0)

@@ -28,14 +28,18 @@ from types import ModuleType
 
 #: Experiment name -> module, in the order ``priorlab reproduce`` runs them (the paper's order,
 #: which is also the notebooks' order: 01 mdp, 02 divergence, 03 tag, 04 gridworld, 05-06
-#: ablations).
+#: ablations), then the studies beyond the paper (``mapfamily``).
 EXPERIMENTS: dict[str, str] = {
     "mdp": "priorlab.experiments.mdp",
     "divergence": "priorlab.experiments.divergence",
     "tag": "priorlab.experiments.tag",
     "gridworld": "priorlab.experiments.gridworld",
     "ablations": "priorlab.experiments.ablations",
+    "mapfamily": "priorlab.experiments.mapfamily",
 }
+#: What ``priorlab reproduce`` runs when no experiment is named: the paper's experiments.
+#: The map-family study goes beyond the paper (and takes longer), so it runs when named.
+PAPER_EXPERIMENTS: tuple[str, ...] = ("mdp", "divergence", "tag", "gridworld", "ablations")
 
 
 def load_experiment(name: str) -> ModuleType:

@@ -20,6 +20,7 @@ import numpy as np
 
 __all__ = [
     "MAX_RUNS",
+    "MAX_MAPS",
     "check_seed",
     "ReproduceOptions",
     "Progress",
@@ -38,6 +39,8 @@ _R = TypeVar("_R")
 #: learning run of up to 3,000,000 steps (25x25 grid world), so 1,000 of them take about a day
 #: on two cores and hold every evaluation row in memory; more is a typo, not an experiment.
 MAX_RUNS = 1000
+#: The most random maps per size ``priorlab reproduce mapfamily --maps`` accepts.
+MAX_MAPS = 500
 
 
 def check_seed(seed: Any, name: str = "seed") -> int:
@@ -71,15 +74,19 @@ class ReproduceOptions:
             ``None`` means the paper's.
         map_file: A user's grid-world map (``gridworld`` only).
         homing_map_file: The homing world for ``map_file`` (``gridworld`` only).
+        maps: Random maps per size (``mapfamily`` only), 1 to :data:`MAX_MAPS`; ``None``
+            means the study's default (30).
 
     Raises:
-        ValueError: If ``seed`` or ``runs`` is not an integer in range, or a map is not a path.
+        ValueError: If ``seed``, ``runs`` or ``maps`` is not an integer in range, or a map is
+            not a path.
     """
 
     seed: int = 0
     runs: int | None = None
     map_file: Path | None = None
     homing_map_file: Path | None = None
+    maps: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))
@@ -91,6 +98,15 @@ class ReproduceOptions:
                     f"steps; {MAX_RUNS} already take about a day); got {self.runs}"
                 )
             object.__setattr__(self, "runs", runs)
+        if self.maps is not None:
+            maps = check_seed(self.maps, "maps")
+            if not 1 <= maps <= MAX_MAPS:
+                raise ValueError(
+                    f"maps must lie in 1..{MAX_MAPS} (each map is set up and run by three "
+                    f"agents; {MAX_MAPS} maps per size already take about half an hour); "
+                    f"got {self.maps}"
+                )
+            object.__setattr__(self, "maps", maps)
         for name in ("map_file", "homing_map_file"):
             value = getattr(self, name)
             if value is not None:

@@ -30,7 +30,9 @@ from priorlab.stats import censored_steps, normal_band
 AGENT_COLOURS = {"TRA": "tab:red", "SBA": "tab:blue", "SBA*": "tab:green"}
 
 
-def convergence_step(t: np.ndarray, steps: np.ndarray, optimal: int) -> int | None:
+def convergence_step(
+    t: np.ndarray, steps: np.ndarray, optimal: int, tolerance: float = 0.0
+) -> int | None:
     """The convergence step of one run: the first evaluation from which every later one is optimal.
 
     A run stopped at the certificate ends on an optimal evaluation, and every later one would
@@ -40,13 +42,19 @@ def convergence_step(t: np.ndarray, steps: np.ndarray, optimal: int) -> int | No
         t: Learning steps of the evaluations, increasing.
         steps: Steps to G at those evaluations.
         optimal: The optimal path length.
+        tolerance: 0 (the definition used everywhere): every later evaluation takes exactly
+            ``optimal`` steps. Above 0 (the map-family study's second axis): at most
+            ``floor((1 + tolerance) * optimal)`` steps.
 
     Returns:
         The learning step of that point, or ``None`` if the last evaluation is not optimal
         (the run did not converge within its budget).
     """
     t = np.asarray(t)
-    ok = np.asarray(steps) == optimal
+    if tolerance > 0.0:
+        ok = np.asarray(steps) <= int(np.floor((1.0 + tolerance) * optimal))
+    else:
+        ok = np.asarray(steps) == optimal
     if ok.size == 0 or not ok[-1]:
         return None
     bad = np.flatnonzero(~ok)
