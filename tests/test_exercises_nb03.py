@@ -1,6 +1,5 @@
 """Notebook 03: each reference solution passes its checker; wrong answers fail; nothing raises."""
 
-import time
 from functools import partial
 from pathlib import Path
 
@@ -245,13 +244,24 @@ def _stepping(t):
 
 
 def test_q2_a_stepping_schedule_is_stopped_with_a_hint(capsys):
-    """A loop over t is right for small t; the check stops it far out and says use t % cycle."""
+    """A loop over t is right for small t; the check stops it far out and says use t % cycle.
+
+    The check stops at the first step it cannot afford and calls the schedule no further:
+    checked by the steps the schedule was called with, not by a clock (a loaded machine only
+    moves where the limit strikes, never whether the check ends).
+    """
     assert all(_stepping(t) == _right(t) for t in range(100))
-    start = time.perf_counter()
-    assert nb03.q2(_stepping) is False
-    assert time.perf_counter() - start < 3 * nb03.Q2_SECONDS_PER_CALL + 2
+    called = []
+
+    def recorded(t):
+        called.append(t)
+        return _stepping(t)
+
+    assert nb03.q2(recorded) is False
     out = verdict(capsys)
     assert "took too long" in out and "t % cycle" in out
+    assert f"schedule({called[-1]:,})" in out  # the call it stopped was the last one made
+    assert called[-1] >= 10**6  # it stopped on a far step, not on the first cycles
 
 
 def _exits(t):
