@@ -16,6 +16,8 @@ from priorlab.envs.gridworld import ACTIONS, HEADINGS, ORIENTATIONS, GridWorld
 from priorlab.exercises import nb05 as check
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
+from priorlab.experiments import mapfamily as mf
+from priorlab.paper import paper_facts
 from priorlab.skills.gridworld import ObstacleAvoidance, softmax
 
 CONFIG = gw.GridConfig()
@@ -269,3 +271,90 @@ def test_temperature_figure_has_interval_bars():
         spans = [seg[:, 1] for seg in bars.get_segments()]
         assert np.allclose([s.min() for s in spans], g["ci_low"])
         assert np.allclose([s.max() for s in spans], g["ci_high"])
+
+
+@pytest.fixture(scope="module")
+def family():
+    """Section 5: the notebook's family, its per-map table and its summary, as it has them."""
+    runs, maps = mf.run_family_cached(check.FAMILY, CONFIG, seed=0)
+    table = mf.per_map(runs)
+    summary = mf.summarise(runs, maps, paper_facts(), np.random.default_rng(0), check.FAMILY.n_boot)
+    return runs, table.set_index(["size", "map"]), summary
+
+
+def test_family_setup_claims():
+    """Section 5's setting: the paper's counts, notebook 04's budgets, the family's size."""
+    assert {k: v[2] for k, v in mf.SIZES.items()} == {"10x10": 51, "25x25": 406}
+    assert mf.BUDGETS == {"10x10": 1_000_000, "25x25": 3_000_000}
+    assert {w.key: w.budget for w in WORLDS} == mf.BUDGETS
+    assert (check.FAMILY.maps, check.FAMILY.runs) == (10, 3)
+    assert check.FAMILY.block_sides == (1, 5) and check.FAMILY.placement == "corners"
+    assert (mf.FamilyConfig().maps, mf.FamilyConfig().runs) == (30, 10)  # the full study
+    assert [w.runs for w in WORLDS] == [30, 20]  # section 1's runs per world
+    assert gw.AGENTS[1].skills == ("OA", "GH") and gw.AGENTS[1].weights == (1.0, 1.0, 1.0)
+
+
+def test_family_medians_and_size_effect(family):
+    """The medians, their intervals, the size effect and its interval the text quotes."""
+    _, _, summary = family
+    s10, s25 = summary["10x10"], summary["25x25"]
+    assert (round(s10["ratio_median"], 1), round(s25["ratio_median"], 1)) == (3.6, 2.8)
+    assert [round(v, 1) for v in s10["ratio_ci95"]] == [2.4, 7.9]
+    assert [round(v, 1) for v in s25["ratio_ci95"]] == [2.0, 39.1]
+    effect = summary["size_effect"]
+    assert round(effect["ratio_of_median_ratios"], 2) == 0.78
+    low, high = effect["ci95"]
+    assert (round(low, 2), round(high, 2)) == (0.37, 2.92) and low < 1 < high  # both answers
+
+
+def test_family_against_our_maps_and_the_paper(family, section1):
+    """Our maps' 43.2x and 42.9x lie above every 10x10 ratio and 8 of the 10 25x25 ones."""
+    _, table, summary = family
+    _, s, _ = section1
+    ours = {
+        w: s.loc[(w, "TRA"), "censored_mean"] / s.loc[(w, "OA+GH"), "censored_mean"]
+        for w in mf.SIZES
+    }
+    assert {w: round(v, 1) for w, v in ours.items()} == {"10x10": 43.2, "25x25": 42.9}
+    ratio = table["ratio"]
+    assert (ratio["10x10"] < ours["10x10"]).all()
+    assert (ratio["25x25"] < ours["25x25"]).sum() == 8
+    assert summary["10x10"]["ratio_median"] < 20 / mf.RATIO_AROUND  # not ~20x
+    assert (ratio["25x25"] > 75).sum() == 1 and round(ratio["25x25"].max(), 1) == 173.6
+
+
+def test_family_tail_claims(family):
+    """The SBA's ranges far narrower than the TRA's, every SBA run converged; the TRA's tail."""
+    runs, table, summary = family
+    sba = table["sba_mean"]
+    assert (round(sba["10x10"].min()), round(sba["10x10"].max())) == (667, 4750)
+    assert (round(sba["25x25"].min()), round(sba["25x25"].max())) == (11583, 31833)
+    tra = table["tra_mean"]
+    assert (round(tra["10x10"].min()), round(tra["10x10"].max())) == (2417, 90917)
+    assert (round(tra["25x25"].min()), round(tra["25x25"].max())) == (27917, 2010750)
+    assert tra["10x10"].max() / tra["10x10"].min() > 5 * sba["10x10"].max() / sba["10x10"].min()
+    assert tra["25x25"].max() / tra["25x25"].min() > 5 * sba["25x25"].max() / sba["25x25"].min()
+    assert runs.loc[runs["agent"] == "SBA", "converged"].all()
+    assert summary["25x25"]["censored_runs"]["TRA"] == 3
+    assert summary["10x10"]["censored_runs"]["TRA"] == 0
+    assert (
+        table.loc[("25x25", 2), "tra_censored"] == 2
+        and round(table.loc[("25x25", 2), "ratio"], 1) == 173.6
+    )
+    assert (
+        table.loc[("25x25", 1), "tra_censored"] == 1
+        and round(table.loc[("25x25", 1), "ratio"], 1) == 74.3
+    )
+    assert (table.loc["25x25", "tra_censored"] > 0).sum() == 2
+    big = table.loc["25x25"].nlargest(2, "ratio").index.tolist()
+    assert sorted(big) == [1, 2]  # the two largest 25x25 ratios: the maps with unconverged TRA runs
+    top10 = table.loc["10x10", "ratio"].idxmax()
+    assert top10 == 2 and round(table.loc[("10x10", 2), "ratio"], 1) == 19.1
+    assert round(table.loc[("10x10", 2), "tra_mean"]) == 90917
+
+
+def test_another_config_may_give_the_other_answer():
+    """The text warns that another config may flip question 7: epsilon = 0.3 does."""
+    runs, _ = mf.run_family_cached(check.FAMILY, replace(CONFIG, epsilon=0.3), seed=0)
+    medians = mf.per_map(runs).groupby("size")["ratio"].median()
+    assert medians["25x25"] > medians["10x10"]

@@ -11,8 +11,10 @@ from priorlab.ecm import Mixture
 from priorlab.ecm.mixture import select_by_rule, selection_probabilities
 from priorlab.envs.gridworld import ACTIONS
 from priorlab.exercises import nb05 as check
+from priorlab.exercises import nb05_family
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
+from priorlab.experiments import mapfamily as mf
 from priorlab.skills.gridworld import softmax
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "05-ablations.ipynb"
@@ -25,6 +27,7 @@ def solve(k: int, name: str) -> object:
         "np": np,
         "ab": ab,
         "gw": gw,
+        "mf": mf,
         "check": check,
         "Mixture": Mixture,
         "selection_probabilities": selection_probabilities,
@@ -42,18 +45,26 @@ def solve(k: int, name: str) -> object:
 
 @pytest.fixture(scope="module")
 def answers():
-    """The reference answers of the six questions."""
-    names = ["p_fwd", "prediction_2", "greedy_by_w_oa", "greedy_by_t", "p_leave", "prediction_6"]
+    """The reference answers of the seven questions."""
+    names = [
+        "p_fwd",
+        "prediction_2",
+        "greedy_by_w_oa",
+        "greedy_by_t",
+        "p_leave",
+        "prediction_6",
+        "prediction_7",
+    ]
     return {k: solve(k, name) for k, name in enumerate(names, start=1)}
 
 
 def grade(k: int, answer: object) -> bool:
     """Question ``k``'s checker on ``answer`` (with the notebook's config where it takes one)."""
     fn = getattr(check, f"q{k}")
-    return fn(answer, CONFIG) if k in (1, 2, 6) else fn(answer)
+    return fn(answer, CONFIG) if k in (1, 2, 6, 7) else fn(answer)
 
 
-@pytest.mark.parametrize("k", range(1, 7))
+@pytest.mark.parametrize("k", range(1, 8))
 def test_reference_solutions_pass(answers, capsys, k):
     """Each reference answer is accepted with a 'Correct!' verdict."""
     assert grade(k, answers[k]) is True
@@ -253,7 +264,7 @@ def test_epsilon_greedy_probabilities_match_the_rule():
 GARBAGE = [None, ..., "x", True, 0.5, float("nan"), [1, 2], {"a": 1}, {1.0: None}, object()]
 
 
-@pytest.mark.parametrize("k", range(1, 7))
+@pytest.mark.parametrize("k", range(1, 8))
 @pytest.mark.parametrize("answer", GARBAGE)
 def test_checkers_never_raise(k, answer, capsys):
     """Whatever they are handed, the checkers print 'Not yet' and return False."""
@@ -269,3 +280,71 @@ def test_q6_truth_is_the_rule_comparison(config):
     sample = rules[rules["rule"] == "sample"]
     truth = (int(sample["converged"].sum()), len(sample))
     assert check._tra_sample_converged(config) == truth
+
+
+def family_medians_by_hand(config: gw.GridConfig) -> dict[str, float]:
+    """Question 7's truth recomputed apart: the notebook's family run afresh, medians by size."""
+    runs, _ = mf.run_family(check.FAMILY, config, nb05_family.FAMILY_SEED)
+    table = mf.per_map(runs)
+    return {size: float(np.median(table.loc[table["size"] == size, "ratio"])) for size in mf.SIZES}
+
+
+def test_q7_is_re_exported_with_its_family():
+    """check.q7 and check.FAMILY are nb05_family's; the family is a small one of the study's."""
+    assert check.q7 is nb05_family.q7 and check.FAMILY is nb05_family.FAMILY
+    assert {"q7", "FAMILY"} <= set(check.__all__)
+    assert check.FAMILY.sizes == tuple(mf.SIZES) and nb05_family.FAMILY_SEED == 0
+    assert check.FAMILY.maps * check.FAMILY.runs < mf.FamilyConfig().maps * mf.FamilyConfig().runs
+
+
+def test_q7_truth_is_an_independent_recomputation(answers):
+    """The checker's medians are those of run_family + per_map + np.median; smaller at 25x25."""
+    by_hand = family_medians_by_hand(CONFIG)
+    assert nb05_family.family_medians(CONFIG) == pytest.approx(by_hand, rel=1e-12)
+    assert by_hand["25x25"] < by_hand["10x10"]
+    assert answers[7] == "smaller"
+
+
+def test_q7_memo_returns_copies():
+    """The family runs once per (family, config, seed); changing the copies leaves the memo."""
+    runs, maps = mf.run_family_cached(check.FAMILY, CONFIG, 0)
+    runs["converged"] = False
+    maps["map_text"] = ""
+    again, maps_again = mf.run_family_cached(check.FAMILY, CONFIG, 0)
+    assert again["converged"].any() and (maps_again["map_text"] != "").all()
+
+
+@pytest.mark.parametrize("answer", ["smaller", "Smaller", " SMALLER\n"])
+def test_q7_right_answer_passes_whatever_its_case_and_spaces(answer, capsys):
+    """Case and surrounding spaces are ignored (answers.choice); the outcome is printed."""
+    assert check.q7(answer, CONFIG) is True
+    out = capsys.readouterr().out
+    assert out.startswith("Correct!") and "smaller" in out
+    medians = nb05_family.family_medians(CONFIG)
+    assert f"{medians['25x25']:.1f}" in out and f"{medians['10x10']:.1f}" in out
+
+
+@pytest.mark.parametrize(
+    "answer", ["larger", "LARGER ", "bigger", "", "same", None, 1, True, ["larger"], ("smaller",)]
+)
+def test_q7_wrong_answers(answer, capsys):
+    """The other answer (any case), other words and non-strings are refused, never raised."""
+    assert check.q7(answer, CONFIG) is False
+    out = capsys.readouterr().out
+    assert out.startswith("Not yet")
+    if not isinstance(answer, str) or answer.strip().lower() not in ("larger", "smaller"):
+        assert '"larger" or "smaller"' in out
+
+
+def test_q7_refuses_a_config_that_is_not_one(capsys):
+    """The checker recomputes from a GridConfig only."""
+    assert check.q7("smaller", {"epsilon": 0.5}) is False
+    assert "GridConfig" in capsys.readouterr().out
+
+
+def test_q7_a_config_the_runner_refuses_gets_a_hint(capsys):
+    """A GridConfig whose goal homing cannot be learned: 'Not yet' with the reason, no raise."""
+    bad = replace(CONFIG, gh_max_steps=1)
+    assert check.q7("smaller", bad) is False
+    out = capsys.readouterr().out
+    assert out.startswith("Not yet") and "could not run the family" in out

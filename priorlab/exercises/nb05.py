@@ -8,7 +8,10 @@
 * ``q4``: at state A, the greedy action of the OA+GH mixture for each temperature of GH;
 * ``q5``: at state B under the sampling rule, the probability of leaving the learner's greedy
   action, per condition;
-* ``q6``: predict, then run: how many of the 30 TRA runs converge under the sampling rule.
+* ``q6``: predict, then run: how many of the 30 TRA runs converge under the sampling rule;
+* ``q7``: predict, then run: is the median TRA/SBA ratio over a family of random 25x25 maps
+  larger or smaller than over its 10x10 maps? Its checker and the family it runs
+  (:data:`FAMILY`) live in :mod:`priorlab.exercises.nb05_family`, re-exported here.
 
 The givens of the by-hand questions live here (:func:`state_a`, :func:`state_b`: the rows of the
 experiment's own 10x10 skills at two states, ``tests/test_claims_nb05.py`` checks them); the
@@ -41,6 +44,7 @@ from priorlab.exercises.answers import (
     not_yet,
     whole_number,
 )
+from priorlab.exercises.nb05_family import FAMILY, q7
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.skills.gridworld import softmax
@@ -54,6 +58,7 @@ __all__ = [
     "KEY_TOLERANCE",
     "COUNT_TOLERANCE",
     "CONDITION_NAMES",
+    "FAMILY",
     "state_a",
     "state_b",
     "q1",
@@ -62,6 +67,7 @@ __all__ = [
     "q4",
     "q5",
     "q6",
+    "q7",
 ]
 
 #: Weights of the heat map (``w_0 = 1``): the weight sweep's grid,

@@ -14,7 +14,8 @@ The files of this package:
   axes declared in advance (:data:`RELATIVE_TEMPERATURE`, :data:`TOLERANCE`);
 * ``experiment.py`` -- :func:`run_family`: each map drawn, set up (goal homing learned on its
   homing world) and run by TRA, SBA and SBA-T (GH at the relative temperature); one row per run
-  with its convergence under both criteria, one row per map with its features;
+  with its convergence under both criteria, one row per map with its features
+  (:func:`run_family_cached`: the same, once per session);
 * ``analysis.py`` -- :func:`per_map` ratios of censored means, :func:`summarise` (medians over
   maps with bootstrap intervals, the size effect, both axes, the features' correlations),
   :func:`figure_ratios` and :func:`figure_features`;
@@ -44,6 +45,7 @@ from priorlab.experiments.mapfamily.experiment import (
     prepare_map,
     relative_temperature,
     run_family,
+    run_family_cached,
     run_rows,
 )
 from priorlab.experiments.mapfamily.reproduce import (
@@ -85,6 +87,7 @@ __all__ = [
     "report_section",
     "reproduce",
     "run_family",
+    "run_family_cached",
     "run_rows",
     "single_map_ratios",
     "size_effect",

@@ -4,6 +4,7 @@ Every map of a size has its own seed stream, ``SeedSequence([seed, size index, m
 split three ways: one child draws the map, one trains goal homing, one is spawned into one
 stream per run. Run ``r`` of every agent on a map starts from the same stream (common random
 numbers), as in the grid-world experiment; the SBA of axis 1 (``"SBA-T"``) reuses it too.
+:func:`run_family_cached` shares one study's rows within a session (a notebook and its checker).
 """
 
 from __future__ import annotations
@@ -31,10 +32,14 @@ __all__ = [
     "prepare_map",
     "run_rows",
     "run_family",
+    "run_family_cached",
 ]
 
 #: The agents of the study: the paper's two, and the SBA with GH at the relative temperature.
 AGENT_NAMES = ("TRA", "SBA", "SBA-T")
+
+#: :func:`run_family_cached`'s memo: ``(family, config, seed)`` -> ``(runs, maps)``.
+_FAMILY_CACHE: dict[tuple, tuple[pd.DataFrame, pd.DataFrame]] = {}
 
 
 def map_seed(seed: int, size: str, index: int) -> np.random.SeedSequence:
@@ -239,3 +244,33 @@ def run_family(
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
     return pd.DataFrame(rows), pd.DataFrame(maps)
+
+
+def run_family_cached(
+    family: FamilyConfig | None = None, config: gw.GridConfig | None = None, seed: int = 0
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`run_family`, the same rows, each study computed once per session.
+
+    The rows depend only on the study, the grid-world settings and the seed (both configs are
+    frozen dataclasses, so the three are the memo's key): a notebook and the checker that
+    grades a prediction against its outcome run the family once.
+
+    Args:
+        family: The study (default :class:`FamilyConfig`).
+        config: The grid-world settings (default ``GridConfig()``).
+        seed: Base seed.
+
+    Returns:
+        ``(runs, maps)`` as :func:`run_family`: copies, so changing them leaves the memo as it
+        was.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0.
+    """
+    family = FamilyConfig() if family is None else family
+    config = gw.GridConfig() if config is None else config
+    key = (family, config, check_seed(seed))
+    if key not in _FAMILY_CACHE:
+        _FAMILY_CACHE[key] = run_family(family, config, key[2])
+    runs, maps = _FAMILY_CACHE[key]
+    return runs.copy(), maps.copy()
