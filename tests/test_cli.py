@@ -208,7 +208,12 @@ def test_a_fifo_map_is_refused_without_blocking(tmp_path):
 
 
 def test_deleted_working_folder(tmp_path):
-    """Run from a folder that was deleted: one line saying so."""
+    """Run from a folder that was deleted: one line saying so.
+
+    ``-P`` keeps the deleted folder off ``sys.path``, as it is for the ``priorlab`` command
+    (whose ``sys.path[0]`` is its own folder): with it there, Python 3.13 fails inside numpy's
+    import before any of priorlab runs.
+    """
     gone = tmp_path / "gone"
     gone.mkdir()
     script = (
@@ -216,7 +221,7 @@ def test_deleted_working_folder(tmp_path):
         "from priorlab.cli import main; sys.exit(main(['reproduce', 'mdp']))"
     )
     result = subprocess.run(
-        [sys.executable, "-c", script, str(gone)], capture_output=True, text=True
+        [sys.executable, "-P", "-c", script, str(gone)], capture_output=True, text=True
     )
     _one_line_error(result, "the current folder no longer exists")
 
