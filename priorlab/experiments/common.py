@@ -103,7 +103,7 @@ class ReproduceOptions:
             if not 1 <= maps <= MAX_MAPS:
                 raise ValueError(
                     f"maps must lie in 1..{MAX_MAPS} (each map is set up and run by three "
-                    f"agents; {MAX_MAPS} maps per size already take about half an hour); "
+                    f"agents; {MAX_MAPS} maps per size take about ten minutes); "
                     f"got {self.maps}"
                 )
             object.__setattr__(self, "maps", maps)
