@@ -90,23 +90,28 @@ class ReproduceOptions:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))
-        if self.runs is not None:
-            runs = check_seed(self.runs, "runs")
-            if not 1 <= runs <= MAX_RUNS:
-                raise ValueError(
-                    f"runs must lie in 1..{MAX_RUNS} (each run learns for up to 3,000,000 "
-                    f"steps; {MAX_RUNS} already take about a day); got {self.runs}"
-                )
-            object.__setattr__(self, "runs", runs)
-        if self.maps is not None:
-            maps = check_seed(self.maps, "maps")
-            if not 1 <= maps <= MAX_MAPS:
-                raise ValueError(
-                    f"maps must lie in 1..{MAX_MAPS} (each map is set up and run by three "
-                    f"agents; {MAX_MAPS} maps per size take about ten minutes); "
-                    f"got {self.maps}"
-                )
-            object.__setattr__(self, "maps", maps)
+        limits = (
+            (
+                "runs",
+                MAX_RUNS,
+                "each run learns for up to 3,000,000 steps; {cap} already take about a day",
+            ),
+            (
+                "maps",
+                MAX_MAPS,
+                "each map is set up and run by three agents; {cap} maps per size "
+                "take about ten minutes",
+            ),
+        )
+        for name, cap, why in limits:
+            value = getattr(self, name)
+            if value is None:
+                continue
+            count = check_seed(value, name)
+            if not 1 <= count <= cap:
+                reason = why.format(cap=cap)
+                raise ValueError(f"{name} must lie in 1..{cap} ({reason}); got {value}")
+            object.__setattr__(self, name, count)
         for name in ("map_file", "homing_map_file"):
             value = getattr(self, name)
             if value is not None:

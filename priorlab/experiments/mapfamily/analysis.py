@@ -52,11 +52,8 @@ def per_map(runs: pd.DataFrame, sba: str = "SBA", tolerance: bool = False) -> pd
     if tolerance:
         step, converged = ("convergence_step_tol", "converged_tol")
     frame = runs[runs["agent"].isin(["TRA", sba])].copy()
-    frame["steps"] = censored_steps(
-        frame.rename(columns={step: "convergence_step", "convergence_step": "_exact"})
-        if tolerance
-        else frame
-    )
+    criterion = pd.DataFrame({"convergence_step": frame[step], "steps_taken": frame["steps_taken"]})
+    frame["steps"] = censored_steps(criterion)
     frame["censored"] = ~frame[converged]
     table = frame.groupby(["size", "map", "agent"], sort=False).agg(
         mean=("steps", "mean"), censored=("censored", "sum")
