@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from priorlab.checks import is_integer
+
 __all__ = ["categorical", "uniform_argmax", "index_from_uniform", "check_rng"]
 
 
@@ -33,11 +35,7 @@ def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
     """
     if isinstance(rng, np.random.Generator):
         return rng
-    hint = (
-        f"np.random.default_rng({rng!r})"
-        if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)
-        else "np.random.default_rng(seed)"
-    )
+    hint = f"np.random.default_rng({rng!r})" if is_integer(rng) else "np.random.default_rng(seed)"
     raise ValueError(
         f"{name} must be a np.random.Generator (for example {hint}); got {type(rng).__name__}"
     )

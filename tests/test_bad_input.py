@@ -19,6 +19,7 @@ from priorlab.ecm import Mixture
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.envs.baird import baird_counterexample
 from priorlab.envs.finite import FiniteMDPEnv
+from priorlab.envs.gridworld import random_map
 from priorlab.envs.tag import TagConfig
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import divergence as dv
@@ -30,7 +31,7 @@ from priorlab.learners.linear import run_off_policy_td
 from priorlab.learners.linear_q import LinearQ
 from priorlab.learners.tabular import QLearner
 from priorlab.mdp import FiniteMDP, evaluate_policy, three_state_mdp, value_iteration
-from priorlab.skills import FunctionSkill, TabularSkill
+from priorlab.skills import FunctionSkill, GoalHoming, TabularSkill
 
 PACKAGE = Path(priorlab.__file__).resolve().parent
 
@@ -81,6 +82,31 @@ CASES = {
     "seed negative": (lambda: ReproduceOptions(seed=-3), "seed"),
     "runs zero": (lambda: ReproduceOptions(runs=0), "runs"),
     "unknown paper section": (lambda: priorlab.paper_facts("nowhere"), "unknown section"),
+    # One rule for an integer (priorlab.checks): a float is not truncated, a bool is not 1.
+    "skill state a float": (
+        lambda: GoalHoming(np.zeros((4, 3))).probabilities(1.5),
+        r"state must be an integer >= 0 and < 4; got 1.5 \(float\)",
+    ),
+    "skill state a bool": (
+        lambda: GoalHoming(np.zeros((4, 3))).probabilities(True),
+        r"state must be an integer >= 0 and < 4; got True \(bool\)",
+    ),
+    "curriculum seeds a float": (
+        lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), seeds=1.5),
+        r"seeds must be an integer >= 1; got 1.5 \(float\)",
+    ),
+    "curriculum evaluation games a bool": (
+        lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), seeds=1, eval_games=True),
+        r"eval_games must be an integer >= 1; got True \(bool\)",
+    ),
+    "curriculum period a float": (
+        lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), period=2.5, seeds=1),
+        "period must be an integer >= 1; got 2.5",
+    ),
+    "random map width a float": (
+        lambda: random_map(10.0, 10, 20, np.random.default_rng(0)),
+        r"width must be an integer >= 3; got 10.0 \(float\)",
+    ),
 }
 
 
@@ -269,3 +295,11 @@ def test_run_controllers_needs_at_least_one_run():
     config = mdp_experiment.QLearningConfig(steps=10, every=5)
     with pytest.raises(ValueError, match="runs must be >= 1"):
         mdp_experiment.run_controllers(config, 0, 0)
+
+
+def test_numpy_integers_are_integers_at_every_door():
+    """What numpy's sums and ``Discrete.sample()`` return is accepted where an int is."""
+    assert tag.Increment(1, False, np.int64(3)).games == 3
+    assert tag.LearningConfig(period=np.int32(5)).period == 5
+    skill = GoalHoming(np.zeros((4, 3)))
+    np.testing.assert_array_equal(skill.probabilities(np.int64(2)), skill.probabilities(2))

@@ -9,9 +9,9 @@ time; the mixture (Sec. 4.2.1) is the case of fixed (or scheduled) weights.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
+
+from priorlab.checks import is_integer
 
 __all__ = ["ECM", "MAX_STEP", "check_source_distributions", "check_step", "mixture_distribution"]
 
@@ -33,7 +33,7 @@ def check_step(t: object) -> int:
         ValueError: If ``t`` is not an integer, is negative, or is not below :data:`MAX_STEP`.
     """
     if type(t) is not int:
-        if isinstance(t, bool | np.bool_) or not isinstance(t, numbers.Integral):
+        if not is_integer(t):
             raise ValueError(
                 f"learning step t must be a non-negative integer; got {t!r} ({type(t).__name__})"
             )

@@ -7,15 +7,15 @@ own distribution at time ``t``. Actions are selected from it by one of the paper
 from __future__ import annotations
 
 import math
-import numbers
 import reprlib
 import sys
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from priorlab.checks import check_integer, check_real, is_real
 from priorlab.ecm.base import ECM, check_step
-from priorlab.learners.tabular import check_integer, check_real, epsilon_greedy_distribution
+from priorlab.learners.tabular import epsilon_greedy_distribution
 from priorlab.sampling import categorical, check_rng, uniform_argmax
 
 __all__ = [
@@ -46,7 +46,7 @@ def _real_vector(name: str, values: object) -> np.ndarray:
         raw = np.asarray(values)
         if raw.dtype.kind == "O":
             for x in raw.ravel().tolist():
-                if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real):
+                if not is_real(x):
                     raise TypeError(x)
         elif raw.dtype.kind not in "fiu":
             raise TypeError(raw.dtype)

@@ -14,11 +14,11 @@ mixture whose weights are one-hot on the active source and switch over time.
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Sequence
 
 import numpy as np
 
+from priorlab.checks import is_integer, is_real
 from priorlab.ecm.base import ECM, check_step
 from priorlab.sampling import categorical, check_rng
 
@@ -32,11 +32,9 @@ MAX_CYCLE = 2**62
 
 def _period(v: object) -> int:
     """One period as an int: an integer, or a float with an integer value (``3.0``)."""
-    if isinstance(v, bool | np.bool_):
-        raise TypeError(v)
-    if isinstance(v, numbers.Integral):
+    if is_integer(v):
         return int(v)
-    if isinstance(v, numbers.Real) and math.isfinite(v) and float(v) == int(v):
+    if is_real(v) and math.isfinite(v) and float(v) == int(v):
         return int(v)
     raise TypeError(v)
 
@@ -93,7 +91,7 @@ class Multiplexor(ECM):
     """
 
     def __init__(self, periods: int | Sequence[int], start: int | None = None) -> None:
-        if isinstance(periods, int | np.integer) and not isinstance(periods, bool):
+        if is_integer(periods):
             periods = (periods, periods)
         if isinstance(periods, str | bytes):
             raise ValueError(
@@ -119,11 +117,7 @@ class Multiplexor(ECM):
         self.n_sources = len(p)
         if start is None:
             start = 1 if self.n_sources > 1 else 0
-        if (
-            isinstance(start, bool | np.bool_)
-            or not isinstance(start, numbers.Integral)
-            or not 0 <= start < self.n_sources
-        ):
+        if not is_integer(start) or not 0 <= start < self.n_sources:
             raise ValueError(
                 f"start must be a source index in 0..{self.n_sources - 1}; got {start!r}"
             )

@@ -21,6 +21,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from priorlab.checks import is_integer
 from priorlab.envs.gridworld_maps import (
     MAX_MAP_BYTES,
     MAX_MAP_CELLS,
@@ -427,6 +428,6 @@ def _orientation_index(value: str | int) -> int:
         if value.upper() not in ORIENTATIONS:
             raise ValueError(f"start_orientation must be one of {ORIENTATIONS}; got {value!r}")
         return ORIENTATIONS.index(value.upper())
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or not 0 <= value < 8:
+    if not is_integer(value) or not 0 <= value < 8:
         raise ValueError(f"start_orientation must be 0..7 or one of {ORIENTATIONS}; got {value!r}")
     return int(value)

@@ -23,6 +23,7 @@ from collections import deque
 
 import numpy as np
 
+from priorlab.checks import check_integer, is_integer
 from priorlab.envs.gridworld_maps import MAX_MAP_CELLS
 from priorlab.sampling import check_rng
 
@@ -30,15 +31,6 @@ __all__ = ["PLACEMENTS", "random_map"]
 
 #: The rules for placing S and G (see :func:`random_map`).
 PLACEMENTS = ("corners", "random")
-
-
-def _check_int(name: str, value: object, low: int) -> int:
-    """``value`` as an int ``>= low``; a bool, float or string is refused."""
-    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
-        raise ValueError(f"{name} must be an integer; got {value!r} ({type(value).__name__})")
-    if int(value) < low:
-        raise ValueError(f"{name} must be >= {low}; got {value}")
-    return int(value)
 
 
 def _connected(blocked: np.ndarray) -> bool:
@@ -141,10 +133,10 @@ def random_map(
             MAX_MAP_CELLS` cells), bad ``block_sides`` or ``placement``, a ``rng`` that is not
             a ``np.random.Generator``, or no connected map within ``max_tries`` draws.
     """
-    width = _check_int("width", width, 3)
-    height = _check_int("height", height, 3)
-    free_cells = _check_int("free_cells", free_cells, 2)
-    max_tries = _check_int("max_tries", max_tries, 1)
+    width = check_integer("width", width, 3)
+    height = check_integer("height", height, 3)
+    free_cells = check_integer("free_cells", free_cells, 2)
+    max_tries = check_integer("max_tries", max_tries, 1)
     check_rng(rng)
     if width * height > MAX_MAP_CELLS:
         raise ValueError(
@@ -156,7 +148,7 @@ def random_map(
     if (
         not isinstance(block_sides, tuple | list)
         or len(block_sides) != 2
-        or not all(isinstance(v, int | np.integer) and not isinstance(v, bool) for v in block_sides)
+        or not all(is_integer(v) for v in block_sides)
         or not 1 <= block_sides[0] <= block_sides[1]
     ):
         raise ValueError(

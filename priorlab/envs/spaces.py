@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from priorlab.checks import is_integer
+
 __all__ = ["check_action", "check_actions"]
 
 
@@ -28,9 +30,7 @@ def _range_text(n: int, names: tuple[str, ...] | None) -> str:
 
 def _integer_or_none(action: Any) -> int | None:
     """The action as an ``int`` if its type is an allowed integer type, else ``None``."""
-    if isinstance(action, bool | np.bool_):
-        return None
-    if isinstance(action, int | np.integer):
+    if is_integer(action):
         return int(action)
     if (
         isinstance(action, np.ndarray)

@@ -18,6 +18,8 @@ from typing import Any, Protocol, TypeVar
 
 import numpy as np
 
+from priorlab.checks import check_integer
+
 __all__ = [
     "MAX_RUNS",
     "MAX_MAPS",
@@ -56,11 +58,7 @@ def check_seed(seed: Any, name: str = "seed") -> int:
     Raises:
         ValueError: If ``seed`` is not an integer (a bool, float, string or ``None``), or < 0.
     """
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-        raise ValueError(f"{name} must be an integer >= 0; got {seed!r} ({type(seed).__name__})")
-    if int(seed) < 0:
-        raise ValueError(f"{name} must be an integer >= 0; got {seed}")
-    return int(seed)
+    return check_integer(name, seed, 0)
 
 
 @dataclass(frozen=True)

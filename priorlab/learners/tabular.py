@@ -8,12 +8,11 @@ kernels), so both compute exactly the same numbers.
 
 from __future__ import annotations
 
-import math
-import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from priorlab.checks import check_integer, check_real, is_integer
 from priorlab.sampling import categorical, check_rng
 
 __all__ = [
@@ -22,8 +21,6 @@ __all__ = [
     "greedy_distribution",
     "epsilon_greedy_distribution",
     "QLearner",
-    "check_real",
-    "check_integer",
 ]
 
 
@@ -143,85 +140,11 @@ def epsilon_greedy_distribution(
     return None
 
 
-def check_real(
-    name: str,
-    value: object,
-    low: float | None = None,
-    high: float | None = None,
-    low_open: bool = False,
-) -> float:
-    """Check at the door that ``value`` is a finite real number, optionally in a range.
-
-    A bool, a string, ``None`` or any other non-number is refused with a message naming the
-    parameter, instead of a ``TypeError`` (or a silent conversion) deep inside a formula.
-    numpy's scalars (``np.float64``, ``np.int64``, ...) are real numbers.
-
-    Args:
-        name: The parameter's name, for the message.
-        value: The value given.
-        low: Smallest allowed value (``None``: no lower bound).
-        high: Largest allowed value (``None``: no upper bound); always included.
-        low_open: Whether ``low`` itself is excluded.
-
-    Returns:
-        ``value`` as a float.
-
-    Raises:
-        ValueError: If ``value`` is not a finite real number or lies outside the range.
-    """
-    if type(value) is not float:
-        if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
-            raise ValueError(
-                f"{name} must be a real number; got {value!r} ({type(value).__name__})"
-            )
-        try:
-            value = float(value)
-        except OverflowError:
-            raise ValueError(f"{name} must be a finite real number; got {value!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite real number; got {value}")
-    too_low = low is not None and (value <= low if low_open else value < low)
-    if too_low or (high is not None and value > high):
-        left = "-inf" if low is None else f"{low:g}"
-        right = "inf)" if high is None else f"{high:g}]"
-        interval = f"{'(' if low_open or low is None else '['}{left}, {right}"
-        raise ValueError(f"{name} must lie in {interval}; got {value}")
-    return value
-
-
-def check_integer(name: str, value: object, low: int = 0, high: int | None = None) -> int:
-    """Check at the door that ``value`` is an integer in ``[low, high)``.
-
-    Python's and numpy's integers pass; a bool, a float (even ``2.0``), a string or ``None``
-    is refused, so that a state ``-1`` cannot silently mean the last one.
-
-    Args:
-        name: The parameter's name, for the message.
-        value: The value given.
-        low: Smallest allowed value.
-        high: One past the largest allowed value (``None``: no upper bound).
-
-    Returns:
-        ``value`` as an int.
-
-    Raises:
-        ValueError: If ``value`` is not an integer or lies outside ``[low, high)``.
-    """
-    if type(value) is not int:
-        if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
-            raise ValueError(f"{name} must be an integer; got {value!r} ({type(value).__name__})")
-        value = int(value)
-    if value < low or (high is not None and value >= high):
-        upper = "" if high is None else f" and < {high}"
-        raise ValueError(f"{name} must be an integer >= {low}{upper}; got {value}")
-    return value
-
-
 def _check_terminal(terminal: object) -> bool:
     """``terminal`` as a bool: a bool, a numpy bool or the integer 0 or 1."""
     if isinstance(terminal, bool | np.bool_):
         return bool(terminal)
-    if isinstance(terminal, numbers.Integral) and terminal in (0, 1):
+    if is_integer(terminal) and terminal in (0, 1):
         return bool(terminal)
     raise ValueError(f"terminal must be a bool; got {terminal!r} ({type(terminal).__name__})")
 

@@ -20,7 +20,6 @@ not overflow for the skill's table) are made where a user gives one: :class:`Goa
 from __future__ import annotations
 
 import math
-import numbers
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -28,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from priorlab.checks import check_integer, is_integer, is_real
 from priorlab.envs.gridworld import CCW, CW, FWD, HEADINGS, GridWorld
 from priorlab.skills.base import Skill
 from priorlab.skills.files import read_skill_file, write_skill_file
@@ -189,7 +189,7 @@ def softmax(q_rows: np.ndarray, temperature: float) -> np.ndarray:
 
 def _check_temperature(temperature: Any) -> float:
     """``temperature`` as a float, if it is a real number (not a bool), finite and ``> 0``."""
-    if isinstance(temperature, bool | np.bool_) or not isinstance(temperature, numbers.Real):
+    if not is_real(temperature):
         raise ValueError(
             "temperature must be a real number > 0 (the paper's is 1.0); "
             f"got {temperature!r} ({type(temperature).__name__})"
@@ -221,7 +221,7 @@ def _check_boltzmann_finite(q: np.ndarray, temperature: float) -> None:
 
 
 def _state_index(state: Any, world: GridWorld) -> int:
-    if isinstance(state, bool) or not isinstance(state, int | np.integer):
+    if not is_integer(state):
         raise ValueError(f"a state must be a state index (int); got {state!r}")
     if not 0 <= int(state) < world.n_states:
         raise ValueError(f"state must lie in 0..{world.n_states - 1}; got {state}")
@@ -298,9 +298,7 @@ class GoalHoming(Skill):
 
     def probabilities(self, state: int) -> np.ndarray:
         """``p(.|state)`` over (FWD, CW, CCW)."""
-        s = int(state)
-        if not 0 <= s < self.q.shape[0]:
-            raise ValueError(f"state must lie in 0..{self.q.shape[0] - 1}; got {state!r}")
+        s = check_integer("state", state, 0, self.q.shape[0])
         return softmax(self.q[s], self.temperature)
 
     def table(self) -> np.ndarray:

@@ -8,11 +8,11 @@ runs (Sec. 4.2.3) and budgets (ours) of its two worlds, which :func:`paper_world
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
 
+from priorlab.checks import is_integer, is_real
 from priorlab.ecm.mixture import SELECTION_RULES, check_weights
 from priorlab.envs.gridworld import map_path
 
@@ -96,7 +96,7 @@ class GridConfig:
         """Check every field: first its type, then its range or its choices."""
         for name in _REAL_FIELDS:
             value = getattr(self, name)
-            if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+            if not is_real(value):
                 raise ValueError(
                     f"{name} must be a real number; got {value!r} ({type(value).__name__})"
                 )
@@ -104,7 +104,7 @@ class GridConfig:
             value = getattr(self, name)
             if value is None and name in ("episode_cap", "workers"):
                 continue
-            if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+            if not is_integer(value):
                 none = " or None" if name in ("episode_cap", "workers") else ""
                 raise ValueError(
                     f"{name} must be an integer{none}; got {value!r} ({type(value).__name__})"

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from priorlab.checks import is_integer
 from priorlab.envs.tag import TagConfig
 from priorlab.paper import paper_facts
 
@@ -75,7 +76,7 @@ class Increment:
             raise ValueError(f"an increment has 1 or 2 Runners; got {self.n_runners!r}")
         if not isinstance(self.defender, bool):
             raise ValueError(f"defender must be True or False; got {self.defender!r}")
-        if isinstance(self.games, bool) or not isinstance(self.games, int) or self.games < 1:
+        if not is_integer(self.games) or self.games < 1:
             raise ValueError(
                 f"games must be an integer >= 1 (to drop an increment, leave it out of the "
                 f"curriculum, as custom_curriculum does for 0); got {self.games!r}"
@@ -150,7 +151,7 @@ class LearningConfig:
             raise ValueError(f"epsilon must lie in [0, 1]; got {self.epsilon}")
         if not math.isfinite(self.w0):
             raise ValueError(f"w0 must be finite; got {self.w0}")
-        if isinstance(self.period, bool) or not isinstance(self.period, int) or self.period < 1:
+        if not is_integer(self.period) or self.period < 1:
             raise ValueError(f"period must be an integer >= 1; got {self.period!r}")
 
 

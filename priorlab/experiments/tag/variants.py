@@ -15,8 +15,9 @@ from functools import lru_cache
 
 import pandas as pd
 
+from priorlab.checks import check_integer
 from priorlab.envs.tag import TagConfig
-from priorlab.experiments.common import Progress, quiet
+from priorlab.experiments.common import Progress, check_seed, quiet
 from priorlab.experiments.tag.experiment import run_experiment, run_method
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
@@ -80,12 +81,14 @@ def compare_curriculum(
     curriculum = tuple(curriculum)
     if not curriculum or not all(isinstance(i, Increment) for i in curriculum):
         raise ValueError("a curriculum is a non-empty sequence of Increment")
-    learning = LearningConfig() if period is None else LearningConfig(period=int(period))
+    learning = LearningConfig() if period is None else LearningConfig(period=period)
     if eval_games is None:
         eval_games = paper_facts("tag")["evaluation_games"]
-    if isinstance(seeds, bool) or int(seeds) < 1 or int(eval_games) < 1:
-        raise ValueError(f"seeds and eval_games must be >= 1; got {seeds}, {eval_games}")
-    key = (int(seeds), int(eval_games), int(seed))
+    key = (
+        check_integer("seeds", seeds, 1),
+        check_integer("eval_games", eval_games, 1),
+        check_seed(seed),
+    )
     total = sum(i.games for i in curriculum)
     baseline = _cached_method((Increment(2, True, total),), "tabula_rasa", LearningConfig(), *key)
     mine = _cached_method(curriculum, "incremental", learning, *key)

@@ -1,0 +1,135 @@
+"""The checks at the door: what counts as an integer and as a real number, in one place.
+
+Every public function of priorlab checks its arguments before it computes, so that a bad value
+gets a ``ValueError`` naming the parameter instead of a ``TypeError`` (or a silent conversion)
+deep inside a formula. The rule is the same everywhere:
+
+- an **integer** is a Python ``int`` or a numpy integer scalar (``np.int64(3)``, what numpy's
+  sums and ``Discrete.sample()`` return); a ``bool`` (Python counts ``True`` as 1) and a float,
+  even ``2.0``, are not;
+- a **real number** is any of those or a Python or numpy float; a ``bool``, a string, ``None``
+  and a complex number are not.
+
+:func:`is_integer` and :func:`is_real` are the rule; :func:`check_integer` and
+:func:`check_real` add a range and the message. Modules with a message of their own (an action
+and its names, a learning step and its cap) use the predicates with their own words.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+__all__ = ["is_integer", "is_real", "check_integer", "check_real"]
+
+
+def is_integer(value: object) -> bool:
+    """Whether ``value`` is an integer in priorlab's sense: ``int`` or numpy integer, not bool.
+
+    Args:
+        value: Any value.
+
+    Returns:
+        ``True`` for ``3``, ``np.int64(3)``, ``np.uint8(3)``; ``False`` for ``True``,
+        ``np.True_``, ``3.0``, ``"3"``, ``None`` and arrays (even 0-d ones).
+
+    Example:
+        >>> is_integer(3), is_integer(np.int64(3)), is_integer(True), is_integer(3.0)
+        (True, True, False, False)
+    """
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+
+
+def is_real(value: object) -> bool:
+    """Whether ``value`` is a real number in priorlab's sense: an integer or a float, not bool.
+
+    Args:
+        value: Any value.
+
+    Returns:
+        ``True`` for ``0.5``, ``np.float32(0.5)``, ``2`` and ``np.int64(2)`` (also for ``nan``
+        and ``inf``: finiteness is :func:`check_real`'s business); ``False`` for ``True``,
+        ``"0.5"``, ``None``, ``1j`` and arrays.
+
+    Example:
+        >>> is_real(0.5), is_real(2), is_real(False), is_real("0.5")
+        (True, True, False, False)
+    """
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+
+
+def check_integer(name: str, value: object, low: int = 0, high: int | None = None) -> int:
+    """Check that ``value`` is an integer (:func:`is_integer`) in ``[low, high)``.
+
+    So a state ``-1`` cannot silently mean the last one, and ``True`` cannot mean run 1.
+
+    Args:
+        name: The parameter's name, for the message.
+        value: The value given.
+        low: Smallest allowed value.
+        high: One past the largest allowed value (``None``: no upper bound).
+
+    Returns:
+        ``value`` as a Python ``int``.
+
+    Raises:
+        ValueError: Naming the parameter and the range ("s must be an integer >= 0 and < 3;
+            got 3"), if ``value`` is not an integer (the message adds its type) or lies
+            outside ``[low, high)``.
+    """
+    upper = "" if high is None else f" and < {high}"
+    if type(value) is not int:
+        if not is_integer(value):
+            raise ValueError(
+                f"{name} must be an integer >= {low}{upper}; got {value!r} ({type(value).__name__})"
+            )
+        value = int(value)  # type: ignore[call-overload]
+    if value < low or (high is not None and value >= high):
+        raise ValueError(f"{name} must be an integer >= {low}{upper}; got {value}")
+    return value
+
+
+def check_real(
+    name: str,
+    value: object,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+) -> float:
+    """Check that ``value`` is a finite real number (:func:`is_real`), optionally in a range.
+
+    Args:
+        name: The parameter's name, for the message.
+        value: The value given.
+        low: Smallest allowed value (``None``: no lower bound).
+        high: Largest allowed value (``None``: no upper bound); always included.
+        low_open: Whether ``low`` itself is excluded.
+
+    Returns:
+        ``value`` as a Python ``float``.
+
+    Raises:
+        ValueError: Naming the parameter, if ``value`` is not a real number, is not finite
+            (an integer too large for a float included) or lies outside the range ("gamma
+            must lie in (0, 1]; got 1.5").
+    """
+    if type(value) is not float:
+        if not is_real(value):
+            raise ValueError(
+                f"{name} must be a real number; got {value!r} ({type(value).__name__})"
+            )
+        try:
+            value = float(value)  # type: ignore[arg-type]
+        except OverflowError:
+            raise ValueError(f"{name} must be a finite real number; got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite real number; got {value}")
+    too_low = low is not None and (value <= low if low_open else value < low)
+    if too_low or (high is not None and value > high):
+        left = "-inf" if low is None else f"{low:g}"
+        right = "inf)" if high is None else f"{high:g}]"
+        interval = f"{'(' if low_open or low is None else '['}{left}, {right}"
+        raise ValueError(f"{name} must lie in {interval}; got {value}")
+    return value

@@ -1,0 +1,123 @@
+"""The one rule for integers and real numbers at every door (``priorlab.checks``)."""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from priorlab.checks import check_integer, check_real, is_integer, is_real
+
+INTEGERS = [0, 3, -2, 2**70, np.int64(3), np.int8(-1), np.uint8(7), np.uint64(2**63)]
+NOT_INTEGERS = [
+    True,
+    False,
+    np.True_,
+    np.bool_(False),
+    3.0,
+    np.float64(3.0),
+    "3",
+    None,
+    1j,
+    np.array(3),
+    np.array([3]),
+    [3],
+    Fraction(3, 1),
+]
+
+
+@pytest.mark.parametrize("value", INTEGERS, ids=repr)
+def test_is_integer_accepts_python_and_numpy_integers(value: object) -> None:
+    """Python's and numpy's integers (any width, signed or not) are integers and reals."""
+    assert is_integer(value)
+    assert is_real(value)
+
+
+@pytest.mark.parametrize("value", NOT_INTEGERS, ids=repr)
+def test_is_integer_refuses_bools_floats_and_the_rest(value: object) -> None:
+    """A bool is not 1, a float is not truncated, an array is not its element."""
+    assert not is_integer(value)
+
+
+@pytest.mark.parametrize(
+    "value", [0.5, -1e300, math.nan, math.inf, np.float32(0.5), np.float64(2.0), Fraction(1, 3)]
+)
+def test_is_real_accepts_floats(value: object) -> None:
+    """Floats of every kind are real numbers (finiteness is checked elsewhere)."""
+    assert is_real(value)
+
+
+@pytest.mark.parametrize(
+    "value", [True, np.False_, "0.5", None, 1j, np.complex128(1), np.array(0.5), [0.5]], ids=repr
+)
+def test_is_real_refuses_bools_strings_complex_and_arrays(value: object) -> None:
+    """A bool, a numeric string, None, a complex number or an array is not a real number."""
+    assert not is_real(value)
+
+
+def test_check_integer_returns_a_python_int() -> None:
+    """What passes comes back as a plain ``int``, whatever integer type went in."""
+    for value in (np.int64(2), np.uint8(2), 2):
+        out = check_integer("n", value, 0, 3)
+        assert out == 2 and type(out) is int
+
+
+@pytest.mark.parametrize(
+    ("value", "low", "high", "message"),
+    [
+        (3, 0, 3, r"^s must be an integer >= 0 and < 3; got 3$"),
+        (-1, 0, 3, r"^s must be an integer >= 0 and < 3; got -1$"),
+        (np.int64(-1), 0, None, r"^s must be an integer >= 0; got -1$"),
+        (0, 1, None, r"^s must be an integer >= 1; got 0$"),
+        (True, 0, 3, r"^s must be an integer >= 0 and < 3; got True \(bool\)$"),
+        (2.0, 0, 3, r"^s must be an integer >= 0 and < 3; got 2.0 \(float\)$"),
+        ("1", 0, None, r"^s must be an integer >= 0; got '1' \(str\)$"),
+        (None, 0, None, r"^s must be an integer >= 0; got None \(NoneType\)$"),
+        (np.array(1), 0, None, r"^s must be an integer >= 0; got array\(1\) \(ndarray\)$"),
+    ],
+)
+def test_check_integer_names_the_parameter_the_range_and_the_type(
+    value: object, low: int, high: int | None, message: str
+) -> None:
+    """Each refusal names the parameter and the range, and the type when it is the type."""
+    with pytest.raises(ValueError, match=message):
+        check_integer("s", value, low, high)
+
+
+def test_check_real_returns_a_python_float() -> None:
+    """What passes comes back as a plain ``float``."""
+    for value in (np.float32(0.5), np.int64(1), 1, Fraction(1, 2)):
+        out = check_real("x", value)
+        assert type(out) is float
+
+
+@pytest.mark.parametrize(
+    ("value", "kwargs", "message"),
+    [
+        (True, {}, r"^g must be a real number; got True \(bool\)$"),
+        ("0.5", {}, r"^g must be a real number; got '0.5' \(str\)$"),
+        (None, {}, r"^g must be a real number; got None \(NoneType\)$"),
+        (1j, {}, r"^g must be a real number; got 1j \(complex\)$"),
+        (math.nan, {}, r"^g must be a finite real number; got nan$"),
+        (-math.inf, {}, r"^g must be a finite real number; got -inf$"),
+        (10**400, {}, r"^g must be a finite real number; got 1000"),
+        (0.0, {"low": 0.0, "high": 1.0, "low_open": True}, r"^g must lie in \(0, 1\]; got 0.0$"),
+        (1.5, {"low": 0.0, "high": 1.0}, r"^g must lie in \[0, 1\]; got 1.5$"),
+        (-0.1, {"low": 0.0}, r"^g must lie in \[0, inf\); got -0.1$"),
+        (2.0, {"high": 1.0}, r"^g must lie in \(-inf, 1\]; got 2.0$"),
+    ],
+)
+def test_check_real_names_the_parameter_and_the_range(
+    value: object, kwargs: dict, message: str
+) -> None:
+    """Each refusal names the parameter and, for a value out of range, the interval."""
+    with pytest.raises(ValueError, match=message):
+        check_real("g", value, **kwargs)
+
+
+def test_check_real_keeps_both_ends_of_a_closed_range() -> None:
+    """The ends of a closed range are allowed; ``high`` is always included."""
+    assert check_real("g", 0.0, 0.0, 1.0) == 0.0
+    assert check_real("g", 1.0, 0.0, 1.0, low_open=True) == 1.0
