@@ -39,6 +39,8 @@ def is_integer(value: object) -> bool:
         >>> is_integer(3), is_integer(np.int64(3)), is_integer(True), is_integer(3.0)
         (True, True, False, False)
     """
+    if type(value) is int:  # the common case, without the abstract-class check
+        return True
     return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
 
 
