@@ -353,6 +353,82 @@ def test_wrong_or_extra_members_are_refused(tmp_path):
     refused(extra, "expected exactly the arrays 'q' and 'header'")
 
 
+def archive_with_fillers(path, fillers, comment=b""):
+    """A skill archive (q, header) plus ``fillers`` empty entries named ``f00000``, ``f00001``..."""
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:
+        for name, value in {"q.npy": Q, "header.npy": header_array()}.items():
+            with archive.open(name, "w") as f:
+                np.lib.format.write_array(f, value)
+        for i in range(fillers):
+            archive.writestr(f"f{i:05d}", b"")
+        archive.comment = comment
+    return path
+
+
+def test_a_directory_too_large_to_parse_is_refused_before_zipfile_opens_it(tmp_path, monkeypatch):
+    """A directory of thousands of tiny entries is refused from the end record, unparsed.
+
+    (A 64 MB file of tiny entries lists about 700,000, which zipfile would parse for seconds into
+    hundreds of MB before the member names could be checked.)
+    """
+    many = archive_with_fillers(tmp_path / "many.npz", 3_000)
+
+    def never(*args, **kwargs):
+        raise AssertionError("zipfile opened an archive whose directory is over the cap")
+
+    monkeypatch.setattr(zipfile, "ZipFile", never)
+    refused(many, "not a priorlab skill file", "zip directory takes", "65,536")
+
+
+def test_directory_cap_near_miss(tmp_path):
+    """A directory at the cap is parsed (and its extra entries named); one entry more is not."""
+    extent = skill_files._directory_extent
+    cap = skill_files.MAX_SKILL_DIRECTORY_BYTES
+    with open(archive_with_fillers(tmp_path / "base.npz", 0), "rb") as f:
+        base = extent(f)[0]
+    per_entry = 46 + len("f00000")  # a stored entry's directory record, name, no extra field
+    under = (cap - base) // per_entry
+    at_cap = archive_with_fillers(tmp_path / "at_cap.npz", under)
+    over = archive_with_fillers(tmp_path / "over.npz", under + 1)
+    with open(at_cap, "rb") as f:
+        assert extent(f) == (base + under * per_entry, False)
+    with open(over, "rb") as f:
+        assert extent(f)[0] > cap >= base + under * per_entry
+    assert "zip directory" not in refused(at_cap, "expected exactly the arrays 'q' and 'header'")
+    refused(over, "zip directory takes")
+
+
+def test_an_archive_comment_is_looked_past_as_zipfile_does(tmp_path):
+    """With a comment after it, the end record is found as zipfile finds it; the file loads."""
+    commented = tmp_path / "commented.npz"
+    archive_with_fillers(commented, 0, comment=b"a comment " * 100)
+    with open(commented, "rb") as f:
+        assert f.seek(0, os.SEEK_END) - skill_files._directory_extent(f)[0] > 1000
+    np.testing.assert_array_equal(read_skill_file(commented).q, Q)
+    big = archive_with_fillers(tmp_path / "big.npz", 3_000, comment=b"c" * 60_000)
+    refused(big, "zip directory takes")
+
+
+def test_zip64_records_are_refused(tmp_path):
+    """A zip64 locator (whose record would override the end record's sizes) is refused."""
+    plain = archive_with_fillers(tmp_path / "plain.npz", 0).read_bytes()
+    end = plain.rindex(b"PK\x05\x06")
+    locator = b"PK\x06\x07" + bytes(16)
+    forged = tmp_path / "zip64.npz"
+    forged.write_bytes(plain[:end] + locator + plain[end:])
+    refused(forged, "zip64 records")
+
+
+def test_no_end_record_is_not_a_zip_archive(tmp_path):
+    """Files without an end record (tiny, or zip-like without one) reach zipfile's own message."""
+    for name, data in {"tiny.npz": b"PK", "cut.npz": b"PK\x03\x04" + bytes(100)}.items():
+        path = tmp_path / name
+        path.write_bytes(data)
+        with open(path, "rb") as f:
+            assert skill_files._directory_extent(f) is None
+        refused(path, "not a zip archive")
+
+
 # -- paths ------------------------------------------------------------------------------------
 
 

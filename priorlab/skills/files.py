@@ -6,12 +6,14 @@ the temperature and the metadata. Pickle is never used, neither to write nor to 
 
 :func:`read_skill_file` trusts nothing in the file. Before any array is read it checks, in
 order: the path (a folder, a FIFO or a dangling link is named as such; a FIFO is never opened),
-the file's size against :data:`MAX_SKILL_FILE_BYTES`, that the file is a zip archive holding
-``q`` and ``header`` only, each member's unpacked size (from the zip directory) against
-:data:`MAX_SKILL_UNPACKED_BYTES`, and each member's ``.npy`` header: its dtype, and its shape
-against :data:`MAX_SKILL_STATES` or :data:`MAX_SKILL_HEADER_CHARS`. Only then are the arrays'
-bytes read, as many as the header declares and never more, so a zip bomb or a header claiming
-``10**12`` rows is refused at the cost of reading a few hundred bytes.
+the file's size against :data:`MAX_SKILL_FILE_BYTES`, the size of the zip directory (from the
+archive's end record, before the directory is parsed) against :data:`MAX_SKILL_DIRECTORY_BYTES`,
+that the file is a zip archive holding ``q`` and ``header`` only, each member's unpacked size
+(from the zip directory) against :data:`MAX_SKILL_UNPACKED_BYTES`, and each member's ``.npy``
+header: its dtype, and its shape against :data:`MAX_SKILL_STATES` or
+:data:`MAX_SKILL_HEADER_CHARS`. Only then are the arrays' bytes read, as many as the header
+declares and never more, so a zip bomb, a directory of a million empty entries or a header
+claiming ``10**12`` rows is refused having read little more than the file's last 64 KiB.
 
 ``q`` may be of any real floating or integer dtype (``save`` writes float64; an integer table
 is exact in float64 up to ``2**53``). A bool table (most likely a mask saved by mistake),
@@ -25,6 +27,7 @@ import json
 import math
 import os
 import stat
+import struct
 import zipfile
 import zlib
 from pathlib import Path
@@ -39,6 +42,7 @@ __all__ = [
     "MAX_SKILL_UNPACKED_BYTES",
     "MAX_SKILL_STATES",
     "MAX_SKILL_HEADER_CHARS",
+    "MAX_SKILL_DIRECTORY_BYTES",
     "SKILL_FORMAT",
     "SKILL_FORMAT_VERSION",
     "SkillFileContents",
@@ -66,6 +70,12 @@ MAX_SKILL_STATES = 1_000_000
 #: a 100x100 world).
 MAX_SKILL_HEADER_CHARS = 1_000_000
 
+#: The most bytes a skill file's zip directory may take: 64 KiB, checked from the archive's end
+#: record before the directory is parsed. The directory of the two arrays takes about 110 bytes;
+#: a 64 MB file of empty entries lists 700,000, which zipfile parses for seconds into hundreds
+#: of MB before their names can be checked.
+MAX_SKILL_DIRECTORY_BYTES = 64 * 1024
+
 #: The ``format`` field of a skill file's header.
 SKILL_FORMAT = "priorlab-skill"
 
@@ -73,6 +83,10 @@ SKILL_FORMAT = "priorlab-skill"
 SKILL_FORMAT_VERSION = 1
 
 _MEMBERS = ["header.npy", "q.npy"]
+_END_RECORD = struct.Struct("<4s4H2LH")  # zip's end of central directory record (22 bytes)
+_END_SIGNATURE = b"PK\x05\x06"
+_ZIP64_LOCATOR_SIGNATURE = b"PK\x06\x07"
+_ZIP64_LOCATOR_BYTES = 20
 _NPY_HEADER_BYTES = 10_000  # numpy's own limit on a .npy header's length
 _PICKLES_REFUSED = "pickled objects are refused, since loading them could run code"
 _WHY = "a goal-homing table of a 100x100 world is about 2 MB"
@@ -242,7 +256,54 @@ def _refuse_unpacked(path: Path, what: str, size: int) -> None:
     )
 
 
+def _directory_extent(f: IO[bytes]) -> tuple[int, bool] | None:
+    """The size of a zip archive's directory and whether it has zip64 records, before parsing.
+
+    zipfile parses the whole directory as soon as it opens an archive, and reads its size from
+    the archive's end record: the last 22 bytes or, after an archive comment, the last record
+    signature in the final 64 KiB plus 22 bytes. This looks where zipfile looks. A zip64 end
+    record (20 bytes of locator before the end record) overrides those sizes in zipfile; it is
+    reported rather than read, as a skill file never needs one (it is far below 4 GB and
+    65,535 entries).
+
+    Returns:
+        ``(directory bytes, has a zip64 locator)``, or ``None`` if there is no end record (the
+        file is no zip archive, and :class:`zipfile.ZipFile` says so).
+    """
+    size = f.seek(0, os.SEEK_END)
+    tail_start = max(size - _END_RECORD.size - (1 << 16), 0)
+    f.seek(tail_start)
+    tail = f.read()
+    at = len(tail) - _END_RECORD.size
+    if at < 0:
+        return None
+    if not (tail[at:].startswith(_END_SIGNATURE) and tail.endswith(b"\0\0")):
+        at = tail.rfind(_END_SIGNATURE)
+        if at < 0 or at + _END_RECORD.size > len(tail):
+            return None
+    directory_bytes = _END_RECORD.unpack_from(tail, at)[5]
+    locator = tail_start + at - _ZIP64_LOCATOR_BYTES
+    zip64 = False
+    if locator >= 0:
+        f.seek(locator)
+        zip64 = f.read(4) == _ZIP64_LOCATOR_SIGNATURE
+    return directory_bytes, zip64
+
+
 def _read_archive(path: Path, f: IO[bytes]) -> tuple[np.ndarray, np.ndarray]:
+    extent = _directory_extent(f)
+    if extent is not None and extent[1]:
+        raise ValueError(
+            f"{path} is not a priorlab skill file: it has zip64 records, which an archive of two "
+            "small arrays never needs"
+        )
+    if extent is not None and extent[0] > MAX_SKILL_DIRECTORY_BYTES:
+        raise ValueError(
+            f"{path} is not a priorlab skill file: its zip directory takes {extent[0]:,} bytes, "
+            f"more than the cap of {MAX_SKILL_DIRECTORY_BYTES:,} on a skill file's directory "
+            "(the two arrays 'q' and 'header' take about 110 bytes of it); not parsed"
+        )
+    f.seek(0)
     try:
         archive = zipfile.ZipFile(f)
     except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
