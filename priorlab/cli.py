@@ -14,7 +14,6 @@ are left.
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import sys
 import threading
@@ -349,6 +348,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         check_outputs,
         folder_lock,
         input_problem,
+        leave_a_deleted_folder,
         remove_stale_temporaries,
     )
 
@@ -364,19 +364,16 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         parser.error("--homing-map needs --map")
     if args.sensitivity and "tag" not in names:
         parser.error("--sensitivity applies to the tag experiment only")
-    if args.sensitivity_seeds is not None and args.sensitivity_seeds < 1:
-        parser.error(f"--sensitivity-seeds must be >= 1; got {args.sensitivity_seeds}")
-    for flag, path in (("--map", args.map_file), ("--homing-map", args.homing_map_file)):
-        problem = None if path is None else input_problem(path)
+    if args.sensitivity_seeds is not None and not args.sensitivity:
+        parser.error("--sensitivity-seeds applies to tag --sensitivity only")
+    paths = {"--out": args.out, "--map": args.map_file, "--homing-map": args.homing_map_file}
+    relative = leave_a_deleted_folder(paths)
+    if relative:
+        parser.error(f"the current folder no longer exists; cd elsewhere or give {relative}")
+    for flag in ("--map", "--homing-map"):
+        problem = None if paths[flag] is None else input_problem(paths[flag])
         if problem:
-            parser.error(f"{flag} {path}: {problem}")
-    if not args.out.is_absolute():
-        try:
-            os.getcwd()
-        except FileNotFoundError:
-            parser.error(
-                "the current folder no longer exists; cd elsewhere or give --out a full path"
-            )
+            parser.error(f"{flag} {paths[flag]}: {problem}")
     folders = names + (["tag_sensitivity"] if args.sensitivity else [])
     try:
         options = ReproduceOptions(
@@ -385,13 +382,14 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
             map_file=args.map_file,
             homing_map_file=args.homing_map_file,
             maps=args.maps,
+            sensitivity_seeds=args.sensitivity_seeds,
         )
         check_outputs(args.out, folders)
     except ValueError as exc:
         parser.error(str(exc))
     try:
         with folder_lock(args.out):
-            remove_stale_temporaries(args.out)
+            remove_stale_temporaries(args.out, [*EXPERIMENTS, "tag_sensitivity"])
             _run(args, names, options, parser)
     except ValueError as exc:  # the folder held by another run, or bad input found late
         parser.error(str(exc))
@@ -424,7 +422,7 @@ def _run(
         progress(f"{name}: done, written to {args.out / name}")
         if name == "tag" and args.sensitivity:
             tag = load_experiment(name)
-            seeds = args.sensitivity_seeds or tag.SENSITIVITY_SEEDS
+            seeds = options.sensitivity_seeds or tag.SENSITIVITY_SEEDS
             progress(f"tag sensitivity: starting ({seeds} seeds per point)")
             rows = tag.reproduce_sensitivity(
                 args.out,

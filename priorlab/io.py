@@ -1,14 +1,15 @@
 """Safe output: atomic files, JSON that always serialises, one run per output folder.
 
-* Every file is written to a temporary name beside it (``.NAME.XXXXXXXX.tmp``), then renamed,
-  so an interrupted ``priorlab reproduce`` never leaves a half-written CSV, JSON or PNG that a
-  notebook would read as complete: a file either has its old content or its new one. Its mode
-  follows the umask, as any file the user makes (``0644`` under the usual ``022``).
+* Every file is written to a temporary name beside it (``.NAME.priorlab-XXXXXXXX.tmp``), then
+  renamed, so an interrupted ``priorlab reproduce`` never leaves a half-written CSV, JSON or PNG
+  that a notebook would read as complete: a file either has its old content or its new one. Its
+  mode follows the umask, as any file the user makes (``0644`` under the usual ``022``).
 * :func:`write_json` writes numpy scalars and arrays as plain numbers and lists.
 * :func:`folder_lock` lets one run at a time write into a folder: a second run refuses at once,
   naming the process that holds it, instead of mixing its files with the first one's.
 * :func:`remove_stale_temporaries` removes the temporary files of a run that was killed
-  (SIGKILL, a power cut) before it could clean up.
+  (SIGKILL, a power cut) before it could clean up: those names only, in the folders priorlab
+  writes, so no file of the user's or another program's is touched.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import os
 import re
 import stat
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
@@ -38,13 +39,15 @@ __all__ = [
     "check_outputs",
     "input_problem",
     "cannot_write",
+    "leave_a_deleted_folder",
 ]
 
 #: The lock file :func:`folder_lock` keeps in an output folder (it holds the owner's process id).
 LOCK_NAME = ".priorlab.lock"
 
-#: The name of a temporary file of :func:`atomic_write` (``tempfile.mkstemp``'s 8 characters).
-_TEMPORARY = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp$")
+#: The name of a temporary file of :func:`atomic_write`: ``.NAME.priorlab-`` and
+#: ``tempfile.mkstemp``'s 8 random characters, ``.tmp``.
+_TEMPORARY = re.compile(r"^\..+\.priorlab-[a-z0-9_]{8}\.tmp$")
 
 
 def _umask() -> int:
@@ -88,7 +91,7 @@ def atomic_write(path: Path, write: Callable[[IO[Any]], None], binary: bool = Fa
     """
     path = Path(path)
     ensure_dir(path.parent)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.priorlab-", suffix=".tmp", dir=path.parent)
     try:
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a result file follows the umask
         with os.fdopen(
@@ -156,7 +159,9 @@ def folder_lock(folder: Path) -> Iterator[Path]:
     The lock is an advisory ``flock`` on ``folder/.priorlab.lock``, which records the holder's
     process id; the system releases it when the process ends, however it ends, so a killed
     run never leaves the folder locked. On a system without ``fcntl`` (Windows) nothing is
-    locked.
+    locked. The lock file is never opened through a symbolic link, nor written while another
+    name links to it, so a link planted in a shared folder cannot make a run overwrite
+    another file.
 
     Args:
         folder: The output folder (it must exist).
@@ -165,7 +170,8 @@ def folder_lock(folder: Path) -> Iterator[Path]:
         The lock file's path.
 
     Raises:
-        ValueError: If another process holds the folder (the message names its process id).
+        ValueError: If another process holds the folder (the message names its process id), or
+            the lock file is a symbolic link, not a regular file, or a hard link to another name.
     """
     path = Path(folder) / LOCK_NAME
     try:
@@ -173,8 +179,23 @@ def folder_lock(folder: Path) -> Iterator[Path]:
     except ImportError:  # Windows: no advisory locks
         yield path
         return
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666 & ~_umask())
+    flags = os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
     try:
+        fd = os.open(path, flags, 0o666 & ~_umask())
+    except OSError as exc:
+        if not path.is_symlink():
+            raise
+        raise ValueError(
+            f"output folder {folder}: its lock file {LOCK_NAME} is a symbolic link; priorlab "
+            "never writes through one (remove it and run again)"
+        ) from exc
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode) or info.st_nlink != 1:
+            raise ValueError(
+                f"output folder {folder}: its lock file {LOCK_NAME} is not a regular file of its "
+                "own (a FIFO, a device, or a hard link to another file); remove it and run again"
+            )
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
@@ -190,21 +211,27 @@ def folder_lock(folder: Path) -> Iterator[Path]:
         os.close(fd)  # closing releases the lock
 
 
-def remove_stale_temporaries(folder: Path) -> list[Path]:
-    """Remove the temporary files that killed runs left in ``folder`` and its sub-folders.
+def remove_stale_temporaries(folder: Path, subfolders: Iterable[str] = ()) -> list[Path]:
+    """Remove the temporary files that killed runs left in ``folder`` and priorlab's sub-folders.
 
-    Only names :func:`atomic_write` makes (``.NAME.XXXXXXXX.tmp``) are removed; call it while
-    holding :func:`folder_lock`, so that no running write loses its file.
+    Only names :func:`atomic_write` makes (``.NAME.priorlab-XXXXXXXX.tmp``) are removed, and only
+    in ``folder`` and ``folder/NAME`` for each name in ``subfolders``: any other file, and any
+    other sub-folder, is left alone. Call it while holding :func:`folder_lock`, so that no
+    running write loses its file.
 
     Args:
         folder: The output folder.
+        subfolders: The sub-folders priorlab writes (one per experiment).
 
     Returns:
         The files removed.
     """
     removed = []
     folder = Path(folder)
-    for candidate in [folder, *(p for p in folder.iterdir() if p.is_dir() and not p.is_symlink())]:
+    candidates = [folder, *(folder / name for name in subfolders)]
+    for candidate in candidates:
+        if candidate.is_symlink() or not candidate.is_dir():
+            continue
         for entry in candidate.iterdir():
             if _TEMPORARY.match(entry.name) and entry.is_file() and not entry.is_symlink():
                 entry.unlink(missing_ok=True)
@@ -237,6 +264,34 @@ def input_problem(path: Path) -> str | None:
     return None
 
 
+def leave_a_deleted_folder(paths: dict[str, Path | None]) -> str:
+    """If the current folder was deleted, move to the root folder, unless a path needs it.
+
+    A relative path cannot be found from a deleted folder; with only absolute paths the run
+    goes on from ``/`` (libraries such as coverage, which numba imports, ask for the current
+    folder and fail in a deleted one).
+
+    Args:
+        paths: The command's paths by option name (``None`` for an option not given).
+
+    Returns:
+        ``""`` if the run can go on, else what to give instead ("--out as a full path").
+    """
+    try:
+        os.getcwd()
+        return ""
+    except FileNotFoundError:
+        relative = [
+            flag for flag, p in paths.items() if p is not None and not Path(p).is_absolute()
+        ]
+    if relative:
+        return " and ".join(relative) + (
+            " as full paths" if len(relative) > 1 else " as a full path"
+        )
+    os.chdir(os.sep)
+    return ""
+
+
 def cannot_write(path: Path | str, exc: OSError) -> str:
     """The one-line message for an OS error of a write: ``cannot write PATH: reason``."""
     return f"cannot write {exc.filename or path}: {exc.strerror or exc}"
@@ -259,7 +314,7 @@ def check_outputs(out: Path, folders: list[str]) -> None:
     for folder in paths:
         try:
             if folder.is_symlink() and not folder.exists():
-                raise ValueError(f"cannot write {folder}: a dangling symbolic link")
+                raise ValueError(f"cannot write {folder}: {input_problem(folder)}")
             ensure_dir(folder)
             fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
             os.close(fd)

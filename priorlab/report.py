@@ -9,7 +9,11 @@ from priorlab.experiments import EXPERIMENTS, load_experiment
 from priorlab.io import write_text
 from priorlab.paper import paper_facts
 
-__all__ = ["build_report", "write_report"]
+__all__ = ["MAX_SUMMARY_BYTES", "build_report", "write_report"]
+
+#: The largest ``summary.json`` the report reads: 1 MB. priorlab's own are a few kB; a larger
+#: one was not written by priorlab, and is noted in the report and skipped, not read whole.
+MAX_SUMMARY_BYTES = 2**20
 
 
 def build_report(out_dir: Path) -> str:
@@ -38,7 +42,7 @@ def build_report(out_dir: Path) -> str:
             continue
         found = True
         try:
-            summary = json.loads(summary_path.read_text(encoding="utf-8"))
+            summary = json.loads(_read_capped(summary_path))
             if not isinstance(summary, dict):
                 raise ValueError(f"expected a JSON object, got a {type(summary).__name__}")
             section = load_experiment(name).report_section(summary, paper)
@@ -61,6 +65,18 @@ def build_report(out_dir: Path) -> str:
     if not found:
         parts.append("No experiment has been run into this folder yet.\n")
     return "\n".join(parts)
+
+
+def _read_capped(path: Path) -> str:
+    """The text of ``path``, read only if it is within :data:`MAX_SUMMARY_BYTES`."""
+    with open(path, "rb") as f:
+        data = f.read(MAX_SUMMARY_BYTES + 1)
+    if len(data) > MAX_SUMMARY_BYTES:
+        raise ValueError(
+            f"it is larger than the {MAX_SUMMARY_BYTES:,} bytes a priorlab summary may take "
+            "(ours take a few kB)"
+        )
+    return data.decode("utf-8")
 
 
 def _short(exc: BaseException, limit: int = 200) -> str:

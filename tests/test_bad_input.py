@@ -99,6 +99,16 @@ CASES = {
         lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), seeds=1, eval_games=True),
         r"eval_games must be an integer >= 1; got True \(bool\)",
     ),
+    "sensitivity seeds over the cap": (
+        lambda: tag.sensitivity(seeds=10**9),
+        r"seeds must be an integer >= 1 and < 1001; got 1000000000",
+    ),
+    "sensitivity seeds a float": (lambda: tag.sensitivity(seeds=2.5), "seeds must be an integer"),
+    "sensitivity eval_games zero": (
+        lambda: tag.sensitivity(eval_games=0),
+        "eval_games must be an integer >= 1; got 0",
+    ),
+    "sensitivity seed None": (lambda: tag.sensitivity(seed=None), "seed must be an integer"),
     "curriculum period a float": (
         lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), period=2.5, seeds=1),
         "period must be an integer >= 1; got 2.5",

@@ -28,7 +28,13 @@ def _run(*args, cwd=None):
         (["reproduce", "mdp", "--runs", "1000000000"], "runs must lie in 1..1000"),
         (["reproduce", "mdp", "--map", "m.txt"], "gridworld"),
         (["reproduce", "mdp", "--sensitivity"], "tag experiment only"),
-        (["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "0"], "must be >= 1"),
+        (["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "0"], "lie in 1..1000"),
+        (
+            ["reproduce", "tag", "--sensitivity", "--sensitivity-seeds", "1001"],
+            "sensitivity_seeds must lie in 1..1000 (each seed learns both curricula",
+        ),
+        (["reproduce", "mdp", "--sensitivity-seeds", "5"], "tag --sensitivity only"),
+        (["reproduce", "tag", "--sensitivity-seeds", "5"], "tag --sensitivity only"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_code_2(args, message):
@@ -113,6 +119,25 @@ def test_report_survives_a_stale_summary(tmp_path):
     assert "rerun `priorlab reproduce divergence`" in build_report(tmp_path)
 
 
+def test_report_skips_a_summary_too_large_to_be_ours(tmp_path):
+    """A summary.json over MAX_SUMMARY_BYTES is noted and skipped unread; one at the cap is read.
+
+    (A 1.5 GB file was read whole: a MemoryError traceback after all the work, no report.)
+    """
+    from priorlab.report import MAX_SUMMARY_BYTES, build_report
+
+    (tmp_path / "tag").mkdir()
+    big = tmp_path / "tag" / "summary.json"
+    with open(big, "wb") as f:
+        f.truncate(2**31)  # sparse: 2 GB on paper, nothing on disk
+    report = build_report(tmp_path)
+    assert f"larger than the {MAX_SUMMARY_BYTES:,} bytes" in report
+    assert "rerun `priorlab reproduce tag`" in report
+    big.write_text(" " * (MAX_SUMMARY_BYTES - 2) + "{}")  # at the cap: read, then found foreign
+    report = build_report(tmp_path)
+    assert "larger than" not in report and "rerun `priorlab reproduce tag`" in report
+
+
 def test_tag_sensitivity_is_an_option_of_reproduce(tmp_path, monkeypatch, capsys):
     """``priorlab reproduce tag --sensitivity`` runs the tag experiment, then its grid."""
     import types
@@ -158,6 +183,7 @@ def _one_line_error(result, message):
             "a dangling symbolic link",
         ),
         (lambda d: (d / "loop").symlink_to(d / "loop") or d / "loop" / "out", "symbolic links"),
+        (lambda d: (d / "loop").symlink_to(d / "loop") or d / "loop", "symbolic links"),
         (lambda d: d / ("n" * 300), "File name too long"),
         (
             lambda d: (d / "o" / "report.md").mkdir(parents=True) or d / "o",
@@ -223,13 +249,22 @@ def test_deleted_working_folder(tmp_path):
     result = subprocess.run(
         [sys.executable, "-P", "-c", script, str(gone)], capture_output=True, text=True
     )
-    _one_line_error(result, "the current folder no longer exists")
+    _one_line_error(result, "the current folder no longer exists; cd elsewhere or give --out as")
+    out = tmp_path / "out"  # with every path absolute the run goes on (from /)
+    gone.mkdir()
+    script = script.replace("'mdp'", f"'mdp', '--runs', '1', '--out', {str(out)!r}")
+    result = subprocess.run(
+        [sys.executable, "-P", "-c", script, str(gone)], capture_output=True, text=True
+    )
+    assert result.returncode == 0, result.stderr
+    assert (out / "mdp" / "summary.json").is_file() and (out / "report.md").is_file()
 
 
 def test_a_second_run_on_the_same_folder_is_refused_at_once(tmp_path):
     """While a run holds --out, another is refused naming its process; stale temporaries go.
 
-    The temporaries a killed run left are removed when the next run starts.
+    The temporaries a killed run left are removed when the next run starts, in every
+    experiment's folder (here mdp's, by a divergence run).
     """
     import os
 
@@ -242,7 +277,7 @@ def test_a_second_run_on_the_same_folder_is_refused_at_once(tmp_path):
     _one_line_error(result, f"in use by another priorlab run (process {os.getpid()})")
     assert not (out / "mdp" / "summary.json").exists()
     (out / "mdp").mkdir(exist_ok=True)
-    stale = out / "mdp" / ".summary.json.x1y2z3w4.tmp"
+    stale = out / "mdp" / ".summary.json.priorlab-x1y2z3w4.tmp"
     stale.write_text("{")
     result = _run("reproduce", "divergence", "--out", str(out))
     assert result.returncode == 0, result.stderr

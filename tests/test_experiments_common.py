@@ -37,6 +37,30 @@ def test_runs_are_capped(runs):
     assert ReproduceOptions(runs=MAX_RUNS).runs == MAX_RUNS
 
 
+@pytest.mark.parametrize("seeds", [0, MAX_RUNS + 1, 10**9, 2.5, True])
+def test_sensitivity_seeds_are_capped(seeds):
+    """tag --sensitivity-seeds outside 1..MAX_RUNS (or not an integer) is refused with the cap.
+
+    (10**9 was accepted: it grew until a MemoryError after the tag run.)
+    """
+    with pytest.raises(ValueError, match="sensitivity_seeds must"):
+        ReproduceOptions(sensitivity_seeds=seeds)
+    assert ReproduceOptions(sensitivity_seeds=np.int64(MAX_RUNS)).sensitivity_seeds == MAX_RUNS
+    assert ReproduceOptions().sensitivity_seeds is None
+
+
+def test_spawn_generators_is_capped_at_one_generator_per_run():
+    """n up to MAX_RUNS is made; one more is refused at once (10**9 ran out of memory)."""
+    assert len(spawn_generators(0, MAX_RUNS)) == MAX_RUNS
+    assert spawn_generators(0, 0) == []
+    for n in (MAX_RUNS + 1, 10**9):
+        with pytest.raises(ValueError, match=rf"n must be at most MAX_RUNS = {MAX_RUNS}"):
+            spawn_generators(0, n)
+    for n in (-1, 2.0, None):
+        with pytest.raises(ValueError, match="n must be an integer >= 0"):
+            spawn_generators(0, n)
+
+
 def test_map_file_must_be_a_path():
     """A map that is not a path is refused; a string becomes a Path."""
     assert ReproduceOptions(map_file="m.txt").map_file.name == "m.txt"

@@ -74,10 +74,12 @@ class ReproduceOptions:
         homing_map_file: The homing world for ``map_file`` (``gridworld`` only).
         maps: Random maps per size (``mapfamily`` only), 1 to :data:`MAX_MAPS`; ``None``
             means the study's default (30).
+        sensitivity_seeds: Seeds per point of the tag sensitivity grid (``tag --sensitivity``
+            only), 1 to :data:`MAX_RUNS`; ``None`` means the experiment's default (4).
 
     Raises:
-        ValueError: If ``seed``, ``runs`` or ``maps`` is not an integer in range, or a map is
-            not a path.
+        ValueError: If ``seed``, ``runs``, ``maps`` or ``sensitivity_seeds`` is not an integer
+            in range, or a map is not a path.
     """
 
     seed: int = 0
@@ -85,6 +87,7 @@ class ReproduceOptions:
     map_file: Path | None = None
     homing_map_file: Path | None = None
     maps: int | None = None
+    sensitivity_seeds: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))
@@ -99,6 +102,12 @@ class ReproduceOptions:
                 MAX_MAPS,
                 "each map is set up and run by three agents; {cap} maps per size "
                 "take about ten minutes",
+            ),
+            (
+                "sensitivity_seeds",
+                MAX_RUNS,
+                "each seed learns both curricula at every point of the grid, about 2.5 s per "
+                "seed and point; {cap} take hours",
             ),
         )
         for name, cap, why in limits:
@@ -147,10 +156,16 @@ def spawn_generators(seed: int, n: int) -> list[np.random.Generator]:
 
     Raises:
         ValueError: If ``seed`` is not an integer >= 0 (``None`` would mean fresh entropy: a
-            different result every time) or ``n`` is negative.
+            different result every time), or ``n`` is not an integer in ``0..MAX_RUNS`` (one
+            generator per run).
     """
     seed = check_seed(seed)
     n = check_seed(n, "n")
+    if n > MAX_RUNS:
+        raise ValueError(
+            f"n must be at most MAX_RUNS = {MAX_RUNS} generators, one per run (each run is a "
+            f"learning run; more than {MAX_RUNS} is a typo, not an experiment); got {n}"
+        )
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
 
 

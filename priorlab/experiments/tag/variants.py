@@ -17,7 +17,7 @@ import pandas as pd
 
 from priorlab.checks import check_integer
 from priorlab.envs.tag import TagConfig
-from priorlab.experiments.common import Progress, check_seed, quiet
+from priorlab.experiments.common import MAX_RUNS, Progress, check_seed, quiet
 from priorlab.experiments.tag.experiment import run_experiment, run_method
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
@@ -109,21 +109,29 @@ def sensitivity(
 
     Args:
         points: ``(defender_speed, alpha)`` pairs.
-        seeds: Seeds per point (default :data:`SENSITIVITY_SEEDS`).
-        eval_games: Evaluation games per method and seed.
+        seeds: Seeds per point, 1 to :data:`~priorlab.experiments.common.MAX_RUNS` (default
+            :data:`SENSITIVITY_SEEDS`).
+        eval_games: Evaluation games per method and seed (>= 1).
         seed: Base seed (default :data:`SENSITIVITY_BASE_SEED`: not the main run's seeds).
         progress: Called once per point.
 
     Returns:
         The rows of :func:`run_experiment` with ``defender_speed`` and ``alpha`` columns added.
+
+    Raises:
+        ValueError: If ``seeds`` or ``eval_games`` is not an integer in range, or ``seed`` is
+            not a seed, before any game is played.
     """
+    seeds = check_integer("seeds", seeds, 1, MAX_RUNS + 1)
+    eval_games = check_integer("eval_games", eval_games, 1)
+    seed = check_seed(seed)
     frames = []
     for speed, alpha in points:
         config = TagExperimentConfig(
             game=TagConfig(defender_speed=float(speed)),
             learning=LearningConfig(alpha=float(alpha)),
-            eval_games=int(eval_games),
-            seeds=int(seeds),
+            eval_games=eval_games,
+            seeds=seeds,
         )
         rows = run_experiment(config, seed=seed)
         rows.insert(0, "alpha", float(alpha))
