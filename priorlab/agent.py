@@ -18,6 +18,7 @@ import gymnasium
 import numpy as np
 import pandas as pd
 
+from priorlab.checks import check_integer, check_real
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.base import ECM
 from priorlab.ecm.mixture import Mixture
@@ -25,7 +26,13 @@ from priorlab.learners.tabular import QLearner
 from priorlab.sampling import check_rng
 from priorlab.skills.base import Skill, check_distribution, check_skill_states
 
-__all__ = ["ECMAgent", "AdaptiveECMAgent", "run_episodes"]
+__all__ = ["ECMAgent", "AdaptiveECMAgent", "run_episodes", "MAX_EPISODE_STEPS"]
+
+#: Default bound of :func:`run_episodes` on the steps of one episode: 500 times Gymnasium's
+#: own time limits of its toy-text worlds (100 for FrozenLake, 200 for Taxi and the cliff
+#: experiment), and a few seconds of this Python loop, so that an environment without a time
+#: limit whose agent never reaches the end is reported instead of running forever.
+MAX_EPISODE_STEPS = 100_000
 
 
 @dataclass
@@ -39,8 +46,18 @@ class ECMAgent:
             ``Mixture([1.0] * (1 + len(skills)))``; with no skills that is plain Q-learning.
         skills: Prior-knowledge sources 1..N; each is asked ``probabilities(observation)``, and
             one made for a world (``skill.n_states`` set) must have the learner's state count.
-        epsilon: Exploration rate of the learner's own epsilon-greedy distribution ``p_0``.
-        t: Learning steps taken so far (the ECM's clock).
+        epsilon: Exploration rate of the learner's own epsilon-greedy distribution ``p_0``, a
+            real number in ``[0, 1]``.
+        t: Learning steps taken so far (the ECM's clock), an integer >= 0.
+
+    Raises:
+        ValueError: Naming the argument: ``learner`` is not a
+            :class:`~priorlab.learners.tabular.QLearner`, ``ecm`` not an
+            :class:`~priorlab.ecm.base.ECM` (or ``None``), ``skills`` not a list or tuple of
+            :class:`~priorlab.skills.base.Skill` (wrap a plain function in
+            :class:`~priorlab.skills.base.FunctionSkill`), ``epsilon`` not a real number in
+            ``[0, 1]`` (a bool, a string or ``None`` is refused) or ``t`` not an integer >= 0;
+            or the ECM's sources, a skill's states or actions do not match the learner.
     """
 
     learner: QLearner
@@ -50,6 +67,26 @@ class ECMAgent:
     t: int = field(default=0)
 
     def __post_init__(self) -> None:
+        """Check every argument, then make the default ECM if none is given."""
+        if not isinstance(self.learner, QLearner):
+            raise ValueError(f"learner must be a QLearner; got {type(self.learner).__name__}")
+        if self.ecm is not None and not isinstance(self.ecm, ECM):
+            raise ValueError(
+                f"ecm must be an ECM (a Mixture, a Multiplexor, ...) or None; got "
+                f"{type(self.ecm).__name__}"
+            )
+        if not isinstance(self.skills, list | tuple):
+            raise ValueError(
+                f"skills must be a list or tuple of Skill; got {type(self.skills).__name__}"
+            )
+        for i, skill in enumerate(self.skills):
+            if not isinstance(skill, Skill):
+                raise ValueError(
+                    f"skills[{i}] must be a Skill (wrap a plain function in FunctionSkill); "
+                    f"got {type(skill).__name__}"
+                )
+        self.epsilon = check_real("epsilon", self.epsilon, 0.0, 1.0)
+        self.t = check_integer("t", self.t, low=0)
         if self.ecm is None:
             self.ecm = Mixture([1.0] * (1 + len(self.skills)))
         if self.ecm.n_sources != 1 + len(self.skills):
@@ -64,8 +101,6 @@ class ECMAgent:
                     f"skill {skill.name!r} has {skill.n_actions} actions, the learner "
                     f"{self.learner.n_actions}"
                 )
-        if not 0.0 <= self.epsilon <= 1.0:
-            raise ValueError(f"epsilon must lie in [0, 1]; got {self.epsilon}")
 
     def sources(self, observation: int) -> np.ndarray:
         """The stacked distributions ``[p_0^t(.|s), p_1(.|s), ...]``, shape ``(1 + N, A)``."""
@@ -146,6 +181,7 @@ def run_episodes(
     agent: ECMAgent,
     episodes: int,
     rng: np.random.Generator,
+    max_steps: int = MAX_EPISODE_STEPS,
 ) -> pd.DataFrame:
     """Let ``agent`` learn for ``episodes`` episodes in ``env``.
 
@@ -153,21 +189,38 @@ def run_episodes(
     drawn from ``rng`` too, so one generator makes the whole run reproducible. Episodes must end
     (by termination or truncation: wrap the environment in a time limit if it has none).
 
+    An episode that has not ended after ``max_steps`` steps is an error, not a truncation:
+    cutting it here would change what the learner is told (Gymnasium's own time limit marks a
+    truncation; this loop would not) and hide that the environment has no time limit. The
+    bound is far above any time limit of the paper's or Gymnasium's worlds, so it never
+    changes a run that ends by itself.
+
     Args:
         env: A Gymnasium environment with ``Discrete`` observation and action spaces.
         agent: The agent; its learner must match the spaces' sizes.
-        episodes: Number of episodes (>= 1).
+        episodes: Number of episodes, an integer >= 1.
         rng: Random generator.
+        max_steps: The most steps one episode may take, an integer >= 1 (default
+            :data:`MAX_EPISODE_STEPS`).
 
     Returns:
         One row per episode: ``episode``, ``return``, ``length``, ``learning_steps``
         (cumulative actions taken).
 
     Raises:
-        ValueError: If ``rng`` is not a ``np.random.Generator``, the spaces are not discrete
-            or do not match the learner, or ``episodes < 1``.
+        ValueError: If ``rng`` is not a ``np.random.Generator``, ``env`` not a Gymnasium
+            environment, ``agent`` not an :class:`ECMAgent`, ``episodes`` or ``max_steps``
+            not an integer >= 1 (a bool, a float, a string or ``None`` is refused), the spaces
+            are not discrete or do not match the learner; or, during the run, if an episode
+            has not ended after ``max_steps`` steps.
     """
     check_rng(rng)
+    if not isinstance(env, gymnasium.Env):
+        raise ValueError(f"env must be a Gymnasium environment; got {type(env).__name__}")
+    if not isinstance(agent, ECMAgent):
+        raise ValueError(f"agent must be an ECMAgent; got {type(agent).__name__}")
+    episodes = check_integer("episodes", episodes, low=1)
+    max_steps = check_integer("max_steps", max_steps, low=1)
     n_obs = _discrete_size(env.observation_space, "observation")
     n_act = _discrete_size(env.action_space, "action")
     if (n_obs, n_act) != (agent.learner.n_states, agent.learner.n_actions):
@@ -175,15 +228,21 @@ def run_episodes(
             f"the learner is for {agent.learner.n_states} states x {agent.learner.n_actions} "
             f"actions; the environment has {n_obs} x {n_act}"
         )
-    if int(episodes) < 1:
-        raise ValueError(f"episodes must be >= 1; got {episodes}")
     rows = []
     obs, _ = env.reset(seed=int(rng.integers(2**31)))
-    for episode in range(int(episodes)):
+    for episode in range(episodes):
         if episode:
             obs, _ = env.reset()
         total, length, done = 0.0, 0, False
         while not done:
+            if length == max_steps:
+                raise ValueError(
+                    f"episode {episode} has not ended after max_steps={max_steps} steps: the "
+                    "environment may have no time limit (wrap it in "
+                    "gymnasium.wrappers.TimeLimit, or give GridWorld max_episode_steps) or "
+                    "the agent never reaches the end; raise max_steps if it is meant to be "
+                    "this long"
+                )
             a = agent.act(rng, int(obs))
             obs_next, r, terminated, truncated, _ = env.step(a)
             agent.learner.update(int(obs), a, float(r), int(obs_next), bool(terminated))

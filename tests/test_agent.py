@@ -117,3 +117,89 @@ def test_a_skill_made_for_another_world_is_refused():
     with pytest.raises(ValueError, match="defined over 801 states"):
         ECMAgent(QLearner(small, 3), Mixture([1.0, 1.0]), [table])
     ECMAgent(QLearner(large, 3), Mixture([1.0, 1.0]), [skill])  # the right size is accepted
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"epsilon": None}, "epsilon must be a real number; got None"),
+        ({"epsilon": "0.5"}, "epsilon must be a real number; got '0.5'"),
+        ({"epsilon": True}, "epsilon must be a real number; got True"),
+        ({"epsilon": 1.0000001}, r"epsilon must lie in \[0, 1\]"),
+        ({"epsilon": -1e-9}, r"epsilon must lie in \[0, 1\]"),
+        ({"ecm": [1.0]}, "ecm must be an ECM .* got list"),
+        ({"skills": None}, "skills must be a list or tuple of Skill; got NoneType"),
+        ({"skills": [lambda s: 0]}, r"skills\[0\] must be a Skill .*FunctionSkill"),
+        ({"t": -1}, "t must be an integer >= 0"),
+        ({"t": 1.5}, "t must be an integer >= 0"),
+    ],
+)
+def test_ecm_agent_refuses_bad_arguments_at_the_door(kwargs, match):
+    """P8: a bad epsilon, ECM, skill list or clock is a ValueError naming it, at construction."""
+    with pytest.raises(ValueError, match=match):
+        ECMAgent(QLearner(16, 4), **kwargs)
+
+
+def test_ecm_agent_refuses_a_learner_that_is_not_a_q_learner():
+    """P8: ``ECMAgent(None)`` is refused, not accepted to fail at the first step."""
+    with pytest.raises(ValueError, match="learner must be a QLearner; got NoneType"):
+        ECMAgent(None)
+
+
+def test_ecm_agent_accepts_the_edges_of_its_ranges():
+    """Near misses: epsilon 0 and 1, numpy's epsilon and clock, a tuple of skills pass."""
+    assert ECMAgent(QLearner(16, 4), epsilon=1).epsilon == 1.0
+    agent = ECMAgent(QLearner(16, 4), None, (UniformSkill(4),), np.float32(0.0), np.int64(3))
+    assert (type(agent.epsilon), type(agent.t), agent.t) == (float, int, 3)
+
+
+@pytest.mark.parametrize("episodes", [2.5, "2", True, None, float("inf"), float("nan"), 0])
+def test_run_episodes_refuses_an_episode_count_that_is_not_a_positive_integer(episodes):
+    """P11: a float, a string, a bool, None, inf, nan or 0 episodes is a named ValueError."""
+    env = gymnasium.make("FrozenLake-v1")
+    with pytest.raises(ValueError, match="episodes must be an integer >= 1"):
+        run_episodes(env, ECMAgent(QLearner(16, 4)), episodes, np.random.default_rng(0))
+
+
+def test_run_episodes_refuses_what_is_not_an_environment_or_an_agent():
+    """P11: the environment and the agent are checked before anything is read from them."""
+    env = gymnasium.make("FrozenLake-v1")
+    rng = np.random.default_rng(0)
+    with pytest.raises(ValueError, match="env must be a Gymnasium environment"):
+        run_episodes(None, ECMAgent(QLearner(16, 4)), 1, rng)
+    with pytest.raises(ValueError, match="agent must be an ECMAgent"):
+        run_episodes(env, QLearner(16, 4), 1, rng)
+
+
+def _turning_agent(env):
+    """An agent whose only skill turns left for ever (weight 0 on the learner)."""
+    turn = FunctionSkill(lambda s: 1, 3, "turn")
+    return ECMAgent(QLearner(env.n_states, 3), Mixture([0.0, 1.0]), [turn])
+
+
+def test_run_episodes_reports_an_episode_that_never_ends():
+    """P12: a GridWorld without a time limit and an agent that only turns: a ValueError."""
+    from priorlab.envs import GridWorld
+
+    env = GridWorld()
+    with pytest.raises(ValueError, match="episode 0 has not ended after max_steps=50 steps"):
+        run_episodes(env, _turning_agent(env), 1, np.random.default_rng(0), max_steps=50)
+
+
+def test_run_episodes_max_steps_is_a_bound_not_a_truncation():
+    """P12 near miss: an episode of exactly ``max_steps`` steps runs; one step fewer refuses."""
+    env = gymnasium.make("FrozenLake-v1", is_slippery=False, max_episode_steps=7)
+    agent = ECMAgent(QLearner(16, 4), Mixture([0.0, 1.0]), [FunctionSkill(lambda s: 0, 4)])
+    frame = run_episodes(env, agent, 1, np.random.default_rng(0), max_steps=7)  # LEFT at 0: stays
+    assert frame["length"].tolist() == [7]
+    agent = ECMAgent(QLearner(16, 4), Mixture([0.0, 1.0]), [FunctionSkill(lambda s: 0, 4)])
+    with pytest.raises(ValueError, match="max_steps=6"):
+        run_episodes(env, agent, 1, np.random.default_rng(0), max_steps=6)
+
+
+@pytest.mark.parametrize("max_steps", [0, 2.5, True, None, "10"])
+def test_run_episodes_refuses_a_bad_max_steps(max_steps):
+    """P12: ``max_steps`` is an integer >= 1."""
+    env = gymnasium.make("FrozenLake-v1")
+    with pytest.raises(ValueError, match="max_steps must be an integer >= 1"):
+        run_episodes(env, ECMAgent(QLearner(16, 4)), 1, np.random.default_rng(0), max_steps)

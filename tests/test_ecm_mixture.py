@@ -261,3 +261,19 @@ def test_select_by_rule_names_an_unknown_rule():
     """An unknown rule name is refused with the list of rules."""
     with pytest.raises(ValueError, match="rule must be one of"):
         select_by_rule(np.random.default_rng(0), np.array([0.5, 0.5]), "softmax", 0.1)
+
+
+@pytest.mark.parametrize("weights", [[True, 1], [1, False], [np.True_, 1.0], (1.0, True)])
+def test_a_bool_among_numbers_is_refused_like_all_bools(weights):
+    """P19: ``Mixture([True, 1])`` is refused as ``[True, False]`` is, not read as [1, 1]."""
+    with pytest.raises(ValueError, match="weights must be a sequence of real numbers"):
+        Mixture(weights)
+    with pytest.raises(ValueError, match="weights must be a sequence of real numbers"):
+        Mixture([True, False])
+
+
+def test_integer_and_numpy_weights_are_still_accepted():
+    """P19 near misses: plain and numpy integers, floats and arrays pass, exactly."""
+    np.testing.assert_array_equal(Mixture([1, 1]).weights, [1.0, 1.0])
+    np.testing.assert_array_equal(Mixture([np.int64(1), 0.5]).weights, [1.0, 0.5])
+    np.testing.assert_array_equal(Mixture(np.array([2, 1])).weights, [2.0, 1.0])

@@ -122,3 +122,25 @@ def test_the_ends_of_the_ranges_pass(kwargs):
     """The smallest and largest allowed values are accepted."""
     config = GridConfig(**kwargs)
     assert all(getattr(config, k) == v for k, v in kwargs.items())
+
+
+def test_a_boltzmann_p0_temperature_at_which_q_over_t_overflows_is_refused():
+    """P7: ``p0_temperature=1e-320`` is refused at construction, before any run starts."""
+    with pytest.raises(ValueError, match=r"p0_temperature 1e-320 is too small.*overflow"):
+        GridConfig(p0="boltzmann", p0_temperature=1e-320)
+
+
+def test_the_boltzmann_p0_temperature_floor_near_miss():
+    """P7 near miss: just above ``(|q0| + 2**63) / max float`` passes, just below does not."""
+    for q0 in (0.0, -1e10):
+        floor = (abs(q0) + 2.0**63) / np.finfo(float).max
+        GridConfig(p0="boltzmann", q0=q0, p0_temperature=floor * (1 + 1e-9))
+        with pytest.raises(ValueError, match="p0_temperature .* is too small"):
+            GridConfig(p0="boltzmann", q0=q0, p0_temperature=floor * (1 - 1e-9))
+
+
+def test_an_unused_p0_temperature_is_not_held_to_the_boltzmann_floor():
+    """The floor is for a Boltzmann ``p_0`` only: elsewhere the temperature is unused."""
+    assert GridConfig(p0="greedy", p0_temperature=1e-320).p0_temperature == 1e-320
+    with pytest.raises(ValueError, match="too small"):
+        dataclasses.replace(GridConfig(p0_temperature=1e-320), p0="boltzmann")

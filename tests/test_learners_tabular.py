@@ -320,3 +320,39 @@ def test_range_ends_pass():
     learner = QLearner(1, 1, alpha=1, gamma=1, q0=-2, alpha_decay=1)
     assert (learner.alpha, learner.gamma, learner.q0, learner.alpha_decay) == (1.0, 1.0, -2.0, 1.0)
     assert QLearner(1, 1, alpha=1e-300, alpha_decay=0).alpha == 1e-300
+
+
+def test_an_update_that_would_make_q_infinite_is_refused_and_undone():
+    """P20: finite rewards near the float maximum must not turn Q into inf or NaN."""
+    learner = QLearner(2, 2, alpha=1.0, gamma=1.0)
+    learner.update(0, 0, 1.7e308, 0, False)  # Q(0, 0) = 1.7e308: still finite
+    with (
+        pytest.warns(RuntimeWarning),
+        pytest.raises(ValueError, match=r"update of Q\(s=0, a=0\) .* not a finite number"),
+    ):
+        learner.update(0, 0, 1.7e308, 0, False)
+    assert learner.q.tolist() == [[1.7e308, 0.0], [0.0, 0.0]]
+    assert learner.visits.tolist() == [[1, 0], [0, 0]]
+    assert np.all(np.isfinite(learner.q))
+
+
+def test_the_largest_finite_update_is_accepted():
+    """P20 near miss: a target of exactly the float maximum is finite and kept."""
+    biggest = np.finfo(float).max
+    learner = QLearner(1, 1, alpha=1.0, gamma=1.0)
+    learner.update(0, 0, biggest, 0, True)
+    assert learner.q[0, 0] == biggest
+
+
+def test_a_replayed_update_that_would_overflow_is_refused_and_the_episode_forgotten():
+    """P20: replay checks each update too, and forgets the episode even when it refuses."""
+    learner = QLearner(2, 1, alpha=1.0, gamma=1.0, replay=True)
+    learner.update(0, 0, 1e308, 1, False)  # online: 1e308 + Q(1, 0) = 1e308 + 0 ...
+    learner.update(1, 0, 1e308, 1, True)
+    with (
+        pytest.warns(RuntimeWarning),
+        pytest.raises(ValueError, match=r"Q\(s=0, a=0\)"),
+    ):
+        learner.end_episode()  # ... replayed: 1e308 + 1e308 overflows
+    assert np.all(np.isfinite(learner.q))
+    learner.end_episode()  # nothing left to replay

@@ -56,3 +56,57 @@ def test_bad_tables_and_sizes():
         FunctionSkill(3, 2)
     with pytest.raises(ValueError, match="sum to 1"):
         check_distribution([0.2, 0.2], 2)
+
+
+@pytest.mark.parametrize("state", [-1, 5, 2.9, True, None, "1"])
+def test_tabular_skill_refuses_a_state_that_is_not_an_index_in_range(state):
+    """P9: -1 is not the last row, 2.9 not row 2, True not row 1, 5 no IndexError."""
+    skill = TabularSkill(np.eye(3)[[0, 1, 2, 0, 1]])
+    with pytest.raises(ValueError, match=r"state must be an integer >= 0 and < 5"):
+        skill.probabilities(state)
+
+
+def test_tabular_skill_accepts_every_state_index_numpy_ones_too():
+    """P9 near misses: 0 and 4 (the edges) and a numpy integer are accepted."""
+    skill = TabularSkill(np.eye(3)[[0, 1, 2, 0, 1]])
+    np.testing.assert_array_equal(skill.probabilities(0), [1, 0, 0])
+    np.testing.assert_array_equal(skill.probabilities(4), [0, 1, 0])
+    np.testing.assert_array_equal(skill.probabilities(np.int64(2)), [0, 0, 1])
+
+
+@pytest.mark.parametrize("n_actions", [3.7, "3", True, None, 0, 3.0])
+def test_simple_skills_refuse_an_action_count_that_is_not_a_positive_integer(n_actions):
+    """P10: UniformSkill and FunctionSkill refuse 3.7, '3', True, None, 0 and even 3.0."""
+    with pytest.raises(ValueError, match="n_actions must be an integer >= 1"):
+        UniformSkill(n_actions)
+    with pytest.raises(ValueError, match="n_actions must be an integer >= 1"):
+        FunctionSkill(lambda s: 0, n_actions)
+
+
+def test_simple_skills_accept_one_action_and_numpy_integers():
+    """P10 near misses: 1 action and ``np.int64(3)`` are accepted, as Python ints."""
+    assert UniformSkill(1).n_actions == 1
+    assert type(FunctionSkill(lambda s: 0, np.int64(3)).n_actions) is int
+
+
+@pytest.mark.parametrize("out", [None, "a", 1j, True, 1.5, float("nan"), [True, False, False]])
+def test_function_skill_refuses_an_output_that_is_neither_an_action_nor_a_distribution(out):
+    """P10: None, a string, complex, a bool, 1.5, nan, bools: a ValueError naming the skill."""
+    skill = FunctionSkill(lambda s: out, 3, "odd")
+    with pytest.raises(ValueError, match="odd"):
+        skill(0)
+
+
+def test_function_skill_accepts_integer_valued_outputs_of_every_kind():
+    """P10 near misses: an int, ``np.int64``, ``2.0`` and a 0-d array are action indices."""
+    for out in (2, np.int64(2), 2.0, np.array(2)):
+        np.testing.assert_array_equal(FunctionSkill(lambda s, o=out: o, 3)(0), [0, 0, 1])
+    with pytest.raises(ValueError, match="outside 0..2"):
+        FunctionSkill(lambda s: 3, 3)(0)
+
+
+@pytest.mark.parametrize("p", [["0.5", "0.5"], [0.5 + 0j, 0.5], [None, 1.0], [[0.5], [0.5, 0]]])
+def test_check_distribution_refuses_what_is_not_real_numbers(p):
+    """Strings, complex numbers, None or a ragged list are not silently converted."""
+    with pytest.raises(ValueError, match="real numbers"):
+        check_distribution(p, 2)

@@ -473,3 +473,30 @@ def test_a_fifo_is_refused_without_blocking(tmp_path, monkeypatch):
         pytest.fail("reading a FIFO blocked")
     assert len(errors) == 2
     assert "not a regular file" in errors[0] and "not a regular file" in errors[1]
+
+
+@pytest.mark.parametrize("path", [None, 3, b"skill.npz", 2.5])
+def test_a_path_that_is_not_a_path_is_refused(path):
+    """P23: ``load_skill(None / 3 / b'...')`` is a ValueError naming ``path``, not a TypeError."""
+    with pytest.raises(ValueError, match=r"path must be a (text )?path"):
+        load_skill(path)
+
+
+def test_an_empty_path_is_called_empty_not_a_folder():
+    """P24: ``load_skill('')`` says the path is empty (``Path('')`` would be the folder '.')."""
+    with pytest.raises(ValueError, match="path is empty"):
+        load_skill("")
+    with pytest.raises(ValueError, match="NUL character"):
+        load_skill("skill\0.npz")
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
+def test_a_file_the_system_cannot_seek_in_is_a_value_error():
+    """P23: a ``/proc`` file (regular, size 0, no seek from its end) gives no raw OSError."""
+    refused("/proc/self/status", "cannot be read", "Invalid argument")
+
+
+def test_a_path_like_object_is_accepted(tmp_path):
+    """P23 near miss: a ``str`` and an ``os.PathLike`` both load the same skill."""
+    path = GoalHoming(Q).save(tmp_path / "skill.npz")
+    np.testing.assert_array_equal(load_skill(str(path)).q, load_skill(path).q)

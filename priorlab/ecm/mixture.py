@@ -43,7 +43,9 @@ def _real_vector(name: str, values: object) -> np.ndarray:
     if isinstance(values, str | bytes):
         raise ValueError(f"{name} must be a sequence of real numbers; got {reprlib.repr(values)}")
     try:
-        raw = np.asarray(values)
+        # A list is read as objects, so that a bool among integers ([True, 1]) stays a bool
+        # (np.asarray would make it the integer 1) and is refused like [True, False].
+        raw = values if isinstance(values, np.ndarray) else np.asarray(values, dtype=object)
         if raw.dtype.kind == "O":
             for x in raw.ravel().tolist():
                 if not is_real(x):

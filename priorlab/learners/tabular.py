@@ -8,6 +8,7 @@ kernels), so both compute exactly the same numbers.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -233,8 +234,20 @@ class QLearner:
         return check_integer(name, s, 0, self.n_states)
 
     def _learn(self, s: int, a: int, r: float, s_next: int, terminal: bool) -> None:
-        """One update of Eq. (1) with the step size of its number, counted in ``visits``."""
-        q_learning_update(self.q, s, a, r, s_next, terminal, self.step_size(s, a), self.gamma)
+        """One update of Eq. (1) with the step size of its number, counted in ``visits``.
+
+        An update whose new value is not finite (finite rewards near ``1.8e308`` add up to
+        ``inf``, then ``inf - inf = nan``) is undone and refused, so ``Q`` stays finite.
+        """
+        old = self.q[s, a]
+        new = q_learning_update(self.q, s, a, r, s_next, terminal, self.step_size(s, a), self.gamma)
+        if not math.isfinite(new):
+            self.q[s, a] = old
+            raise ValueError(
+                f"the update of Q(s={s}, a={a}) with r={r!r} gives {float(new)}, not a finite "
+                f"number (Q(s, a) was {float(old)!r}, max Q(s_next={s_next}, .) is "
+                f"{float(self.q[s_next].max())!r}); Q must stay finite: rescale the rewards"
+            )
         self.visits[s, a] += 1
 
     def update(self, s: int, a: int, r: float, s_next: int, terminal: bool) -> None:
@@ -249,7 +262,8 @@ class QLearner:
 
         Raises:
             ValueError: If a state or the action is not an integer in range, the reward is
-                not finite, or ``terminal`` is not a bool.
+                not finite, ``terminal`` is not a bool, or the new ``Q(s, a)`` would not be
+                finite (then ``Q`` is left as it was and the transition is not remembered).
         """
         s = self._state("s", s)
         s_next = self._state("s_next", s_next)
@@ -266,10 +280,16 @@ class QLearner:
 
         Each replayed transition is one more update of its ``Q(s, a)``: it uses the step size
         of its number (:meth:`step_size`) and counts in ``visits``.
+
+        Raises:
+            ValueError: If a replayed update would make its ``Q(s, a)`` not finite (that
+                entry is left as it was; the episode is forgotten all the same).
         """
-        for s, a, r, s_next, terminal in reversed(self._episode):
-            self._learn(s, a, r, s_next, terminal)
-        self._episode.clear()
+        try:
+            for s, a, r, s_next, terminal in reversed(self._episode):
+                self._learn(s, a, r, s_next, terminal)
+        finally:
+            self._episode.clear()
 
     def distribution(self, s: int, epsilon: float = 0.0) -> np.ndarray:
         """The learner's own action distribution ``p_0(.|s)``: epsilon-greedy on ``Q(s, .)``.

@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from priorlab.checks import check_integer, is_integer, is_real
+
 __all__ = [
     "check_skill_states",
     "Skill",
@@ -21,6 +23,20 @@ __all__ = [
     "check_distribution",
     "tabulate",
 ]
+
+
+def _real_array(what: str, p: Any) -> np.ndarray:
+    """``p`` as a float array, refused unless it holds real numbers (no bools, strings, None)."""
+    try:
+        raw = np.asarray(p)
+    except (TypeError, ValueError) as exc:  # a ragged list
+        raise ValueError(f"{what} must be an array of real numbers; got {p!r} ({exc})") from None
+    if raw.dtype.kind not in "fiu":
+        raise ValueError(
+            f"{what} must be an array of real numbers (no bools, strings, complex numbers or "
+            f"None); got {p!r} (dtype {raw.dtype})"
+        )
+    return raw.astype(float, copy=False)
 
 
 def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np.ndarray:
@@ -35,10 +51,11 @@ def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np
         ``p`` as a float array.
 
     Raises:
-        ValueError: If the shape is wrong, an entry is NaN, infinite or negative, or the entries
+        ValueError: If an entry is not a real number (a bool, a string, a complex number,
+            ``None``), the shape is wrong, an entry is NaN, infinite or negative, or the entries
             do not sum to 1.
     """
-    arr = np.asarray(p, dtype=float)
+    arr = _real_array(what, p)
     if arr.shape != (n_actions,):
         raise ValueError(f"{what} must have shape ({n_actions},); got {arr.shape}")
     if not np.all(np.isfinite(arr)) or np.any(arr < 0):
@@ -86,25 +103,42 @@ class FunctionSkill(Skill):
         name: Display name (defaults to the function's name).
 
     Raises:
-        ValueError: If ``n_actions < 1`` or ``fn`` is not callable; later, if ``fn`` returns an
-            action out of range or something that is not a distribution.
+        ValueError: If ``n_actions`` is not an integer >= 1 (a bool, a float or a string is
+            refused) or ``fn`` is not callable; later, if ``fn`` returns an action out of range,
+            or something that is neither an action index nor a distribution (``None``, a
+            string, a bool, a complex number).
     """
 
     def __init__(self, fn: Callable[[Any], Any], n_actions: int, name: str | None = None) -> None:
         if not callable(fn):
             raise ValueError(f"fn must be callable; got {type(fn).__name__}")
-        if int(n_actions) < 1:
-            raise ValueError(f"n_actions must be >= 1; got {n_actions}")
+        self.n_actions = check_integer("n_actions", n_actions, low=1)
         self.fn = fn
-        self.n_actions = int(n_actions)
         self.name = name or getattr(fn, "__name__", "function")
 
     def probabilities(self, state: Any) -> np.ndarray:
-        """Call the function and turn its answer into ``p(.|state)``."""
+        """Call the function and turn its answer into ``p(.|state)``.
+
+        Args:
+            state: The state, passed to the function as it is.
+
+        Returns:
+            ``p(.|state)``: one-hot on a returned action index (an integer, or a float with an
+            integer value), or the returned distribution.
+
+        Raises:
+            ValueError: If the function returns an action out of range, or something that is
+                neither an action index nor a distribution over ``n_actions`` actions.
+        """
         out = self.fn(state)
-        if np.ndim(out) == 0:
-            if isinstance(out, bool) or not float(out).is_integer():
-                raise ValueError(f"skill {self.name!r} returned {out!r}, not an action index")
+        if isinstance(out, np.ndarray) and out.ndim == 0:
+            out = out.item()
+        if np.ndim(out) == 0:  # None, a string, a number: must be an action index
+            if not (is_integer(out) or (is_real(out) and float(out).is_integer())):
+                raise ValueError(
+                    f"skill {self.name!r} returned {out!r} ({type(out).__name__}), not an action "
+                    f"index (an integer in 0..{self.n_actions - 1}) or a distribution"
+                )
             a = int(out)
             if not 0 <= a < self.n_actions:
                 raise ValueError(
@@ -124,11 +158,12 @@ class TabularSkill(Skill):
         name: Display name.
 
     Raises:
-        ValueError: If ``p`` is not 2-D or a row is not a distribution.
+        ValueError: If ``p`` is not a 2-D array of real numbers or a row is not a
+            distribution.
     """
 
     def __init__(self, p: Any, name: str = "table") -> None:
-        arr = np.asarray(p, dtype=float)
+        arr = _real_array("p", p)
         if arr.ndim != 2 or arr.shape[0] < 1 or arr.shape[1] < 1:
             raise ValueError(f"p must have shape (S, A); got {arr.shape}")
         bad = ~np.isfinite(arr) | (arr < 0)
@@ -146,21 +181,36 @@ class TabularSkill(Skill):
         self.name = name
 
     def probabilities(self, state: Any) -> np.ndarray:
-        """Return row ``p[state]``."""
-        return self.p[int(state)]
+        """Return row ``p[state]``.
+
+        Args:
+            state: A state index in ``0..n_states - 1`` (an integer: a bool, a float or a
+                negative index is refused, so ``-1`` cannot silently mean the last row).
+
+        Returns:
+            ``p(.|state)``, shape ``(n_actions,)`` (read-only).
+
+        Raises:
+            ValueError: If ``state`` is not an integer in ``0..n_states - 1``.
+        """
+        if not (type(state) is int and 0 <= state < self.n_states):
+            state = check_integer("state", state, 0, self.n_states)
+        return self.p[state]
 
 
 class UniformSkill(Skill):
     """The random controller: every action equally likely.
 
     Args:
-        n_actions: Number of actions.
+        n_actions: Number of actions, an integer >= 1.
+
+    Raises:
+        ValueError: If ``n_actions`` is not an integer >= 1 (a bool, a float or a string is
+            refused).
     """
 
     def __init__(self, n_actions: int) -> None:
-        if int(n_actions) < 1:
-            raise ValueError(f"n_actions must be >= 1; got {n_actions}")
-        self.n_actions = int(n_actions)
+        self.n_actions = check_integer("n_actions", n_actions, low=1)
         self.name = "uniform"
         self._p = np.full(self.n_actions, 1.0 / self.n_actions)
 

@@ -117,6 +117,22 @@ def _json_kind(value: Any) -> str:
     return kinds.get(type(value), "a number")
 
 
+def _skill_path(path: Any) -> Path:
+    """``path`` as a :class:`~pathlib.Path`, refused unless it is a non-empty text path."""
+    if not isinstance(path, str | os.PathLike):
+        raise ValueError(
+            f"path must be a path (str or os.PathLike); got {path!r} ({type(path).__name__})"
+        )
+    text = os.fspath(path)
+    if not isinstance(text, str):
+        raise ValueError(f"path must be a text path (str), not bytes; got {path!r}")
+    if text == "":
+        raise ValueError("path is empty: name a skill file (.npz)")
+    if "\0" in text:
+        raise ValueError(f"path {text!r} contains a NUL character")
+    return Path(text)
+
+
 def _open_regular_file(path: Path) -> IO[bytes]:
     """Open ``path`` for reading if it is a readable regular file within the size cap."""
     problem = input_problem(path)
@@ -348,12 +364,25 @@ def read_skill_file(path: str | Path) -> SkillFileContents:
         metadata.
 
     Raises:
-        ValueError: Naming the file and the problem: not a readable regular file, over a cap
+        ValueError: If ``path`` is not a path (``None``, a number, bytes) or is empty;
+            naming the file and the problem: not a readable regular file, over a cap
             (size, unpacked size, states, header length), not a zip archive, a single
             ``.npy``, a pickle, corrupt or truncated, a ``q`` that is not a real ``(S, 3)``
-            table, or a header that is not a priorlab skill header.
+            table, a header that is not a priorlab skill header, or a read the system refuses
+            (a file of ``/proc`` cannot seek from its end).
     """
-    path = Path(path)
+    path = _skill_path(path)
+    try:
+        return _read_skill_file(path)
+    except OSError as exc:
+        raise ValueError(
+            f"skill file {path} cannot be read: {exc.strerror or exc} (the system refused to "
+            "seek in or read it; a skill file is an .npz archive on disk)"
+        ) from None
+
+
+def _read_skill_file(path: Path) -> SkillFileContents:
+    """:func:`read_skill_file` on a checked path; an ``OSError`` is the caller's to word."""
     with _open_regular_file(path) as f:
         start = f.read(8)
         if start.startswith(b"\x93NUMPY"):

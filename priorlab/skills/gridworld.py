@@ -335,10 +335,11 @@ def load_skill(path: str | Path) -> GoalHoming:
         The skill, with its metadata.
 
     Raises:
-        ValueError: Naming the file and the problem: it is missing, a folder, a FIFO or a
-            dangling link; over a cap; truncated or corrupt; not an ``.npz``; holds pickled
-            objects; is not a priorlab skill file; or its table or temperature is refused by
-            :class:`GoalHoming`.
+        ValueError: If ``path`` is not a path (``None``, a number, bytes) or is empty;
+            naming the file and the problem: it is missing, a folder, a FIFO or a dangling
+            link; the system refuses to read it (a file of ``/proc``); over a cap; truncated
+            or corrupt; not an ``.npz``; holds pickled objects; is not a priorlab skill file;
+            or its table or temperature is refused by :class:`GoalHoming`.
     """
     contents = read_skill_file(path)
     try:

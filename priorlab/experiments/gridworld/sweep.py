@@ -8,6 +8,8 @@ runs (Sec. 4.2.3) and budgets (ours) of its two worlds, which :func:`paper_world
 
 from __future__ import annotations
 
+import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +33,10 @@ _REAL_FIELDS = (
     "epsilon",
     "gh_temperature",
 )
+#: A bound on how far the learner's ``|Q|`` can move from ``|q0|`` in any run: the grid world's
+#: rewards lie in ``[-1, 1]`` and ``alpha, gamma <= 1``, so one update raises ``max |Q|`` by at
+#: most 1, and no run makes ``2**63`` updates (the visit counts are 64-bit integers).
+Q_DRIFT_BOUND = 2.0**63
 #: The fields that must be integers (``episode_cap`` and ``workers`` may also be ``None``).
 _INT_FIELDS = ("eval_every", "eval_cap", "episode_cap", "gh_max_steps", "workers")
 
@@ -53,7 +59,11 @@ class GridConfig:
             ``"epsilon_greedy"`` (with ``p0_epsilon``) or ``"boltzmann"`` (GH's formula of
             Sec. 4.2.2 on the learner's own Q, temperature ``p0_temperature``).
         p0_epsilon: Epsilon of an epsilon-greedy ``p_0``; unused otherwise.
-        p0_temperature: Temperature of a Boltzmann ``p_0``; unused otherwise.
+        p0_temperature: Temperature of a Boltzmann ``p_0``; unused otherwise. With
+            ``p0 = "boltzmann"`` it must be at least ``(|q0| + 2**63) / 1.8e308`` (about
+            ``5.1e-290`` for ``q0 = 0``; :data:`Q_DRIFT_BOUND`), so that ``Q/T`` cannot
+            overflow in any run (NaN probabilities), as :class:`~priorlab.skills.GoalHoming`
+            refuses a temperature too small for its table.
         rule: Selection rule of the ECM (Sec. 4.2.1): ``"epsilon_greedy"`` (the paper's
             epsilon-greedy on ``p_ECM``: the greedy action of ``p_ECM``, ties uniform, except
             with probability ``epsilon`` a uniformly random action) or ``"sample"``.
@@ -73,7 +83,8 @@ class GridConfig:
     Raises:
         ValueError: Naming the field that is not a number of its kind (a real number, or an
             integer where a count is meant; never a bool, a string or ``None`` unless allowed),
-            is out of range, or is not one of its choices.
+            is out of range, or is not one of its choices; or a Boltzmann ``p0_temperature``
+            so small that ``Q/T`` could overflow.
     """
 
     alpha: float = 1.0
@@ -134,8 +145,26 @@ class GridConfig:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a finite number > 0; got {value}")
+        if self.p0 == "boltzmann":
+            self._check_p0_temperature()
         if self.workers is not None and self.workers < 1:
             raise ValueError(f"workers must be >= 1 or None; got {self.workers}")
+
+    def _check_p0_temperature(self) -> None:
+        """Refuse a Boltzmann temperature at which ``Q/T`` could overflow in a run.
+
+        The compiled and the readable loops build ``p_0`` from ``Q(s, .)/T`` (minus its
+        largest entry, as :func:`~priorlab.skills.gridworld.boltzmann_distribution` does):
+        finite for every ``|Q| <= |q0| + Q_DRIFT_BOUND`` exactly when that bound over ``T`` is.
+        """
+        peak = abs(float(self.q0)) + Q_DRIFT_BOUND
+        if not math.isfinite(peak / float(self.p0_temperature)):  # no numpy warning
+            raise ValueError(
+                f"p0_temperature {self.p0_temperature!r} is too small: the learner's |Q| may "
+                f"reach |q0| + 2**63 = {peak:g} in a run, and Q / T would overflow, so the "
+                f"Boltzmann probabilities of p_0 would be NaN; use a temperature of at least "
+                f"about {peak / sys.float_info.max:.3g}"
+            )
 
     @property
     def stops_early(self) -> bool:
