@@ -165,3 +165,55 @@ def test_reproduce_writes_summary_and_report_section(tmp_path):
     for name in ("dp.csv", "q_learning.csv", "q_learning.png"):
         assert (tmp_path / "mdp" / name).stat().st_size > 0
     assert "Q-learning" in report_section(summary, paper_facts())
+
+
+# -- bad input at the door (audit P21, P22) ---------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("gamma", None, "gamma must be a real number"),
+        ("gamma", "0.9", "gamma must be a real number"),
+        ("gamma", 0.0, r"gamma must lie in \(0, 1\]"),
+        ("alpha", "1", "alpha must be a real number"),
+        ("alpha", True, "alpha must be a real number"),
+        ("alpha_decay", None, "alpha_decay must be a real number"),
+        ("alpha_decay", 1.5, r"alpha_decay must lie in \[0, 1\]"),
+        ("epsilon", None, "epsilon must be a real number"),
+        ("epsilon", -0.01, r"epsilon must lie in \[0, 1\]"),
+        ("q0", float("nan"), "q0 must be a finite real number"),
+        ("steps", 250.5, "steps must be an integer >= 1"),
+        ("steps", 0, "steps must be an integer >= 1"),
+        ("every", "100", "every must be an integer >= 1"),
+        ("episode_steps", True, "episode_steps must be an integer >= 1"),
+    ],
+)
+def test_q_learning_config_checks_every_field_at_construction(field, value, match):
+    """Each field's type and range is checked when the config is made, never mid-run."""
+    with pytest.raises(ValueError, match=match):
+        QLearningConfig(**{field: value})
+
+
+def test_q_learning_config_accepts_values_just_inside():
+    """Near misses: gamma 1, epsilon 0 and 1, numpy numbers, steps 1 are accepted as given."""
+    cfg = QLearningConfig(
+        gamma=1, alpha=np.float64(0.5), epsilon=0, alpha_decay=1.0, steps=np.int64(1), every=1
+    )
+    assert cfg.gamma == 1 and cfg.steps == 1
+    assert QLearningConfig(epsilon=1.0).epsilon == 1.0
+
+
+def test_run_controllers_caps_runs_like_the_cli():
+    """runs above MAX_RUNS is refused before any generator is made; MAX_RUNS itself is fine."""
+    from priorlab.experiments.common import MAX_RUNS
+
+    cfg = QLearningConfig(steps=2, every=1)
+    with pytest.raises(ValueError, match=rf"runs must lie in 1\.\.{MAX_RUNS} \(.*\); got 1001"):
+        run_controllers(cfg, MAX_RUNS + 1, 0)
+    with pytest.raises(ValueError, match="runs must lie in"):
+        run_controllers(cfg, 10**9, 0)
+    with pytest.raises(ValueError, match="runs must be >= 1; got 0"):
+        run_controllers(cfg, 0, 0)
+    rows = run_controllers(cfg, MAX_RUNS, 0)
+    assert rows["run"].nunique() == MAX_RUNS

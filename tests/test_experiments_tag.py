@@ -266,3 +266,68 @@ def test_fast_equals_reference_with_two_priors():
     )
     assert np.array_equal(fast[1], ref[1]) and fast[2] == ref[2]
     assert np.array_equal(w[0], learner.w)
+
+
+# -- bad input at the door (audit P22) --------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("alpha", None, "alpha must be a real number"),
+        ("alpha", "0.1", "alpha must be a real number"),
+        ("alpha", 0.0, r"alpha must lie in \(0, 1\]"),
+        ("gamma", True, "gamma must be a real number"),
+        ("epsilon", None, "epsilon must be a real number"),
+        ("epsilon", 1.01, r"epsilon must lie in \[0, 1\]"),
+        ("w0", float("inf"), "w0 must be a finite real number"),
+        ("w0", "0", "w0 must be a real number"),
+        ("period", 2.5, "period must be an integer >= 1"),
+        ("period", 0, "period must be an integer >= 1"),
+    ],
+)
+def test_learning_config_checks_every_field(field, value, match):
+    """LearningConfig refuses a field of the wrong type or range at construction."""
+    with pytest.raises(ValueError, match=match):
+        LearningConfig(**{field: value})
+
+
+def test_learning_config_accepts_values_just_inside():
+    """Near misses: alpha 1, epsilon 0, numpy numbers, period 1."""
+    cfg = LearningConfig(alpha=1, gamma=np.float64(0.5), epsilon=0, w0=-1, period=np.int64(1))
+    assert cfg.alpha == 1 and cfg.period == 1
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("seeds", 2.5, "seeds must be an integer >= 1"),
+        ("seeds", "3", "seeds must be an integer >= 1"),
+        ("seeds", None, "seeds must be an integer >= 1"),
+        ("seeds", True, "seeds must be an integer >= 1"),
+        ("seeds", 0, "seeds must be an integer >= 1"),
+        ("eval_games", 10.0, "eval_games must be an integer >= 1"),
+        ("eval_games", None, "eval_games must be an integer >= 1"),
+        ("game", None, "game must be a TagConfig"),
+        ("learning", {"alpha": 0.2}, "learning must be a LearningConfig"),
+        ("curriculum", None, "curriculum must be a non-empty sequence of Increment"),
+        ("baseline", "abc", "baseline must be a non-empty sequence of Increment"),
+        ("eval_setup", (2, "yes"), "eval_setup must be a pair"),
+        ("eval_setup", (3, True), "eval_setup must be a pair"),
+        ("eval_setup", None, "eval_setup must be a pair"),
+        ("carry_weights", "no", "carry_weights must be True or False"),
+        ("carry_weights", 0, "carry_weights must be True or False"),
+    ],
+)
+def test_tag_experiment_config_checks_every_field(field, value, match):
+    """TagExperimentConfig refuses a field of the wrong type at construction, naming it."""
+    with pytest.raises(ValueError, match=match):
+        TagExperimentConfig(**{field: value})
+
+
+def test_tag_experiment_config_accepts_values_just_inside():
+    """Near misses: seeds 1 and np.int64, a list curriculum, carry_weights True."""
+    cfg = TagExperimentConfig(
+        seeds=np.int64(1), eval_games=1, curriculum=list(paper_curriculum()), carry_weights=True
+    )
+    assert cfg.seeds == 1 and isinstance(cfg.curriculum, tuple)

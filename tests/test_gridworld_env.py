@@ -299,3 +299,109 @@ def test_invalid_actions_are_refused_naming_value_and_range(action):
     with pytest.raises(ValueError, match=r"action must be 0 \(FWD\), 1 \(CW\) or 2 \(CCW\); got"):
         world.step(action)
     assert world.state == world.start_state
+
+
+# -- bad input at the door (audit P13, P14, P23/P24 map half) ---------------------------------
+
+
+@pytest.mark.parametrize("steps", [2.7, True, "5", float("inf"), float("nan"), 0, -1, np.True_])
+def test_max_episode_steps_must_be_a_positive_integer_or_none(steps):
+    """2.7, True, '5', inf and nan are refused by name (not truncated, not an OverflowError)."""
+    with pytest.raises(ValueError, match="max_episode_steps must be"):
+        GridWorld(map_text=TINY, max_episode_steps=steps)
+
+
+@pytest.mark.parametrize("steps", [None, 1, np.int64(5)])
+def test_max_episode_steps_just_inside_is_accepted(steps):
+    """Near misses: None, 1 and a numpy integer are accepted."""
+    env = GridWorld(map_text=TINY, max_episode_steps=steps)
+    assert env.max_episode_steps == (None if steps is None else int(steps))
+
+
+@pytest.mark.parametrize("value", ["no", 0, 1, None])
+def test_diagonal_past_corners_must_be_a_bool(value):
+    """'no' is not True and 0/1 are not bools: refused, naming the option."""
+    with pytest.raises(ValueError, match="diagonal_past_corners must be True or False"):
+        GridWorld(map_text=TINY, diagonal_past_corners=value)
+
+
+def test_diagonal_past_corners_accepts_bools():
+    """Near miss: True, False and np.bool_ are accepted."""
+    for value in (True, False, np.False_):
+        assert GridWorld(map_text=TINY, diagonal_past_corners=value).diagonal_past_corners is bool(
+            value
+        )
+
+
+def test_state_methods_refuse_states_out_of_range():
+    """render_text, decode and steps_from refuse -1 (not the last state) and n_states."""
+    env = GridWorld(map_text=TINY)
+    n = env.n_states
+    for bad in (-1, n, 10**9, 2.0, True, "3"):
+        with pytest.raises(ValueError, match="state must be an integer >= 0 and < 160"):
+            env.render_text(bad)
+        with pytest.raises(ValueError, match="s must be an integer >= 0 and < 160"):
+            env.decode(bad)
+        with pytest.raises(ValueError, match="state must be an integer >= 0 and < 160"):
+            env.steps_from(bad)
+        with pytest.raises(ValueError, match="state must be an integer >= 0 and < 160"):
+            env.render_rgb(bad)
+    assert env.decode(n - 1) == (4, 3, 7) and env.decode(np.int64(0)) == (0, 0, 0)
+    assert env.steps_from(env.start_state)[env.start_state] == 0
+    assert env.render_text(0).startswith("↑")
+
+
+def test_render_rgb_cell_is_bounded():
+    """cell must be an integer in 1..MAX_RENDER_CELL, checked before the image is allocated."""
+    from priorlab.envs.gridworld import MAX_RENDER_CELL
+
+    env = GridWorld(map_text=TINY)
+    for bad in (-3, 0, MAX_RENDER_CELL + 1, 20000, 12.0, True):
+        with pytest.raises(ValueError, match="cell must be an integer >= 1 and < 33"):
+            env.render_rgb(env.start_state, cell=bad)
+    assert env.render_rgb(env.start_state, cell=MAX_RENDER_CELL).shape == (4 * 32, 5 * 32, 3)
+    assert env.render_rgb(None, cell=1).shape == (4, 5, 3)
+
+
+@pytest.mark.parametrize("path", [None, 3, b"map.txt"])
+def test_from_file_refuses_what_is_not_a_path(path):
+    """from_file(None), a number or bytes: a ValueError, not a TypeError."""
+    with pytest.raises(ValueError, match="path must be a"):
+        GridWorld.from_file(path)
+
+
+def test_from_file_refuses_an_empty_path(tmp_path):
+    """'' is not 'the current folder': the message says the path is empty."""
+    with pytest.raises(ValueError, match="path is empty"):
+        GridWorld.from_file("")
+    (tmp_path / "m.txt").write_text(TINY, encoding="utf-8")
+    assert GridWorld.from_file(str(tmp_path / "m.txt")).n_states == 160
+
+
+@pytest.mark.parametrize(
+    ("char", "name"),
+    [
+        ("\x0c", "a form feed"),
+        ("\x0b", "a vertical tab"),
+        ("\u2028", "a line separator"),
+        ("\x85", "a next-line character NEL"),
+        ("\u2029", "a paragraph separator"),
+        ("\x1c", "a file separator"),
+    ],
+)
+def test_line_break_characters_inside_a_row_are_named(char, name):
+    """A form feed, VT, U+2028 or NEL inside a row is named with its row and column."""
+    text = f"#####\n#S{char}..#\n#..G#\n#####\n"
+    with pytest.raises(ValueError, match=f"row 1, column 2: {name}"):
+        parse_map(text)
+    with pytest.raises(ValueError, match=f"row 1, column 2: {name}"):
+        GridWorld(map_text=text)
+
+
+def test_real_line_ends_still_split_rows():
+    """Near miss: LF, CRLF and CR end rows as before, and a unit separator is just unknown."""
+    for end in ("\n", "\r\n", "\r"):
+        blocked, start, goal = parse_map(end.join(["#####", "#S..#", "#..G#", "#####"]) + end)
+        assert blocked.shape == (4, 5) and start == (1, 1) and goal == (3, 2)
+    with pytest.raises(ValueError, match="unknown character"):
+        parse_map("#####\n#S\x1f.#\n#..G#\n#####\n")

@@ -260,3 +260,208 @@ def test_evaluate_policy_names_the_looping_states_and_evaluates_from_starts():
     for bad in ([], [4], [0.5]):
         with pytest.raises(ValueError, match="start_states"):
             evaluate_policy(mdp, policy, start_states=bad)
+
+
+# -- bad input at the door (audit P15-P18) ----------------------------------------------------
+
+_ONE, _ZERO = np.ones((1, 1, 1)), np.zeros((1, 1, 1))
+
+
+@pytest.mark.parametrize("gamma", [None, "0.9", True, np.True_, 1 + 0j, float("nan"), 0.0, 1.0001])
+def test_finite_mdp_refuses_a_gamma_that_is_not_a_real_in_range(gamma):
+    """gamma must be a real number in (0, 1]: None, strings and bools are refused, not converted."""
+    with pytest.raises(ValueError, match="gamma"):
+        FiniteMDP(_ONE, _ZERO, gamma)
+
+
+@pytest.mark.parametrize("gamma", [1, 1.0, np.float32(0.5), 1e-9])
+def test_finite_mdp_accepts_a_gamma_just_inside(gamma):
+    """Near misses: 1, a numpy float and a tiny positive gamma are accepted."""
+    assert FiniteMDP(_ONE, _ZERO, gamma).gamma == float(gamma)
+
+
+@pytest.mark.parametrize(
+    ("name", "P", "R"),
+    [
+        ("P", _ONE + 1j, _ZERO),
+        ("P", np.array([[["1"]]]), _ZERO),
+        ("P", np.ones((1, 1, 1), bool), _ZERO),
+        ("R", _ONE, np.array([[[None]]])),
+    ],
+)
+def test_finite_mdp_refuses_arrays_that_are_not_real(name, P, R):
+    """Complex, string, bool and object arrays are refused by name (no imaginary part dropped)."""
+    with pytest.raises(ValueError, match=f"^{name} must be an array of real numbers"):
+        FiniteMDP(P, R, 0.9)
+
+
+def test_finite_mdp_accepts_integer_arrays():
+    """Near miss: an integer P (or list of ints) is real and accepted."""
+    mdp = FiniteMDP([[[1]]], [[[0]]], 0.9)
+    assert mdp.P.dtype == float and mdp.P[0, 0, 0] == 1.0
+
+
+@pytest.mark.parametrize("terminal", [["no"], [1], [0.0]])
+def test_finite_mdp_refuses_a_terminal_mask_that_is_not_bool(terminal):
+    """terminal must be bools: 'no' (truthy) and 0/1 are refused, not converted."""
+    with pytest.raises(ValueError, match="terminal must be a mask of bools"):
+        FiniteMDP(_ONE, _ZERO, 0.9, terminal=terminal)
+
+
+def test_finite_mdp_accepts_a_bool_terminal_mask():
+    """Near miss: a list of bools and an np.bool_ array are accepted."""
+    assert FiniteMDP(_ONE, _ZERO, 0.9, terminal=[True]).terminal.tolist() == [True]
+    assert FiniteMDP(_ONE, _ZERO, 0.9, terminal=np.array([False])).terminal.tolist() == [False]
+
+
+class _FakeEnv:
+    """A toy-text-like env with a hand-made model."""
+
+    def __init__(self, n, P, n_actions=1, start=0):
+        import gymnasium
+
+        self.observation_space = gymnasium.spaces.Discrete(n, start=start)
+        self.action_space = gymnasium.spaces.Discrete(n_actions)
+        self.P = P
+
+
+_END = {0: [(1.0, 1, 0.0, True)]}
+
+
+@pytest.mark.parametrize(
+    ("entry", "match"),
+    [
+        ((1.0, -1, 0.0, False), "state 0, action 0.*next state must be an integer in 0..1; got -1"),
+        ((1.0, 0.7, 0.0, False), "state 0, action 0.*next state .* got 0.7"),
+        ((1.0, 2, 0.0, False), "state 0, action 0.*next state .* got 2"),
+        ((1.0, True, 0.0, False), "state 0, action 0.*next state .* got True"),
+        ((1.0, 1, 0.0, "False"), "state 0, action 0.*terminated must be True or False"),
+        ((1.0, 1, 0.0, 0), "state 0, action 0.*terminated must be True or False"),
+        ((1.0, 1, None, True), "state 0, action 0.*p and r must be real numbers"),
+        ((1.0, 1, float("inf"), True), "state 0, action 0.*r must be a finite"),
+        (("1", 1, 0.0, True), "state 0, action 0.*p and r must be real numbers"),
+        ((1.0, 1, 0.0), r"state 0, action 0.*must be \(p, s', r, terminated\)"),
+    ],
+)
+def test_from_gymnasium_refuses_a_bad_model_entry(entry, match):
+    """Each bad entry of env.P is refused naming its state and action, never routed elsewhere."""
+    env = _FakeEnv(2, {0: {0: [entry]}, 1: _END})
+    with pytest.raises(ValueError, match=match):
+        FiniteMDP.from_gymnasium(env, 0.9)
+
+
+def test_from_gymnasium_accepts_numpy_next_states_and_int_rewards():
+    """Near miss: np.int64 s' (CliffWalking's), an int reward and np.bool_ are accepted."""
+    env = _FakeEnv(2, {0: {0: [(1.0, np.int64(1), -1, np.False_)]}, 1: _END})
+    mdp = FiniteMDP.from_gymnasium(env, 0.9)
+    assert mdp.P[0, 0, 1] == 1.0 and mdp.R[0, 0, 1] == -1.0
+
+
+def test_from_gymnasium_refuses_missing_states_and_actions():
+    """A state or an action missing from env.P is named, not a KeyError."""
+    with pytest.raises(ValueError, match="no transitions for state 1"):
+        FiniteMDP.from_gymnasium(_FakeEnv(2, {0: {0: [(1.0, 1, 0.0, True)]}}), 0.9)
+    with pytest.raises(ValueError, match="no transitions for state 0, action 1"):
+        FiniteMDP.from_gymnasium(_FakeEnv(1, {0: {0: [(1.0, 0, 0.0, True)]}}, n_actions=2), 0.9)
+
+
+def test_from_gymnasium_refuses_a_space_not_starting_at_zero():
+    """Discrete(start=1) would shift every state: refused; start=0 is accepted."""
+    model = {1: {0: [(1.0, 1, 0.0, True)]}}
+    with pytest.raises(ValueError, match="observation_space must be a Discrete space starting"):
+        FiniteMDP.from_gymnasium(_FakeEnv(1, model, start=1), 0.9)
+    ok = {0: {0: [(1.0, 0, 0.0, True)]}}
+    assert FiniteMDP.from_gymnasium(_FakeEnv(1, ok, start=0), 0.9).n_states == 2
+
+
+@pytest.mark.parametrize("gamma", [None, "0.9", True, 0.0])
+def test_from_gymnasium_refuses_a_bad_gamma_first(gamma):
+    """gamma is checked at from_gymnasium's door, before the model is read."""
+    with pytest.raises(ValueError, match="gamma"):
+        FiniteMDP.from_gymnasium(_FakeEnv(1, {}), gamma)
+
+
+def test_from_gymnasium_caps_the_model_size_before_allocating():
+    """Above MAX_MODEL_ENTRIES the model is refused (saying the cap); just inside it builds."""
+    from priorlab.mdp.model import MAX_MODEL_ENTRIES
+
+    class Lazy(dict):
+        """A model that must never be read."""
+
+        def get(self, key, default=None):
+            raise AssertionError("the model was read before the size check")
+
+    # (n + 1)^2 * 1 > cap for n = 3163 (3164^2 = 10,010,896); n = 3161 gives 3162^2 < cap.
+    with pytest.raises(ValueError, match="too large.*MAX_MODEL_ENTRIES = 10,000,000"):
+        FiniteMDP.from_gymnasium(_FakeEnv(3163, Lazy()), 0.9)
+    assert 3162**2 <= MAX_MODEL_ENTRIES < 3164**2
+    n = 3161
+    big = {s: {0: [(1.0, s, 0.0, True)]} for s in range(n)}
+    assert FiniteMDP.from_gymnasium(_FakeEnv(n, big), 0.9).n_states == n + 1
+
+
+def test_taxi_and_frozenlake_8x8_are_well_inside_the_cap():
+    """The toy-text models we use stay far below MAX_MODEL_ENTRIES and build unchanged."""
+    import gymnasium
+
+    from priorlab.mdp.model import MAX_MODEL_ENTRIES
+
+    taxi = FiniteMDP.from_gymnasium(gymnasium.make("Taxi-v4"), 0.99)
+    assert taxi.P.size * 5 < MAX_MODEL_ENTRIES
+    lake = FiniteMDP.from_gymnasium(gymnasium.make("FrozenLake-v1", map_name="8x8"), 0.99)
+    assert lake.n_states == 65
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"tol": 0}, r"tol must lie in \(0, inf\)"),
+        ({"tol": -1}, r"tol must lie in \(0, inf\)"),
+        ({"tol": float("nan")}, "tol must be a finite"),
+        ({"tol": float("inf")}, "tol must be a finite"),
+        ({"tol": None}, "tol must be a real number"),
+        ({"tol": True}, "tol must be a real number"),
+        ({"max_iterations": 0}, "max_iterations must be an integer >= 1"),
+        ({"max_iterations": None}, "max_iterations must be an integer >= 1"),
+        ({"max_iterations": "5"}, "max_iterations must be an integer >= 1"),
+        ({"max_iterations": 2.5}, "max_iterations must be an integer >= 1"),
+    ],
+)
+def test_value_iteration_and_evaluation_refuse_bad_stopping_rules(kwargs, match):
+    """tol finite > 0 and max_iterations an integer >= 1, refused before any sweep."""
+    mdp = three_state_mdp()
+    with pytest.raises(ValueError, match=match):
+        value_iteration(mdp, **kwargs)
+    for method in ("exact", "iterative"):
+        with pytest.raises(ValueError, match=match):
+            evaluate_policy(mdp, np.zeros(3, int), method=method, **kwargs)
+
+
+def test_stopping_rules_just_inside_are_accepted():
+    """Near misses: a tiny tol, max_iterations as np.int64 and 1 are accepted."""
+    mdp = three_state_mdp()
+    vi = value_iteration(mdp, tol=np.float64(1e-12), max_iterations=np.int64(100_000))
+    assert vi.iterations >= 1
+    with pytest.raises(ValueError, match="did not converge in 1 sweeps"):
+        value_iteration(mdp, max_iterations=1)
+    v = evaluate_policy(mdp, vi.policy, method="iterative", tol=1e-10)
+    assert np.allclose(v, vi.v, atol=1e-8)
+
+
+@pytest.mark.parametrize("max_iterations", [0, None, True, 1.0])
+def test_policy_iteration_refuses_a_bad_max_iterations(max_iterations):
+    """policy_iteration's step limit must be an integer >= 1; 1 is accepted (may not stabilise)."""
+    with pytest.raises(ValueError, match="max_iterations must be an integer >= 1"):
+        policy_iteration(three_state_mdp(), max_iterations=max_iterations)
+
+
+def test_evaluate_policy_refuses_a_bool_policy_as_policy_iteration_does():
+    """A bool policy is not action 1: refused by evaluate_policy as by policy_iteration."""
+    mdp = three_state_mdp()
+    with pytest.raises(ValueError, match="policy must hold integer actions"):
+        evaluate_policy(mdp, np.ones(3, bool))
+    with pytest.raises(ValueError, match="policy must hold integer actions"):
+        evaluate_policy(mdp, np.ones((3, 2), bool))
+    with pytest.raises(ValueError, match="initial_policy"):
+        policy_iteration(mdp, initial_policy=np.ones(3, bool))
+    assert np.all(np.isfinite(evaluate_policy(mdp, np.ones(3, int))))

@@ -21,10 +21,11 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from priorlab.checks import is_integer
+from priorlab.checks import check_integer, is_integer
 from priorlab.envs.gridworld_maps import (
     MAX_MAP_BYTES,
     MAX_MAP_CELLS,
+    check_map_path,
     homing_map_text,
     map_path,
     parse_map,
@@ -49,6 +50,7 @@ __all__ = [
     "read_map_file",
     "MAX_MAP_BYTES",
     "MAX_MAP_CELLS",
+    "MAX_RENDER_CELL",
 ]
 
 #: The eight orientations of Fig. 12, clockwise from North: orientation ``o`` is ORIENTATIONS[o].
@@ -58,6 +60,11 @@ ACTIONS = ("FWD", "CW", "CCW")
 FWD, CW, CCW = 0, 1, 2
 #: ``(dx, dy)`` of one FWD step for each orientation (``y`` grows South).
 HEADINGS = ((0, -1), (1, -1), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1))
+
+#: The most pixels a side of one cell :meth:`GridWorld.render_rgb` draws: a map at
+#: ``MAX_MAP_CELLS`` (158 x 158) is then a 5056 x 5056 image of about 77 MB; a larger cell only
+#: costs memory (``cell = 20000`` asked for 22 GiB), and 12 (the default) is plenty on screen.
+MAX_RENDER_CELL = 32
 
 _ARROWS = ("↑", "↗", "→", "↘", "↓", "↙", "←", "↖")
 
@@ -124,15 +131,17 @@ class GridWorld(gymnasium.Env):
     Args:
         map_text: The map (``#`` obstacle, ``.`` free, ``S``, ``G``); default the 10x10 world.
         start_orientation: Name (``"N"``, ...) or index 0..7 of the orientation at S.
-        diagonal_past_corners: See above.
-        max_episode_steps: Truncation length, or ``None``.
+        diagonal_past_corners: See above; a bool (``"no"`` is refused, not taken as True).
+        max_episode_steps: Truncation length, an integer >= 1, or ``None``.
         render_mode: ``None``, ``"ansi"`` or ``"rgb_array"``.
         map_name: Name of a map in ``data/maps/`` (e.g. ``"gridworld-25x25"``), used when
             ``map_text`` is not given.
 
     Raises:
         ValueError: For a bad map (saying where; one of more than ``MAX_MAP_CELLS`` cells is
-            refused before anything is built), orientation, step cap or render mode.
+            refused before anything is built), orientation, ``diagonal_past_corners`` that is
+            not a bool, step cap that is not an integer >= 1 or ``None`` (a bool, a float
+            such as 2.7 or inf, a string), or render mode.
     """
 
     metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 8}
@@ -157,8 +166,18 @@ class GridWorld(gymnasium.Env):
         self.map_text = map_text.removeprefix("\ufeff")
         self.height, self.width = self.blocked.shape
         self.start_orientation = _orientation_index(start_orientation)
+        if not isinstance(diagonal_past_corners, bool | np.bool_):
+            raise ValueError(
+                f"diagonal_past_corners must be True or False; got {diagonal_past_corners!r} "
+                f"({type(diagonal_past_corners).__name__})"
+            )
         self.diagonal_past_corners = bool(diagonal_past_corners)
-        if max_episode_steps is not None and int(max_episode_steps) < 1:
+        if max_episode_steps is not None and not is_integer(max_episode_steps):
+            raise ValueError(
+                f"max_episode_steps must be an integer >= 1 or None; got {max_episode_steps!r} "
+                f"({type(max_episode_steps).__name__})"
+            )
+        if max_episode_steps is not None and max_episode_steps < 1:
             raise ValueError(f"max_episode_steps must be >= 1 or None; got {max_episode_steps}")
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
         if render_mode not in (None, *self.metadata["render_modes"]):
@@ -199,10 +218,11 @@ class GridWorld(gymnasium.Env):
         (``MAX_MAP_CELLS`` included).
 
         Raises:
-            ValueError: Naming the file, if it does not exist, is not a readable regular file,
-                is too large, is not UTF-8, or is not a valid map.
+            ValueError: If ``path`` is not a path (``None``, a number, bytes) or is empty;
+                naming the file, if it does not exist, is not a readable regular file, is too
+                large, is not UTF-8, or is not a valid map.
         """
-        path = Path(path)
+        path = check_map_path(path)
         text = read_map_file(path)
         try:
             return cls(map_text=text, **kwargs)
@@ -224,9 +244,17 @@ class GridWorld(gymnasium.Env):
         """State index of cell ``(x, y)`` facing orientation ``o``."""
         return (int(y) * self.width + int(x)) * 8 + int(o)
 
+    def _check_state(self, name: str, s: object) -> int:
+        """``s`` as an ``int`` if it is a state index ``0..n_states-1`` (never -1 for the last)."""
+        return check_integer(name, s, 0, self.n_states)
+
     def decode(self, s: int) -> tuple[int, int, int]:
-        """``(x, y, o)`` of state index ``s``."""
-        cell, o = divmod(int(s), 8)
+        """``(x, y, o)`` of state index ``s``.
+
+        Raises:
+            ValueError: If ``s`` is not an integer in ``0..n_states-1``.
+        """
+        cell, o = divmod(self._check_state("s", s), 8)
         y, x = divmod(cell, self.width)
         return x, y, o
 
@@ -331,11 +359,15 @@ class GridWorld(gymnasium.Env):
 
         ``steps_from(s)`` shows how far apart neighbouring *cells* can be as *states*: the cell
         behind the agent is five actions away (four turns, then FWD).
+
+        Raises:
+            ValueError: If ``state`` is not an integer in ``0..n_states-1``.
         """
+        state = self._check_state("state", state)
         m = self.model
         dist = np.full(m.n_states, -1, dtype=np.int64)
-        dist[int(state)] = 0
-        todo = deque([int(state)])
+        dist[state] = 0
+        todo = deque([state])
         while todo:
             s = todo.popleft()
             for a in range(3):
@@ -392,7 +424,13 @@ class GridWorld(gymnasium.Env):
         return None
 
     def render_text(self, state: int | None = None) -> str:
-        """The map as text with the agent drawn as an arrow at ``state`` (if given)."""
+        """The map as text with the agent drawn as an arrow at ``state`` (if given).
+
+        Raises:
+            ValueError: If ``state`` is not ``None`` or an integer in ``0..n_states-1``.
+        """
+        if state is not None:
+            state = self._check_state("state", state)
         rows = [["#" if b else "." for b in row] for row in self.blocked]
         rows[self.start_cell[1]][self.start_cell[0]] = "S"
         rows[self.goal_cell[1]][self.goal_cell[0]] = "G"
@@ -402,7 +440,16 @@ class GridWorld(gymnasium.Env):
         return "\n".join("".join(r) for r in rows) + "\n"
 
     def render_rgb(self, state: int | None = None, cell: int = 12) -> np.ndarray:
-        """The map as an RGB image, ``cell`` pixels a cell, the agent a red wedge at ``state``."""
+        """The map as an RGB image, ``cell`` pixels a cell, the agent a red wedge at ``state``.
+
+        Raises:
+            ValueError: If ``state`` is not ``None`` or an integer in ``0..n_states-1``, or
+                ``cell`` is not an integer in ``1..MAX_RENDER_CELL`` (checked before the image
+                is allocated).
+        """
+        cell = check_integer("cell", cell, 1, MAX_RENDER_CELL + 1)
+        if state is not None:
+            self._check_state("state", state)
         colours = np.where(self.blocked[..., None], [[[90, 90, 90]]], [[[245, 245, 245]]])
         colours = colours.astype(np.uint8)
         colours[self.start_cell[1], self.start_cell[0]] = (120, 170, 240)

@@ -7,7 +7,9 @@ a map may draw its outer wall or leave it out.
 
 A UTF-8 byte-order mark at the very start of the text is ignored (some editors write one); a
 tab, or a byte-order mark anywhere else, is refused with its row and column, since a map has
-exactly one character per cell.
+exactly one character per cell. Rows end at a newline (LF, CRLF or CR) only: a form feed, a
+vertical tab, NEL, U+2028 or another character Python counts as a line break is refused
+inside a row, with its row and column, never taken for the end of one.
 
 The paper's maps are in ``data/maps/`` (:func:`map_path`); the homing world of a map (Fig. 13)
 is the map with its interior obstacles cleared (:func:`homing_map_text`). A map file is read by
@@ -45,6 +47,7 @@ __all__ = [
     "homing_map_text",
     "map_path",
     "read_map_file",
+    "check_map_path",
 ]
 
 #: The most cells (width x height, the widest row counted) a map may have.
@@ -54,6 +57,19 @@ MAX_MAP_BYTES = 256 * 1024
 
 _MAP_CHARS = "#.SG"
 _BOM = "\ufeff"
+#: Characters refused inside a row, each with its name: a tab and the characters other than
+#: LF and CR that :meth:`str.splitlines` would take for a line end.
+_SPACING = {
+    "\t": "a tab",
+    "\x0b": "a vertical tab (U+000B)",
+    "\x0c": "a form feed (U+000C)",
+    "\x1c": "a file separator (U+001C)",
+    "\x1d": "a group separator (U+001D)",
+    "\x1e": "a record separator (U+001E)",
+    "\x85": "a next-line character NEL (U+0085)",
+    "\u2028": "a line separator (U+2028)",
+    "\u2029": "a paragraph separator (U+2029)",
+}
 
 
 def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
@@ -71,8 +87,9 @@ def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
 
     Raises:
         ValueError: For a map of more than :data:`MAX_MAP_CELLS` cells; naming the row and
-            column of a tab, a byte-order mark or an unknown character, the first row whose
-            length differs, or a missing or repeated ``S`` or ``G``.
+            column of a tab, a form feed, a vertical tab, NEL, U+2028 (or another line-break
+            character other than LF and CR), a byte-order mark or an unknown character, the
+            first row whose length differs, or a missing or repeated ``S`` or ``G``.
     """
     if not isinstance(text, str):
         raise ValueError(f"a map must be text; got {type(text).__name__}")
@@ -110,8 +127,13 @@ def parse_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
 
 
 def _map_lines(text: str) -> list[str]:
-    """The map's rows: a leading BOM, trailing spaces, leading/trailing blank lines removed."""
-    lines = [line.rstrip() for line in text.removeprefix(_BOM).splitlines()]
+    """The map's rows: a leading BOM, trailing spaces, leading/trailing blank lines removed.
+
+    Rows are split at LF, CRLF and CR only (not :meth:`str.splitlines`, which also splits at a
+    form feed or U+2028), so such a character stays in its row and is named there.
+    """
+    text = text.removeprefix(_BOM).replace("\r\n", "\n").replace("\r", "\n")
+    lines = [line.rstrip() for line in text.split("\n")]
     first = next((i for i, line in enumerate(lines) if line), len(lines))
     last = next((i for i in range(len(lines) - 1, -1, -1) if lines[i]), -1)
     return lines[first : last + 1]
@@ -130,13 +152,19 @@ def _check_size(lines: list[str]) -> None:
 
 
 def _check_no_tab_or_bom(line: str, y: int) -> None:
-    """Refuse a tab or a byte-order mark in row ``y``, naming its column."""
-    tab, bom = line.find("\t"), line.find(_BOM)
-    if tab >= 0:
-        raise ValueError(
-            f"row {y}, column {tab}: a tab; maps use one character per cell "
-            "('#', '.', 'S' or 'G'), so write every cell out instead of a tab"
-        )
+    """Refuse a tab, a line-break character or a byte-order mark in row ``y``, naming its column."""
+    for x, ch in enumerate(line):
+        if ch in _SPACING:
+            what = _SPACING[ch]
+            if ch == "\t":
+                advice = "write every cell out instead of a tab"
+            else:
+                advice = "end a row with a newline only"
+            raise ValueError(
+                f"row {y}, column {x}: {what}; maps use one character per cell "
+                f"('#', '.', 'S' or 'G'), so {advice}"
+            )
+    bom = line.find(_BOM)
     if bom >= 0:
         raise ValueError(
             f"row {y}, column {bom}: a byte-order mark (U+FEFF); it is allowed only as the "
@@ -159,10 +187,11 @@ def read_map_file(path: str | Path) -> str:
         The file's text.
 
     Raises:
-        ValueError: Naming the file, if it does not exist, is not a readable regular file, is
-            larger than :data:`MAX_MAP_BYTES`, or is not UTF-8 text.
+        ValueError: If ``path`` is not a path (``None``, a number, bytes) or is empty; naming
+            the file, if it does not exist, is not a readable regular file, is larger than
+            :data:`MAX_MAP_BYTES`, or is not UTF-8 text.
     """
-    path = Path(path)
+    path = check_map_path(path)
     problem = input_problem(path)
     if problem == "no such file":
         raise ValueError(f"map file {path} does not exist")
@@ -185,6 +214,27 @@ def read_map_file(path: str | Path) -> str:
             f"map file {path} is not UTF-8 text (byte {exc.start} is {data[exc.start]:#04x})"
         ) from exc
     return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def check_map_path(path: object) -> Path:
+    """``path`` as a :class:`~pathlib.Path`, if it is a non-empty text path.
+
+    ``Path("")`` is the current folder, so an empty path would be reported as "a folder".
+
+    Raises:
+        ValueError: If ``path`` is not a ``str`` or ``os.PathLike`` of text (``None``, a number
+            and bytes are refused) or is empty.
+    """
+    if not isinstance(path, str | os.PathLike):
+        raise ValueError(
+            f"path must be a path (str or os.PathLike); got {path!r} ({type(path).__name__})"
+        )
+    text = os.fspath(path)
+    if not isinstance(text, str):
+        raise ValueError(f"path must be a text path, not bytes; got {path!r}")
+    if not text:
+        raise ValueError("path is empty; give the map file's path")
+    return Path(text)
 
 
 def _too_big(path: Path, size: int) -> str:

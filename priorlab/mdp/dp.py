@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from priorlab.checks import check_integer, check_real
 from priorlab.mdp.model import FiniteMDP
 
 __all__ = [
@@ -29,6 +30,21 @@ __all__ = [
 ]
 
 _ATOL = 1e-9
+
+
+def _check_stopping(tol: object, max_iterations: object) -> tuple[float, int]:
+    """``tol`` (finite, > 0) and ``max_iterations`` (an integer >= 1), checked before a sweep.
+
+    A ``tol`` of 0, below 0 or NaN can never be met: every sweep would run, then "did not
+    converge" (minutes on Taxi).
+
+    Raises:
+        ValueError: Naming the argument that is not a number of its kind or is out of range.
+    """
+    return (
+        check_real("tol", tol, 0.0, low_open=True),
+        check_integer("max_iterations", max_iterations, low=1),
+    )
 
 
 @dataclass(frozen=True)
@@ -78,10 +94,15 @@ def policy_matrix(mdp: FiniteMDP, policy: np.ndarray) -> np.ndarray:
         The ``(S, A)`` matrix of ``pi(a|s)``.
 
     Raises:
-        ValueError: If the shape is wrong, an action is out of range, or a row is not a
+        ValueError: If the policy is not numeric (a bool array is refused: ``True`` is not
+            action 1), the shape is wrong, an action is out of range, or a row is not a
             distribution.
     """
     pol = np.asarray(policy)
+    if pol.dtype.kind not in "iuf":
+        raise ValueError(
+            f"policy must hold integer actions or real probabilities; got dtype {pol.dtype}"
+        )
     S, A = mdp.n_states, mdp.n_actions
     if pol.shape == (S,):
         if not np.issubdtype(pol.dtype, np.integer):
@@ -211,8 +232,8 @@ def evaluate_policy(
         mdp: The MDP.
         policy: A deterministic ``(S,)`` or stochastic ``(S, A)`` policy.
         method: ``"exact"`` or ``"iterative"``.
-        tol: Stopping tolerance of the iterative method.
-        max_iterations: Sweep limit of the iterative method.
+        tol: Stopping tolerance of the iterative method, finite and > 0.
+        max_iterations: Sweep limit of the iterative method, an integer >= 1.
         start_states: Evaluate only the states reachable from these (default: all states).
 
     Returns:
@@ -220,12 +241,15 @@ def evaluate_policy(
         :func:`q_from_v` for ``Q^pi``.
 
     Raises:
-        ValueError: If the method is unknown, the policy or a start state is malformed, the
-            values are not defined (``gamma = 1`` and the policy never ends from some state:
-            the message names them), or iteration does not converge.
+        ValueError: If the method is unknown, ``tol`` or ``max_iterations`` is not a number of
+            its kind in range (checked for either method), the policy (a bool array included)
+            or a start state is malformed, the values are not defined (``gamma = 1`` and the
+            policy never ends from some state: the message names them), or iteration does not
+            converge.
     """
     if method not in ("exact", "iterative"):
         raise ValueError(f"method must be 'exact' or 'iterative'; got {method!r}")
+    tol, max_iterations = _check_stopping(tol, max_iterations)
     P_pi, r_pi = policy_chain(mdp, policy)
     S = mdp.n_states
     if start_states is None:
@@ -300,15 +324,18 @@ def value_iteration(mdp: FiniteMDP, tol: float = 1e-12, max_iterations: int = 10
 
     Args:
         mdp: The MDP.
-        tol: Stop when no value changes by more than this.
-        max_iterations: Sweep limit.
+        tol: Stop when no value changes by more than this; finite and > 0.
+        max_iterations: Sweep limit, an integer >= 1.
 
     Returns:
         ``V*``, ``Q*``, a greedy ``pi*`` and the number of sweeps.
 
     Raises:
-        ValueError: If it does not converge within ``max_iterations`` sweeps.
+        ValueError: If ``tol`` or ``max_iterations`` is not a number of its kind in range
+            (checked before the first sweep), or it does not converge within
+            ``max_iterations`` sweeps.
     """
+    tol, max_iterations = _check_stopping(tol, max_iterations)
     v = np.zeros(mdp.n_states)
     for sweep in range(1, max_iterations + 1):
         q = q_from_v(mdp, v)
@@ -334,17 +361,19 @@ def policy_iteration(
 
     Args:
         mdp: The MDP.
-        max_iterations: Improvement-step limit.
+        max_iterations: Improvement-step limit, an integer >= 1.
         initial_policy: Deterministic starting policy, one action per state, shape ``(S,)``.
 
     Returns:
         ``V*``, ``Q*``, ``pi*`` and the number of improvement steps.
 
     Raises:
-        ValueError: If ``initial_policy`` is malformed, the starting policy has undefined values
+        ValueError: If ``max_iterations`` is not an integer >= 1, ``initial_policy`` is
+            malformed, the starting policy has undefined values
             (``gamma = 1`` without an end), or the policy is not stable within
             ``max_iterations`` steps.
     """
+    max_iterations = check_integer("max_iterations", max_iterations, low=1)
     if initial_policy is None:
         policy = np.zeros(mdp.n_states, dtype=int)
     else:

@@ -7,7 +7,90 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FiniteMDP"]
+from priorlab.checks import check_integer, check_real, is_integer, is_real
+
+__all__ = ["FiniteMDP", "MAX_MODEL_ENTRIES"]
+
+#: The largest model :meth:`FiniteMDP.from_gymnasium` builds, in entries ``S * A * S`` of one
+#: dense array (``S`` counting the added end state). ``P`` and ``R`` are dense float arrays and
+#: the build holds about four of them at once (80 MB each at the cap), and every DP sweep
+#: touches each entry; Taxi (501 * 6 * 501, about 1.5 million) and FrozenLake 8x8
+#: (65 * 4 * 65) are far below it. A larger env needs a sparse model, not this one.
+MAX_MODEL_ENTRIES = 10_000_000
+
+
+def _real_array(name: str, value: object) -> np.ndarray:
+    """``value`` as a float array, refusing bools, complex numbers, strings and objects."""
+    array = np.asarray(value)
+    if array.dtype.kind not in "iuf":
+        raise ValueError(
+            f"{name} must be an array of real numbers; got dtype {array.dtype} "
+            "(bools, complex numbers, strings and objects are refused, not converted)"
+        )
+    return array.astype(float)
+
+
+def _discrete_size(env: Any, space_name: str) -> int | None:
+    """The ``n`` of ``env.<space_name>`` if it is a discrete space starting at 0, else ``None``.
+
+    Raises:
+        ValueError: If the space is discrete but does not start at 0 (its first state would
+            be read as index 0 of the arrays, every state shifted) or its ``n`` is not an
+            integer >= 1.
+    """
+    space = getattr(env, space_name, None)
+    n = getattr(space, "n", None)
+    if n is None:
+        return None
+    start = getattr(space, "start", 0)
+    if not is_integer(start) or start != 0:
+        raise ValueError(
+            f"env.{space_name} must be a Discrete space starting at 0 (the model's indices are "
+            f"its states); got start={start!r}"
+        )
+    return check_integer(f"env.{space_name}.n", n, low=1)
+
+
+def _transitions(model: dict, s: int, a: int, n: int) -> list[tuple[float, int, float, bool]]:
+    """The checked entries ``(p, s', r, terminated)`` of ``model[s][a]`` (states in ``0..n-1``).
+
+    Raises:
+        ValueError: Naming the state, the action and the entry, if ``s`` or ``a`` is missing
+            from the model, or an entry is not ``(p, s', r, terminated)`` with ``p`` and ``r``
+            finite real numbers, ``s'`` an integer in ``0..n-1`` and ``terminated`` a bool.
+    """
+    row = model.get(s)
+    if not isinstance(row, dict):
+        raise ValueError(
+            f"env's model has no transitions for state {s}: unwrapped.P[{s}] is {row!r}"
+        )
+    entries = row.get(a)
+    if not isinstance(entries, list | tuple):
+        raise ValueError(
+            f"env's model has no transitions for state {s}, action {a}: "
+            f"unwrapped.P[{s}][{a}] is {entries!r}"
+        )
+    checked = []
+    for i, entry in enumerate(entries):
+        where = f"state {s}, action {a}: unwrapped.P[{s}][{a}][{i}]"
+        if not isinstance(entry, tuple | list) or len(entry) != 4:
+            raise ValueError(f"{where} must be (p, s', r, terminated); got {entry!r}")
+        p, s_next, r, terminated = entry
+        if not is_real(p) or not is_real(r):
+            raise ValueError(f"{where}: p and r must be real numbers; got p={p!r}, r={r!r}")
+        p = check_real(f"{where}: p", p, 0.0)
+        r = check_real(f"{where}: r", r)
+        if not is_integer(s_next) or not 0 <= s_next < n:
+            raise ValueError(
+                f"{where}: next state must be an integer in 0..{n - 1}; got {s_next!r}"
+            )
+        if not isinstance(terminated, bool | np.bool_):
+            raise ValueError(
+                f"{where}: terminated must be True or False; got {terminated!r} "
+                f"({type(terminated).__name__})"
+            )
+        checked.append((p, int(s_next), r, bool(terminated)))
+    return checked
 
 
 @dataclass(frozen=True)
@@ -25,9 +108,11 @@ class FiniteMDP:
         action_names: Optional display names, one per action.
 
     Raises:
-        ValueError: If a shape is wrong, a probability is negative or not finite, a row of ``P``
-            does not sum to 1, a reward is not finite, ``gamma`` is outside ``(0, 1]``, or a
-            terminal state is not absorbing with zero reward.
+        ValueError: If ``P`` or ``R`` does not hold real numbers (bools, complex numbers and
+            strings are refused), a shape is wrong, a probability is negative or not finite, a
+            row of ``P`` does not sum to 1, a reward is not finite, ``gamma`` is not a real
+            number in ``(0, 1]``, ``terminal`` is not a mask of bools, or a terminal state is
+            not absorbing with zero reward.
     """
 
     P: np.ndarray
@@ -38,8 +123,9 @@ class FiniteMDP:
     action_names: tuple[str, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        P = np.asarray(self.P, dtype=float)
-        R = np.asarray(self.R, dtype=float)
+        gamma = check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
+        P = _real_array("P", self.P)
+        R = _real_array("R", self.R)
         if P.ndim != 3 or P.shape[0] != P.shape[2] or P.shape[0] == 0 or P.shape[1] == 0:
             raise ValueError(f"P must have shape (S, A, S) with S, A >= 1; got shape {P.shape}")
         if R.shape != P.shape:
@@ -57,14 +143,16 @@ class FiniteMDP:
         if not np.all(np.isfinite(R)):
             s, a, s2 = np.argwhere(~np.isfinite(R))[0]
             raise ValueError(f"R[{s}, {a}, {s2}] = {R[s, a, s2]} is not finite")
-        gamma = float(self.gamma)
-        if not (0.0 < gamma <= 1.0):
-            raise ValueError(f"gamma must lie in (0, 1]; got {self.gamma}")
         n_states, n_actions = P.shape[:2]
         if self.terminal is None:
             terminal = np.zeros(n_states, dtype=bool)
         else:
-            terminal = np.asarray(self.terminal, dtype=bool)
+            terminal = np.asarray(self.terminal)
+            if terminal.dtype.kind != "b":
+                raise ValueError(
+                    f"terminal must be a mask of bools (True, False); got dtype {terminal.dtype}"
+                )
+            terminal = terminal.copy()
             if terminal.shape != (n_states,):
                 raise ValueError(
                     f"terminal must have shape ({n_states},); got {np.shape(self.terminal)}"
@@ -110,24 +198,38 @@ class FiniteMDP:
             The MDP, ``n + 1`` states; ``state_names`` are ``"0" .. "n-1"`` and ``"end"``.
 
         Raises:
-            ValueError: If the env has no tabular model or its spaces are not discrete.
+            ValueError: If ``gamma`` is not a real number in ``(0, 1]``; if the env has no
+                tabular model, its spaces are not discrete or do not start at 0, or the model
+                would hold more than :data:`MAX_MODEL_ENTRIES` entries ``S * A * S`` (checked
+                before anything is allocated); or, naming the state and action, if a state or
+                action is missing from the model or an entry is not ``(p, s', r, terminated)``
+                with finite real ``p >= 0`` and ``r``, ``s'`` an integer in ``0..n-1`` and
+                ``terminated`` a bool.
         """
+        check_real("gamma", gamma, 0.0, 1.0, low_open=True)
         inner = getattr(env, "unwrapped", env)
         model = getattr(inner, "P", None)
-        n = getattr(getattr(env, "observation_space", None), "n", None)
-        n_actions = getattr(getattr(env, "action_space", None), "n", None)
+        n = _discrete_size(env, "observation_space")
+        n_actions = _discrete_size(env, "action_space")
         if not isinstance(model, dict) or n is None or n_actions is None:
             raise ValueError(
                 "env must have discrete observation and action spaces and a tabular model "
                 f"unwrapped.P[s][a] = [(p, s', r, terminated), ...]; got {type(inner).__name__}"
             )
-        n, n_actions = int(n), int(n_actions)
+        entries = (n + 1) * n_actions * (n + 1)
+        if entries > MAX_MODEL_ENTRIES:
+            raise ValueError(
+                f"env's model is too large: {n + 1} states x {n_actions} actions x {n + 1} "
+                f"states = {entries:,} entries, above MAX_MODEL_ENTRIES = {MAX_MODEL_ENTRIES:,} "
+                "(P and R are dense float arrays, several held at once, and every DP sweep "
+                "touches each entry)"
+            )
         P = np.zeros((n + 1, n_actions, n + 1))
         pr = np.zeros((n + 1, n_actions, n + 1))  # sum of p * r, divided by P below
         P[n, :, n] = 1.0
         for s in range(n):
             for a in range(n_actions):
-                for p, s_next, r, terminated in model[s][a]:
+                for p, s_next, r, terminated in _transitions(model, s, a, n):
                     target = n if terminated else int(s_next)
                     P[s, a, target] += p
                     pr[s, a, target] += p * r

@@ -16,7 +16,7 @@ import pandas as pd
 
 from priorlab.ecm.mixture import SELECTION_RULES, Mixture
 from priorlab.envs.finite import FiniteMDPEnv
-from priorlab.experiments.common import check_seed, spawn_generators
+from priorlab.experiments.common import MAX_RUNS, check_seed, spawn_generators
 from priorlab.experiments.mdp import kernel
 from priorlab.experiments.mdp.sweep import CONTROLLERS, QLearningConfig
 from priorlab.learners.tabular import QLearner
@@ -236,7 +236,8 @@ def run_controllers(
 
     Args:
         config: Learning parameters.
-        runs: Runs per controller.
+        runs: Runs per controller, 1 to :data:`~priorlab.experiments.common.MAX_RUNS` (as
+            ``priorlab reproduce --runs``).
         seed: Base seed, an integer >= 0 (each run its own ``SeedSequence`` child, shared
             across controllers). ``None`` is refused: it would draw fresh entropy, a different
             result every call.
@@ -248,11 +249,18 @@ def run_controllers(
 
     Raises:
         ValueError: If ``seed`` is not an integer >= 0
-            (:func:`~priorlab.experiments.common.check_seed`) or ``runs`` not one >= 1.
+            (:func:`~priorlab.experiments.common.check_seed`) or ``runs`` not one in
+            ``1..MAX_RUNS`` (checked before any generator is made).
     """
     seed, runs = check_seed(seed), check_seed(runs, "runs")
     if runs < 1:
         raise ValueError(f"runs must be >= 1; got {runs}")
+    if runs > MAX_RUNS:
+        raise ValueError(
+            f"runs must lie in 1..{MAX_RUNS} (each run makes its own generator and error curve "
+            f"for both controllers, all held in memory; {MAX_RUNS} is the cap of priorlab "
+            f"reproduce --runs); got {runs}"
+        )
     mdp = (mdp or three_state_mdp()).with_gamma(config.gamma)
     q_star = value_iteration(mdp).q
     frames = []

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from priorlab.checks import check_integer, check_real
+
 __all__ = ["NAME", "CONTROLLERS", "QLearningConfig", "RUNS"]
 
 #: The experiment's name: ``priorlab reproduce mdp`` writes ``OUT/mdp/``.
@@ -38,8 +40,10 @@ class QLearningConfig:
         q0: Initial ``Q`` values.
 
     Raises:
-        ValueError: If ``steps``, ``every`` or ``episode_steps`` is below 1, or ``epsilon``
-            lies outside ``[0, 1]``.
+        ValueError: Naming the field that is not a number of its kind (a finite real number,
+            or an integer where a count is meant; never a bool, a string or ``None``) or is out
+            of range: ``gamma`` and ``alpha`` in ``(0, 1]``, ``alpha_decay`` and ``epsilon`` in
+            ``[0, 1]``, ``steps``, ``every`` and ``episode_steps`` >= 1.
     """
 
     gamma: float = 0.9
@@ -52,7 +56,11 @@ class QLearningConfig:
     q0: float = 0.0
 
     def __post_init__(self) -> None:
-        if int(self.steps) < 1 or int(self.every) < 1 or int(self.episode_steps) < 1:
-            raise ValueError("steps, every and episode_steps must be >= 1")
-        if not 0.0 <= self.epsilon <= 1.0:
-            raise ValueError(f"epsilon must lie in [0, 1]; got {self.epsilon}")
+        """Check every field at construction, not mid-run (the values are kept as given)."""
+        check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
+        check_real("alpha", self.alpha, 0.0, 1.0, low_open=True)
+        check_real("alpha_decay", self.alpha_decay, 0.0, 1.0)
+        check_real("epsilon", self.epsilon, 0.0, 1.0)
+        check_real("q0", self.q0)
+        for name in ("steps", "every", "episode_steps"):
+            check_integer(name, getattr(self, name), low=1)

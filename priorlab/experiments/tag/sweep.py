@@ -16,10 +16,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
-from priorlab.checks import is_integer
+from priorlab.checks import check_integer, check_real, is_integer
 from priorlab.envs.tag import TagConfig
 from priorlab.paper import paper_facts
 
@@ -134,6 +133,12 @@ class LearningConfig:
             paper does not give it. Our choice: 25 steps, tuned after seeing results: the best of
             1, 5, 10, 25, 100 for the incremental Runners on the 4 tuning seeds; it has no
             effect on tabula rasa (no prior), so this tuning favours the incremental method.
+
+    Raises:
+        ValueError: Naming the field that is not a number of its kind (a finite real number,
+            or an integer for ``period``; never a bool, a string or ``None``) or is out of
+            range: ``alpha`` and ``gamma`` in ``(0, 1]``, ``epsilon`` in ``[0, 1]``,
+            ``period`` >= 1.
     """
 
     alpha: float = 0.2
@@ -143,16 +148,12 @@ class LearningConfig:
     period: int = 25
 
     def __post_init__(self) -> None:
-        if not 0.0 < self.alpha <= 1.0:
-            raise ValueError(f"alpha must lie in (0, 1]; got {self.alpha}")
-        if not 0.0 < self.gamma <= 1.0:
-            raise ValueError(f"gamma must lie in (0, 1]; got {self.gamma}")
-        if not 0.0 <= self.epsilon <= 1.0:
-            raise ValueError(f"epsilon must lie in [0, 1]; got {self.epsilon}")
-        if not math.isfinite(self.w0):
-            raise ValueError(f"w0 must be finite; got {self.w0}")
-        if not is_integer(self.period) or self.period < 1:
-            raise ValueError(f"period must be an integer >= 1; got {self.period!r}")
+        """Check every field: first its type, then its range (the values are kept as given)."""
+        check_real("alpha", self.alpha, 0.0, 1.0, low_open=True)
+        check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
+        check_real("epsilon", self.epsilon, 0.0, 1.0)
+        check_real("w0", self.w0)
+        check_integer("period", self.period, low=1)
 
 
 @dataclass(frozen=True)
@@ -173,6 +174,13 @@ class TagExperimentConfig:
         carry_weights: Whether a learner starts an increment from the previous increment's
             weights. Default ``False``: knowledge passes only through the multiplexor, as in
             Sec. 3.1-3.2 (the prior is a controller; its representation need not match).
+
+    Raises:
+        ValueError: Naming the field that is not of its kind (``game`` a :class:`TagConfig`,
+            ``learning`` a :class:`LearningConfig`, the curricula non-empty sequences of
+            :class:`Increment`, ``eval_games`` and ``seeds`` integers >= 1, ``eval_setup`` a
+            pair ``(1 or 2, bool)``, ``carry_weights`` a bool), or if the two methods do not
+            end on the evaluation game's Runners.
     """
 
     game: TagConfig = field(default_factory=TagConfig)
@@ -185,15 +193,38 @@ class TagExperimentConfig:
     carry_weights: bool = False
 
     def __post_init__(self) -> None:
+        """Check every field: first its type, then its range."""
+        for name, kind in (("game", TagConfig), ("learning", LearningConfig)):
+            value = getattr(self, name)
+            if not isinstance(value, kind):
+                raise ValueError(
+                    f"{name} must be a {kind.__name__}; got {value!r} ({type(value).__name__})"
+                )
         for name in ("curriculum", "baseline"):
-            incs = tuple(getattr(self, name))
+            value = getattr(self, name)
+            incs = tuple(value) if isinstance(value, tuple | list) else ()
             if not incs or not all(isinstance(i, Increment) for i in incs):
-                raise ValueError(f"{name} must be a non-empty sequence of Increment")
+                raise ValueError(f"{name} must be a non-empty sequence of Increment; got {value!r}")
             object.__setattr__(self, name, incs)
-        if isinstance(self.eval_games, bool) or int(self.eval_games) < 1:
-            raise ValueError(f"eval_games must be >= 1; got {self.eval_games!r}")
-        if isinstance(self.seeds, bool) or int(self.seeds) < 1:
-            raise ValueError(f"seeds must be >= 1; got {self.seeds!r}")
+        check_integer("eval_games", self.eval_games, low=1)
+        check_integer("seeds", self.seeds, low=1)
+        setup = self.eval_setup
+        if (
+            not isinstance(setup, tuple | list)
+            or len(setup) != 2
+            or not is_integer(setup[0])
+            or setup[0] not in (1, 2)
+            or not isinstance(setup[1], bool)
+        ):
+            raise ValueError(
+                f"eval_setup must be a pair (n_runners 1 or 2, defender True or False); "
+                f"got {setup!r}"
+            )
+        if not isinstance(self.carry_weights, bool):
+            raise ValueError(
+                f"carry_weights must be True or False; got {self.carry_weights!r} "
+                f"({type(self.carry_weights).__name__})"
+            )
         last = (self.curriculum[-1].n_runners, self.baseline[-1].n_runners)
         if last != (self.eval_setup[0], self.eval_setup[0]):
             raise ValueError(
