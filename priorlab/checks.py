@@ -11,7 +11,8 @@ deep inside a formula. The rule is the same everywhere:
   and a complex number are not.
 
 :func:`is_integer` and :func:`is_real` are the rule; :func:`check_integer` and
-:func:`check_real` add a range and the message. Modules with a message of their own (an action
+:func:`check_real` add a range and the message. :func:`check_path` is the same door for a file
+the user names (a map, a skill). Modules with a message of their own (an action
 and its names, a learning step and its cap) use the predicates with their own words.
 """
 
@@ -19,10 +20,12 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["is_integer", "is_real", "check_integer", "check_real"]
+__all__ = ["is_integer", "is_real", "check_integer", "check_real", "check_path"]
 
 
 def is_integer(value: object) -> bool:
@@ -135,3 +138,38 @@ def check_real(
         interval = f"{'(' if low_open or low is None else '['}{left}, {right}"
         raise ValueError(f"{name} must lie in {interval}; got {value}")
     return value
+
+
+def check_path(value: object, what: str) -> Path:
+    """``value`` as a :class:`~pathlib.Path`, if it is a non-empty text path.
+
+    ``Path("")`` is the current folder, so an empty path would otherwise be reported later as
+    "a folder".
+
+    Args:
+        value: The path given.
+        what: What it should name, for the message (``"a map file"``).
+
+    Returns:
+        ``Path(value)``.
+
+    Raises:
+        ValueError: If ``value`` is not a ``str`` or ``os.PathLike`` of text (``None``, a
+            number and bytes are refused), is empty, or holds a NUL character.
+
+    Example:
+        >>> check_path("maps/room.txt", "a map file").name
+        'room.txt'
+    """
+    if not isinstance(value, str | os.PathLike):
+        raise ValueError(
+            f"path must be a path (str or os.PathLike); got {value!r} ({type(value).__name__})"
+        )
+    text = os.fspath(value)
+    if not isinstance(text, str):
+        raise ValueError(f"path must be a text path (str), not bytes; got {value!r}")
+    if not text:
+        raise ValueError(f"path is empty; name {what}")
+    if "\0" in text:
+        raise ValueError(f"path {text!r} contains a NUL character")
+    return Path(text)

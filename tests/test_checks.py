@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from priorlab.checks import check_integer, check_real, is_integer, is_real
+from priorlab.checks import check_integer, check_path, check_real, is_integer, is_real
 
 INTEGERS = [0, 3, -2, 2**70, np.int64(3), np.int8(-1), np.uint8(7), np.uint64(2**63)]
 NOT_INTEGERS = [
@@ -121,3 +122,41 @@ def test_check_real_keeps_both_ends_of_a_closed_range() -> None:
     """The ends of a closed range are allowed; ``high`` is always included."""
     assert check_real("g", 0.0, 0.0, 1.0) == 0.0
     assert check_real("g", 1.0, 0.0, 1.0, low_open=True) == 1.0
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (None, r"path must be a path \(str or os.PathLike\); got None \(NoneType\)"),
+        (3, r"got 3 \(int\)"),
+        (b"maps/room.txt", r"got b'maps/room.txt' \(bytes\)"),
+        ("", "path is empty; name a map file"),
+        ("maps/\0room.txt", "contains a NUL character"),
+    ],
+)
+def test_check_path_refuses_what_names_no_file(value, message):
+    """None, numbers, bytes, the empty string ('' would be the current folder) and NULs."""
+    with pytest.raises(ValueError, match=message):
+        check_path(value, "a map file")
+
+
+def test_check_path_refuses_a_path_like_of_bytes():
+    """An os.PathLike whose path is bytes is refused (priorlab's messages and maps are text)."""
+
+    class Raw:
+        def __fspath__(self):
+            return b"maps/room.txt"
+
+    with pytest.raises(ValueError, match="not bytes"):
+        check_path(Raw(), "a map file")
+
+
+def test_check_path_accepts_text_paths():
+    """A str, a Path and any os.PathLike of text become a Path, unchanged."""
+
+    class Named:
+        def __fspath__(self):
+            return "maps/room.txt"
+
+    for value in ("maps/room.txt", Path("maps/room.txt"), Named()):
+        assert check_path(value, "a map file") == Path("maps/room.txt")

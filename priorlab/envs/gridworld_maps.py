@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
+from priorlab.checks import check_path
 from priorlab.io import input_problem
 from priorlab.paper import data_dir
 
@@ -217,24 +218,8 @@ def read_map_file(path: str | Path) -> str:
 
 
 def check_map_path(path: object) -> Path:
-    """``path`` as a :class:`~pathlib.Path`, if it is a non-empty text path.
-
-    ``Path("")`` is the current folder, so an empty path would be reported as "a folder".
-
-    Raises:
-        ValueError: If ``path`` is not a ``str`` or ``os.PathLike`` of text (``None``, a number
-            and bytes are refused) or is empty.
-    """
-    if not isinstance(path, str | os.PathLike):
-        raise ValueError(
-            f"path must be a path (str or os.PathLike); got {path!r} ({type(path).__name__})"
-        )
-    text = os.fspath(path)
-    if not isinstance(text, str):
-        raise ValueError(f"path must be a text path, not bytes; got {path!r}")
-    if not text:
-        raise ValueError("path is empty; give the map file's path")
-    return Path(text)
+    """``path`` as a :class:`~pathlib.Path` (:func:`priorlab.checks.check_path`, for a map file)."""
+    return check_path(path, "a map file")
 
 
 def _too_big(path: Path, size: int) -> str:

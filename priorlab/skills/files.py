@@ -35,6 +35,7 @@ from typing import IO, Any, NamedTuple
 
 import numpy as np
 
+from priorlab.checks import check_path
 from priorlab.io import atomic_write, input_problem
 
 __all__ = [
@@ -115,22 +116,6 @@ def _json_kind(value: Any) -> str:
     if value is None:
         return "null"
     return kinds.get(type(value), "a number")
-
-
-def _skill_path(path: Any) -> Path:
-    """``path`` as a :class:`~pathlib.Path`, refused unless it is a non-empty text path."""
-    if not isinstance(path, str | os.PathLike):
-        raise ValueError(
-            f"path must be a path (str or os.PathLike); got {path!r} ({type(path).__name__})"
-        )
-    text = os.fspath(path)
-    if not isinstance(text, str):
-        raise ValueError(f"path must be a text path (str), not bytes; got {path!r}")
-    if text == "":
-        raise ValueError("path is empty: name a skill file (.npz)")
-    if "\0" in text:
-        raise ValueError(f"path {text!r} contains a NUL character")
-    return Path(text)
 
 
 def _open_regular_file(path: Path) -> IO[bytes]:
@@ -371,7 +356,7 @@ def read_skill_file(path: str | Path) -> SkillFileContents:
             table, a header that is not a priorlab skill header, or a read the system refuses
             (a file of ``/proc`` cannot seek from its end).
     """
-    path = _skill_path(path)
+    path = check_path(path, "a skill file (.npz)")
     try:
         return _read_skill_file(path)
     except OSError as exc:
