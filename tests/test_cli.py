@@ -1,6 +1,8 @@
 """Tests of the priorlab command line: one-line errors with exit code 2, complete outputs."""
 
+import errno
 import json
+import os
 import subprocess
 import sys
 
@@ -201,6 +203,90 @@ def test_unwritable_outputs_are_refused_before_any_work(tmp_path, make, message)
     result = _run("reproduce", "mdp", "--out", str(out))
     _one_line_error(result, message)
     assert "mdp: starting" not in result.stderr
+
+
+def _fake_experiment(monkeypatch, reproduce):
+    """Make ``priorlab reproduce mdp`` call ``reproduce(out, options, progress)`` instead."""
+    import types
+
+    import priorlab.cli as cli
+
+    fake = types.SimpleNamespace(reproduce=reproduce)
+    monkeypatch.setattr(cli, "load_experiment", lambda name: fake)
+
+
+def _refused_in_process(args, capsys, message):
+    """``main(args)`` exits with code 2; its last line (after any progress) is the one error."""
+    with pytest.raises(SystemExit) as stop:
+        main(args)
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert "Traceback" not in err and err.count("priorlab: error: ") == 1, err
+    assert lines[-1].startswith("priorlab: error: ") and message in lines[-1], lines
+    return lines
+
+
+def test_a_read_only_output_folder_is_refused_before_any_work(tmp_path, monkeypatch, capsys):
+    """A folder on a read-only file system: one line naming it, and no experiment starts.
+
+    (The tests may run as root, which writes through a chmod, so the OS error of a read-only
+    mount is raised where the probe write meets it.)
+    """
+    import priorlab.io
+
+    started = []
+    _fake_experiment(monkeypatch, lambda out, options, progress: started.append(out))
+    out = tmp_path / "out"
+    out.mkdir()
+
+    def read_only(*args, dir=None, **kwargs):
+        raise OSError(errno.EROFS, os.strerror(errno.EROFS), dir)
+
+    monkeypatch.setattr(priorlab.io.tempfile, "mkstemp", read_only)
+    args = ["reproduce", "mdp", "--out", str(out)]
+    lines = _refused_in_process(args, capsys, f"cannot write {out}: Read-only file system")
+    assert len(lines) == 1 and started == []
+
+
+@pytest.mark.skipif(
+    not hasattr(os, "geteuid") or os.geteuid() == 0,
+    reason="root writes into a folder whatever its mode",
+)
+def test_a_folder_without_write_permission_is_refused(tmp_path):
+    """The same with a real chmod, where the tests do not run as root."""
+    out = tmp_path / "out"
+    out.mkdir()
+    out.chmod(0o555)
+    try:
+        result = _run("reproduce", "mdp", "--out", str(out))
+    finally:
+        out.chmod(0o755)
+    _one_line_error(result, f"cannot write {out}")
+    assert "mdp: starting" not in result.stderr
+
+
+def test_a_disk_that_fills_up_mid_run(tmp_path, monkeypatch, capsys):
+    """The disk fills while a result is written: one line, the old file kept, no temporary left."""
+    from priorlab.io import atomic_write
+
+    out = tmp_path / "out"
+    (out / "mdp").mkdir(parents=True)
+    summary = out / "mdp" / "summary.json"
+    summary.write_text('{"from": "the last complete run"}')
+
+    def full_disk(f):
+        f.write('{"from": "this run, cut sh')
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    _fake_experiment(monkeypatch, lambda out, options, progress: atomic_write(summary, full_disk))
+    _refused_in_process(
+        ["reproduce", "mdp", "--out", str(out)],
+        capsys,
+        f"cannot write {out}: No space left on device",
+    )
+    assert summary.read_text() == '{"from": "the last complete run"}'
+    assert sorted(p.name for p in (out / "mdp").iterdir()) == ["summary.json"]
 
 
 @pytest.mark.parametrize(
