@@ -112,3 +112,43 @@ def test_wheel_runs_reproduce_and_the_notebook_imports(installed, tmp_path):
     result = _run(venv, tmp_path, "-c", imports + "\nimport priorlab; print(priorlab.__file__)")
     assert result.returncode == 0, result.stderr
     assert Path(result.stdout.split()[-1]).is_relative_to(venv)
+
+
+def test_a_read_only_install_caches_compiled_code_in_the_users_folder(installed, tmp_path):
+    """A shared install whose package folder is read-only: the run caches in the user's folder.
+
+    Without ``NUMBA_CACHE_DIR`` numba would cache next to the package's sources (and fail there
+    with "no locator available" when they are read-only); priorlab's cache goes to
+    ``$XDG_CACHE_HOME/priorlab/numba`` and nothing is added to the package folder. (As root the
+    folder's mode does not stop a write, so the file listing before and after is what is checked.)
+    """
+    _, venv = installed
+    (package,) = venv.glob("lib/python*/site-packages/priorlab")
+
+    def files():  # byte-compiled .pyc files are Python's, made by pip at install time
+        return sorted(str(p) for p in package.rglob("*") if p.suffix != ".pyc")
+
+    before = files()
+    modes = {p: p.stat().st_mode for p in [package, *package.rglob("*")]}
+    for path in modes:
+        path.chmod(modes[path] & ~0o222)
+    env = dict(os.environ, PYTHONPATH=sysconfig.get_paths()["purelib"])
+    env.pop("NUMBA_CACHE_DIR", None)
+    env.update(XDG_CACHE_HOME=str(tmp_path / "xdg"), HOME=str(tmp_path / "home"))
+    try:
+        result = subprocess.run(
+            [str(venv / "bin" / "priorlab"), "reproduce", "mdp", "--runs", "1"]
+            + ["--out", str(tmp_path / "out")],
+            cwd=tmp_path,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+    finally:
+        for path, mode in modes.items():
+            path.chmod(mode)
+    assert result.returncode == 0, result.stderr
+    assert "not cached" not in result.stderr
+    assert files() == before
+    assert list((tmp_path / "xdg" / "priorlab" / "numba").rglob("*.nbi"))
