@@ -18,7 +18,7 @@ import gymnasium
 import numpy as np
 import pandas as pd
 
-from priorlab.checks import check_integer, check_real
+from priorlab.checks import check_discrete_space, check_integer, check_real
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.base import ECM
 from priorlab.ecm.mixture import Mixture
@@ -170,12 +170,6 @@ class AdaptiveECMAgent(ECMAgent):
         return self.ecm.select(rng, p, self.t, check=False)
 
 
-def _discrete_size(space: gymnasium.Space, what: str) -> int:
-    if not isinstance(space, gymnasium.spaces.Discrete):
-        raise ValueError(f"the environment's {what} space must be Discrete; got {space}")
-    return int(space.n)
-
-
 def run_episodes(
     env: gymnasium.Env,
     agent: ECMAgent,
@@ -211,8 +205,8 @@ def run_episodes(
         ValueError: If ``rng`` is not a ``np.random.Generator``, ``env`` not a Gymnasium
             environment, ``agent`` not an :class:`ECMAgent`, ``episodes`` or ``max_steps``
             not an integer >= 1 (a bool, a float, a string or ``None`` is refused), the spaces
-            are not discrete or do not match the learner; or, during the run, if an episode
-            has not ended after ``max_steps`` steps.
+            are not ``Discrete`` spaces starting at 0 or do not match the learner; or, during
+            the run, if an episode has not ended after ``max_steps`` steps.
     """
     check_rng(rng)
     if not isinstance(env, gymnasium.Env):
@@ -221,8 +215,8 @@ def run_episodes(
         raise ValueError(f"agent must be an ECMAgent; got {type(agent).__name__}")
     episodes = check_integer("episodes", episodes, low=1)
     max_steps = check_integer("max_steps", max_steps, low=1)
-    n_obs = _discrete_size(env.observation_space, "observation")
-    n_act = _discrete_size(env.action_space, "action")
+    n_obs = check_discrete_space(env.observation_space, "the environment's observation space")
+    n_act = check_discrete_space(env.action_space, "the environment's action space")
     if (n_obs, n_act) != (agent.learner.n_states, agent.learner.n_actions):
         raise ValueError(
             f"the learner is for {agent.learner.n_states} states x {agent.learner.n_actions} "

@@ -12,8 +12,10 @@ deep inside a formula. The rule is the same everywhere:
 
 :func:`is_integer` and :func:`is_real` are the rule; :func:`check_integer` and
 :func:`check_real` add a range and the message. :func:`check_path` is the same door for a file
-the user names (a map, a skill). Modules with a message of their own (an action
-and its names, a learning step and its cap) use the predicates with their own words.
+the user names (a map, a skill), :func:`check_real_array` for a table of numbers (a model, a
+skill's probabilities) and :func:`check_discrete_space` for the size of a Gymnasium ``Discrete``
+space whose elements are used as indices. Modules with a message of their own (an action and
+its names, a learning step and its cap) use the predicates with their own words.
 """
 
 from __future__ import annotations
@@ -21,11 +23,20 @@ from __future__ import annotations
 import math
 import numbers
 import os
+import reprlib
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["is_integer", "is_real", "check_integer", "check_real", "check_path"]
+__all__ = [
+    "is_integer",
+    "is_real",
+    "check_integer",
+    "check_real",
+    "check_path",
+    "check_real_array",
+    "check_discrete_space",
+]
 
 
 def is_integer(value: object) -> bool:
@@ -140,7 +151,7 @@ def check_real(
     return value
 
 
-def check_path(value: object, what: str) -> Path:
+def check_path(value: object, what: str, name: str = "path") -> Path:
     """``value`` as a :class:`~pathlib.Path`, if it is a non-empty text path.
 
     ``Path("")`` is the current folder, so an empty path would otherwise be reported later as
@@ -149,6 +160,7 @@ def check_path(value: object, what: str) -> Path:
     Args:
         value: The path given.
         what: What it should name, for the message (``"a map file"``).
+        name: The argument's name, for the message.
 
     Returns:
         ``Path(value)``.
@@ -163,13 +175,90 @@ def check_path(value: object, what: str) -> Path:
     """
     if not isinstance(value, str | os.PathLike):
         raise ValueError(
-            f"path must be a path (str or os.PathLike); got {value!r} ({type(value).__name__})"
+            f"{name} must be a path (str or os.PathLike); got {value!r} ({type(value).__name__})"
         )
     text = os.fspath(value)
     if not isinstance(text, str):
-        raise ValueError(f"path must be a text path (str), not bytes; got {value!r}")
+        raise ValueError(f"{name} must be a text path (str), not bytes; got {value!r}")
     if not text:
-        raise ValueError(f"path is empty; name {what}")
+        raise ValueError(f"{name} is empty; name {what}")
     if "\0" in text:
-        raise ValueError(f"path {text!r} contains a NUL character")
+        raise ValueError(f"{name} {text!r} contains a NUL character")
     return Path(text)
+
+
+def check_real_array(name: str, value: object, copy: bool = True) -> np.ndarray:
+    """``value`` as a float array, if every entry is a real number (an integer or a float).
+
+    Bools (``True`` is not the number 1 in a table of probabilities), complex numbers (whose
+    imaginary part a conversion would drop), strings, ``None`` and other objects are refused,
+    not converted. A list is read entry by entry, so a bool among numbers (``[1, True]``, which
+    numpy would read as the integers ``[1, 1]``) is refused like ``[True, False]``.
+
+    Args:
+        name: The argument's name, for the message.
+        value: An array or a (nested) sequence of numbers.
+        copy: Whether the result is always a new array, so that a caller may make it
+            read-only or keep it without touching what it was given; with ``False`` a float64
+            array is returned as it is (a check on a hot path that only reads it).
+
+    Returns:
+        ``value`` as a float array (a new one unless ``copy=False``).
+
+    Raises:
+        ValueError: Naming the argument, if an entry is not a real number, the sequence is
+            ragged, or an integer is too large for a float.
+
+    Example:
+        >>> check_real_array("p", [[0.5, 0.5], [1, 0]]).dtype
+        dtype('float64')
+    """
+    head = f"{name} must be an array of real numbers"
+    tail = "(bools, complex numbers, strings, None and other objects are refused, not converted)"
+    try:
+        # A list is read as objects, so that a bool among integers stays a bool.
+        array = value if isinstance(value, np.ndarray) else np.asarray(value, dtype=object)
+        if array.dtype.kind == "O":
+            for x in array.ravel().tolist():
+                if not is_real(x):
+                    raise ValueError(
+                        f"{head}; got {reprlib.repr(value)}, which holds {x!r} "
+                        f"({type(x).__name__}) {tail}"
+                    )
+        elif array.dtype.kind not in "iuf":
+            raise ValueError(f"{head}; got dtype {array.dtype} {tail}")
+        return array.astype(float, copy=copy)
+    except (TypeError, OverflowError) as exc:  # an integer beyond float's range
+        raise ValueError(f"{head}; got {reprlib.repr(value)} ({exc})") from None
+
+
+def check_discrete_space(space: object, name: str) -> int:
+    """The size ``n`` of a Gymnasium ``Discrete`` space whose elements are ``0 .. n - 1``.
+
+    Tables (a learner's ``Q``, a model's ``P``) are indexed by the space's elements, so a space
+    that starts elsewhere (``Discrete(5, start=1)``) would shift every state by one. The check
+    reads what makes a space ``Discrete``: an integer ``n``, elements that are scalars (shape
+    ``()``; a ``MultiBinary`` has an ``n`` too, but its elements are vectors) and ``start``;
+    a hand-made space with only ``n`` (a toy-text env's own) counts as starting at 0.
+
+    Args:
+        space: The space (``env.observation_space``, ``env.action_space``).
+        name: What it is, for the message.
+
+    Returns:
+        ``space.n`` as an ``int``.
+
+    Raises:
+        ValueError: Naming the space, if it is not a ``Discrete`` space (a ``Box``, a
+            ``MultiBinary``, ``None``), does not start at 0, or has no element.
+    """
+    n = getattr(space, "n", None)
+    if n is None or tuple(getattr(space, "shape", None) or ()) != ():
+        raise ValueError(f"{name} must be a Discrete space; got {space!r}")
+    start = getattr(space, "start", 0)
+    if not is_integer(start) or start != 0:
+        raise ValueError(
+            f"{name} must be a Discrete space starting at 0 (its elements are used as the "
+            f"indices 0..n-1); got start={start!r}"
+        )
+    return check_integer(f"{name}.n", n, low=1)

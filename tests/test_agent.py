@@ -203,3 +203,15 @@ def test_run_episodes_refuses_a_bad_max_steps(max_steps):
     env = gymnasium.make("FrozenLake-v1")
     with pytest.raises(ValueError, match="max_steps must be an integer >= 1"):
         run_episodes(env, ECMAgent(QLearner(16, 4)), 1, np.random.default_rng(0), max_steps)
+
+
+def test_an_environment_whose_states_do_not_start_at_zero_is_refused():
+    """Discrete(n, start=1) would shift every state of the learner's table by one."""
+
+    class Shifted(gymnasium.Env):
+        observation_space = gymnasium.spaces.Discrete(4, start=1)
+        action_space = gymnasium.spaces.Discrete(2)
+
+    agent = ECMAgent(QLearner(4, 2))
+    with pytest.raises(ValueError, match="observation space must be a Discrete space starting"):
+        run_episodes(Shifted(), agent, 1, np.random.default_rng(0))

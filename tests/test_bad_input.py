@@ -101,7 +101,8 @@ CASES = {
     ),
     "sensitivity seeds over the cap": (
         lambda: tag.sensitivity(seeds=10**9),
-        r"seeds must be an integer >= 1 and < 1001; got 1000000000",
+        r"seeds must lie in 1\.\.1000 \(each seed learns both curricula at every point of the "
+        r"grid\); got 1000000000",
     ),
     "sensitivity seeds a float": (lambda: tag.sensitivity(seeds=2.5), "seeds must be an integer"),
     "sensitivity eval_games zero": (
@@ -303,7 +304,7 @@ def test_a_seed_that_is_not_an_integer_is_refused_at_the_door(door, bad):
 def test_run_controllers_needs_at_least_one_run():
     """No runs would give an empty concatenation deep inside pandas."""
     config = mdp_experiment.QLearningConfig(steps=10, every=5)
-    with pytest.raises(ValueError, match="runs must be >= 1"):
+    with pytest.raises(ValueError, match=r"runs must lie in 1\.\.1000 \(.*\); got 0$"):
         mdp_experiment.run_controllers(config, 0, 0)
 
 

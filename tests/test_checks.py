@@ -9,7 +9,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from priorlab.checks import check_integer, check_path, check_real, is_integer, is_real
+from priorlab.checks import (
+    check_discrete_space,
+    check_integer,
+    check_path,
+    check_real,
+    check_real_array,
+    is_integer,
+    is_real,
+)
 
 INTEGERS = [0, 3, -2, 2**70, np.int64(3), np.int8(-1), np.uint8(7), np.uint64(2**63)]
 NOT_INTEGERS = [
@@ -160,3 +168,100 @@ def test_check_path_accepts_text_paths():
 
     for value in ("maps/room.txt", Path("maps/room.txt"), Named()):
         assert check_path(value, "a map file") == Path("maps/room.txt")
+
+
+def test_check_path_names_the_argument():
+    """The argument's name, when given, is the one in the message."""
+    with pytest.raises(ValueError, match=r"^map_file must be a path \(str or os.PathLike\); got 3"):
+        check_path(3, "a map file", "map_file")
+    with pytest.raises(ValueError, match="^map_file is empty; name a map file$"):
+        check_path("", "a map file", "map_file")
+
+
+@pytest.mark.parametrize(
+    "value",
+    [[[0.5, 0.5]], np.array([1, 2], dtype=np.int8), np.array([0.5], dtype=np.float32), 3],
+    ids=["list", "int8", "float32", "scalar"],
+)
+def test_check_real_array_converts_real_numbers_to_a_copy(value):
+    """Integers and floats of any width become float64, in a new array (never the caller's)."""
+    array = check_real_array("p", value)
+    assert array.dtype == np.float64
+    np.testing.assert_array_equal(array, np.asarray(value, dtype=float))
+    if isinstance(value, np.ndarray):
+        assert not np.shares_memory(array, value)
+    given = np.array([0.25, 0.75])
+    check_real_array("p", given).setflags(write=False)
+    assert given.flags.writeable
+    assert check_real_array("p", given, copy=False) is given  # a hot path's read-only check
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (np.array([True, False]), r"dtype bool \(bools"),
+        ([1, True], r"\[1, True\], which holds True \(bool\)"),  # numpy would read [1, 1]
+        ([[0.5, 0.5], [np.True_, 0]], r"which holds np.True_ \(bool\)"),
+        (np.array([1 + 1j]), r"dtype complex128"),
+        ([0.5, 1j], r"which holds 1j \(complex\)"),
+        (["0.5"], r"which holds '0.5' \(str\)"),
+        ([None], r"which holds None \(NoneType\)"),
+        (np.array([0.5, None], dtype=object), r"which holds None \(NoneType\)"),
+        ([[1.0], [1.0, 2.0]], r"which holds \[1.0\] \(list\)"),
+        ([10**400], "int too large to convert to float"),
+    ],
+)
+def test_check_real_array_refuses_what_is_not_real_numbers(value, message):
+    """Bools (one among numbers too), complex numbers, strings, None and ragged lists."""
+    with pytest.raises(ValueError, match=rf"^p must be an array of real numbers; got .*{message}"):
+        check_real_array("p", value)
+
+
+def test_check_real_array_accepts_an_object_array_of_numbers():
+    """An object array (or list) of Python and numpy numbers is read entry by entry."""
+    given = np.array([1, np.int64(2), 0.5, np.float32(0.25)], dtype=object)
+    assert check_real_array("p", given).tolist() == [1.0, 2.0, 0.5, 0.25]
+
+
+def test_check_discrete_space_reads_a_discrete_space():
+    """Discrete(n) gives n; a hand-made space with only an integer n counts as starting at 0."""
+    import gymnasium
+
+    assert check_discrete_space(gymnasium.spaces.Discrete(4), "x") == 4
+    assert type(check_discrete_space(gymnasium.spaces.Discrete(4), "x")) is int
+
+    class Handmade:
+        n = 2
+
+    assert check_discrete_space(Handmade(), "x") == 2
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda g: g.spaces.Box(0.0, 1.0, (2,)), "^x must be a Discrete space; got Box"),
+        (lambda g: g.spaces.MultiBinary(3), "^x must be a Discrete space; got MultiBinary"),
+        (lambda g: g.spaces.MultiDiscrete([2, 2]), "^x must be a Discrete space; got Multi"),
+        (lambda g: None, "^x must be a Discrete space; got None$"),
+        (lambda g: g.spaces.Discrete(3, start=1), r"^x must be a Discrete space starting at 0"),
+        (lambda g: g.spaces.Discrete(3, start=-1), r"starting at 0 .*; got start=np.int64\(-1\)"),
+    ],
+)
+def test_check_discrete_space_refuses_other_spaces(make, message):
+    """Vector spaces, no space and a Discrete space that does not start at 0 are named."""
+    import gymnasium
+
+    with pytest.raises(ValueError, match=message):
+        check_discrete_space(make(gymnasium), "x")
+
+
+def test_check_discrete_space_refuses_a_size_that_is_not_a_count():
+    """A hand-made space whose n is not an integer >= 1 is refused by name."""
+
+    class Bad:
+        def __init__(self, n):
+            self.n = n
+
+    for n in (0, 2.0, True, "3"):
+        with pytest.raises(ValueError, match=r"^x\.n must be an integer >= 1"):
+            check_discrete_space(Bad(n), "x")

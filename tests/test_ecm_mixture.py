@@ -197,7 +197,7 @@ def test_ordinary_weights_are_kept_exactly(weights):
 )
 def test_weights_that_are_not_real_numbers_are_refused(weights):
     """Bools, strings, None, ragged lists and ints too large for a float: ValueError."""
-    with pytest.raises(ValueError, match="weights must be a sequence of real numbers"):
+    with pytest.raises(ValueError, match="weights must be an array of real numbers"):
         Mixture(weights)
 
 
@@ -266,9 +266,9 @@ def test_select_by_rule_names_an_unknown_rule():
 @pytest.mark.parametrize("weights", [[True, 1], [1, False], [np.True_, 1.0], (1.0, True)])
 def test_a_bool_among_numbers_is_refused_like_all_bools(weights):
     """P19: ``Mixture([True, 1])`` is refused as ``[True, False]`` is, not read as [1, 1]."""
-    with pytest.raises(ValueError, match="weights must be a sequence of real numbers"):
+    with pytest.raises(ValueError, match="weights must be an array of real numbers"):
         Mixture(weights)
-    with pytest.raises(ValueError, match="weights must be a sequence of real numbers"):
+    with pytest.raises(ValueError, match="weights must be an array of real numbers"):
         Mixture([True, False])
 
 

@@ -54,10 +54,12 @@ def test_spawn_generators_is_capped_at_one_generator_per_run():
     assert len(spawn_generators(0, MAX_RUNS)) == MAX_RUNS
     assert spawn_generators(0, 0) == []
     for n in (MAX_RUNS + 1, 10**9):
-        with pytest.raises(ValueError, match=rf"n must be at most MAX_RUNS = {MAX_RUNS}"):
+        with pytest.raises(ValueError, match=rf"^n must lie in 0\.\.{MAX_RUNS} \(one generator"):
             spawn_generators(0, n)
-    for n in (-1, 2.0, None):
-        with pytest.raises(ValueError, match="n must be an integer >= 0"):
+    with pytest.raises(ValueError, match=rf"^n must lie in 0\.\.{MAX_RUNS} \(.*\); got -1$"):
+        spawn_generators(0, -1)
+    for n in (2.0, None, True):
+        with pytest.raises(ValueError, match=rf"^n must be an integer in 0\.\.{MAX_RUNS}; got"):
             spawn_generators(0, n)
 
 

@@ -213,7 +213,7 @@ def test_run_controllers_caps_runs_like_the_cli():
         run_controllers(cfg, MAX_RUNS + 1, 0)
     with pytest.raises(ValueError, match="runs must lie in"):
         run_controllers(cfg, 10**9, 0)
-    with pytest.raises(ValueError, match="runs must be >= 1; got 0"):
+    with pytest.raises(ValueError, match=rf"runs must lie in 1\.\.{MAX_RUNS} \(.*\); got 0$"):
         run_controllers(cfg, 0, 0)
     rows = run_controllers(cfg, MAX_RUNS, 0)
     assert rows["run"].nunique() == MAX_RUNS

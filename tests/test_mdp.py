@@ -337,9 +337,9 @@ _END = {0: [(1.0, 1, 0.0, True)]}
         ((1.0, True, 0.0, False), "state 0, action 0.*next state .* got True"),
         ((1.0, 1, 0.0, "False"), "state 0, action 0.*terminated must be True or False"),
         ((1.0, 1, 0.0, 0), "state 0, action 0.*terminated must be True or False"),
-        ((1.0, 1, None, True), "state 0, action 0.*p and r must be real numbers"),
+        ((1.0, 1, None, True), r"state 0, action 0.*: r must be a real number; got None"),
         ((1.0, 1, float("inf"), True), "state 0, action 0.*r must be a finite"),
-        (("1", 1, 0.0, True), "state 0, action 0.*p and r must be real numbers"),
+        (("1", 1, 0.0, True), r"state 0, action 0.*: p must be a real number; got '1'"),
         ((1.0, 1, 0.0), r"state 0, action 0.*must be \(p, s', r, terminated\)"),
     ],
 )

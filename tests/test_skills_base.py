@@ -110,3 +110,21 @@ def test_check_distribution_refuses_what_is_not_real_numbers(p):
     """Strings, complex numbers, None or a ragged list are not silently converted."""
     with pytest.raises(ValueError, match="real numbers"):
         check_distribution(p, 2)
+
+
+def test_a_table_is_copied_not_frozen_in_place():
+    """TabularSkill keeps a read-only copy: the caller's array stays writable and unshared."""
+    given = np.array([[0.5, 0.5], [1.0, 0.0]])
+    skill = TabularSkill(given)
+    assert given.flags.writeable and not skill.p.flags.writeable
+    given[0] = [0.0, 1.0]
+    assert skill.probabilities(0).tolist() == [0.5, 0.5]
+
+
+def test_a_bool_among_the_numbers_of_a_table_is_refused():
+    """[1, True] is not read as [1, 1] (numpy's reading), in a table or a returned distribution."""
+    with pytest.raises(ValueError, match=r"^p must be an array of real numbers; .*True \(bool\)"):
+        TabularSkill([[0.5, 0.5], [True, 0]])
+    skill = FunctionSkill(lambda s: [0, True], 2, "flag")
+    with pytest.raises(ValueError, match=r"the output of skill 'flag' must be an array of real"):
+        skill.probabilities(0)

@@ -7,13 +7,12 @@ own distribution at time ``t``. Actions are selected from it by one of the paper
 from __future__ import annotations
 
 import math
-import reprlib
 import sys
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from priorlab.checks import check_integer, check_real, is_real
+from priorlab.checks import check_integer, check_real, check_real_array
 from priorlab.ecm.base import ECM, check_step
 from priorlab.learners.tabular import epsilon_greedy_distribution
 from priorlab.sampling import categorical, check_rng, uniform_argmax
@@ -36,27 +35,6 @@ SELECTION_RULES = ("sample", "epsilon_greedy")
 RULE_SAMPLE = 0
 #: Code of the epsilon-greedy rule on ``p_ECM``.
 RULE_EPSILON_GREEDY = 1
-
-
-def _real_vector(name: str, values: object) -> np.ndarray:
-    """``values`` as a float array, refused unless every entry is a real number (not a bool)."""
-    if isinstance(values, str | bytes):
-        raise ValueError(f"{name} must be a sequence of real numbers; got {reprlib.repr(values)}")
-    try:
-        # A list is read as objects, so that a bool among integers ([True, 1]) stays a bool
-        # (np.asarray would make it the integer 1) and is refused like [True, False].
-        raw = values if isinstance(values, np.ndarray) else np.asarray(values, dtype=object)
-        if raw.dtype.kind == "O":
-            for x in raw.ravel().tolist():
-                if not is_real(x):
-                    raise TypeError(x)
-        elif raw.dtype.kind not in "fiu":
-            raise TypeError(raw.dtype)
-        return np.asarray(raw, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise ValueError(
-            f"{name} must be a sequence of real numbers (no bools, strings or None); got {values!r}"
-        ) from None
 
 
 def check_weights(
@@ -82,7 +60,7 @@ def check_weights(
         ValueError: If a weight is not a real number, negative or not finite, all are zero,
             their sum overflows or is not a normal float, or the length is wrong.
     """
-    w = _real_vector("weights", weights)
+    w = check_real_array("weights", weights)
     if w.ndim != 1 or w.size == 0:
         raise ValueError(f"weights must be a 1-D sequence w_0..w_N; got shape {w.shape}")
     if n_sources is not None and w.size != n_sources:

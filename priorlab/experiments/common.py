@@ -1,13 +1,13 @@
 """What every experiment of ``priorlab reproduce`` shares.
 
 Its options (:class:`ReproduceOptions`, with the door checks :func:`check_seed` and
-:data:`MAX_RUNS`), its progress line (:class:`StderrProgress`, :func:`quiet`), the seed streams
-(:func:`spawn_generators`, :func:`world_seeds`) and the worker threads (:func:`map_in_threads`).
+:func:`check_count`, and the caps :data:`MAX_RUNS` and :data:`MAX_MAPS`), its progress line
+(:class:`StderrProgress`, :func:`quiet`), the seed streams (:func:`spawn_generators`,
+:func:`world_seeds`) and the worker threads (:func:`map_in_threads`).
 """
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from collections.abc import Callable, Iterable
@@ -18,12 +18,13 @@ from typing import Any, Protocol, TypeVar
 
 import numpy as np
 
-from priorlab.checks import check_integer
+from priorlab.checks import check_integer, check_path, is_integer
 
 __all__ = [
     "MAX_RUNS",
     "MAX_MAPS",
     "check_seed",
+    "check_count",
     "ReproduceOptions",
     "Progress",
     "StderrProgress",
@@ -59,6 +60,35 @@ def check_seed(seed: Any, name: str = "seed") -> int:
         ValueError: If ``seed`` is not an integer (a bool, float, string or ``None``), or < 0.
     """
     return check_integer(name, seed, 0)
+
+
+def check_count(name: str, value: Any, cap: int, why: str, low: int = 1) -> int:
+    """A number of runs, maps or seeds as a Python ``int``: an integer in ``low..cap``.
+
+    The one door of every cap on repeated work (:data:`MAX_RUNS`, :data:`MAX_MAPS`): a count
+    above the cap is refused with the cap and why it is there.
+
+    Args:
+        name: The count's name, for the message.
+        value: The value given.
+        cap: The largest count allowed.
+        why: Why the cap is there, for the message (what one more costs).
+        low: The smallest count allowed.
+
+    Returns:
+        ``int(value)``.
+
+    Raises:
+        ValueError: If ``value`` is not an integer (a bool, float, string or ``None``), or lies
+            outside ``low..cap`` ("runs must lie in 1..1000 (why); got 0").
+    """
+    if not is_integer(value):
+        raise ValueError(
+            f"{name} must be an integer in {low}..{cap}; got {value!r} ({type(value).__name__})"
+        )
+    if not low <= value <= cap:
+        raise ValueError(f"{name} must lie in {low}..{cap} ({why}); got {value}")
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -112,19 +142,12 @@ class ReproduceOptions:
         )
         for name, cap, why in limits:
             value = getattr(self, name)
-            if value is None:
-                continue
-            count = check_seed(value, name)
-            if not 1 <= count <= cap:
-                reason = why.format(cap=cap)
-                raise ValueError(f"{name} must lie in 1..{cap} ({reason}); got {value}")
-            object.__setattr__(self, name, count)
+            if value is not None:
+                object.__setattr__(self, name, check_count(name, value, cap, why.format(cap=cap)))
         for name in ("map_file", "homing_map_file"):
             value = getattr(self, name)
             if value is not None:
-                if not isinstance(value, (str, os.PathLike)) or not str(value):
-                    raise ValueError(f"{name} must be a path; got {value!r}")
-                object.__setattr__(self, name, Path(value))
+                object.__setattr__(self, name, check_path(value, "a map file", name))
 
 
 class Progress(Protocol):
@@ -160,12 +183,8 @@ def spawn_generators(seed: int, n: int) -> list[np.random.Generator]:
             generator per run).
     """
     seed = check_seed(seed)
-    n = check_seed(n, "n")
-    if n > MAX_RUNS:
-        raise ValueError(
-            f"n must be at most MAX_RUNS = {MAX_RUNS} generators, one per run (each run is a "
-            f"learning run; more than {MAX_RUNS} is a typo, not an experiment); got {n}"
-        )
+    why = f"one generator per run, at most MAX_RUNS = {MAX_RUNS}; more is a typo, not an experiment"
+    n = check_count("n", n, MAX_RUNS, why, low=0)
     return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
 
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from priorlab.checks import check_integer, check_real, is_integer, is_real
+from priorlab.checks import check_discrete_space, check_real, check_real_array, is_integer
 
 __all__ = ["FiniteMDP", "MAX_MODEL_ENTRIES"]
 
@@ -17,38 +17,6 @@ __all__ = ["FiniteMDP", "MAX_MODEL_ENTRIES"]
 #: touches each entry; Taxi (501 * 6 * 501, about 1.5 million) and FrozenLake 8x8
 #: (65 * 4 * 65) are far below it. A larger env needs a sparse model, not this one.
 MAX_MODEL_ENTRIES = 10_000_000
-
-
-def _real_array(name: str, value: object) -> np.ndarray:
-    """``value`` as a float array, refusing bools, complex numbers, strings and objects."""
-    array = np.asarray(value)
-    if array.dtype.kind not in "iuf":
-        raise ValueError(
-            f"{name} must be an array of real numbers; got dtype {array.dtype} "
-            "(bools, complex numbers, strings and objects are refused, not converted)"
-        )
-    return array.astype(float)
-
-
-def _discrete_size(env: Any, space_name: str) -> int | None:
-    """The ``n`` of ``env.<space_name>`` if it is a discrete space starting at 0, else ``None``.
-
-    Raises:
-        ValueError: If the space is discrete but does not start at 0 (its first state would
-            be read as index 0 of the arrays, every state shifted) or its ``n`` is not an
-            integer >= 1.
-    """
-    space = getattr(env, space_name, None)
-    n = getattr(space, "n", None)
-    if n is None:
-        return None
-    start = getattr(space, "start", 0)
-    if not is_integer(start) or start != 0:
-        raise ValueError(
-            f"env.{space_name} must be a Discrete space starting at 0 (the model's indices are "
-            f"its states); got start={start!r}"
-        )
-    return check_integer(f"env.{space_name}.n", n, low=1)
 
 
 def _transitions(model: dict, s: int, a: int, n: int) -> list[tuple[float, int, float, bool]]:
@@ -76,8 +44,6 @@ def _transitions(model: dict, s: int, a: int, n: int) -> list[tuple[float, int, 
         if not isinstance(entry, tuple | list) or len(entry) != 4:
             raise ValueError(f"{where} must be (p, s', r, terminated); got {entry!r}")
         p, s_next, r, terminated = entry
-        if not is_real(p) or not is_real(r):
-            raise ValueError(f"{where}: p and r must be real numbers; got p={p!r}, r={r!r}")
         p = check_real(f"{where}: p", p, 0.0)
         r = check_real(f"{where}: r", r)
         if not is_integer(s_next) or not 0 <= s_next < n:
@@ -124,8 +90,8 @@ class FiniteMDP:
 
     def __post_init__(self) -> None:
         gamma = check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
-        P = _real_array("P", self.P)
-        R = _real_array("R", self.R)
+        P = check_real_array("P", self.P)
+        R = check_real_array("R", self.R)
         if P.ndim != 3 or P.shape[0] != P.shape[2] or P.shape[0] == 0 or P.shape[1] == 0:
             raise ValueError(f"P must have shape (S, A, S) with S, A >= 1; got shape {P.shape}")
         if R.shape != P.shape:
@@ -209,13 +175,13 @@ class FiniteMDP:
         check_real("gamma", gamma, 0.0, 1.0, low_open=True)
         inner = getattr(env, "unwrapped", env)
         model = getattr(inner, "P", None)
-        n = _discrete_size(env, "observation_space")
-        n_actions = _discrete_size(env, "action_space")
-        if not isinstance(model, dict) or n is None or n_actions is None:
+        if not isinstance(model, dict):
             raise ValueError(
                 "env must have discrete observation and action spaces and a tabular model "
                 f"unwrapped.P[s][a] = [(p, s', r, terminated), ...]; got {type(inner).__name__}"
             )
+        n = check_discrete_space(getattr(env, "observation_space", None), "env.observation_space")
+        n_actions = check_discrete_space(getattr(env, "action_space", None), "env.action_space")
         entries = (n + 1) * n_actions * (n + 1)
         if entries > MAX_MODEL_ENTRIES:
             raise ValueError(

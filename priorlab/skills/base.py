@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from priorlab.checks import check_integer, is_integer, is_real
+from priorlab.checks import check_integer, check_real_array, is_integer, is_real
 
 __all__ = [
     "check_skill_states",
@@ -23,20 +23,6 @@ __all__ = [
     "check_distribution",
     "tabulate",
 ]
-
-
-def _real_array(what: str, p: Any) -> np.ndarray:
-    """``p`` as a float array, refused unless it holds real numbers (no bools, strings, None)."""
-    try:
-        raw = np.asarray(p)
-    except (TypeError, ValueError) as exc:  # a ragged list
-        raise ValueError(f"{what} must be an array of real numbers; got {p!r} ({exc})") from None
-    if raw.dtype.kind not in "fiu":
-        raise ValueError(
-            f"{what} must be an array of real numbers (no bools, strings, complex numbers or "
-            f"None); got {p!r} (dtype {raw.dtype})"
-        )
-    return raw.astype(float, copy=False)
 
 
 def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np.ndarray:
@@ -55,7 +41,7 @@ def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np
             ``None``), the shape is wrong, an entry is NaN, infinite or negative, or the entries
             do not sum to 1.
     """
-    arr = _real_array(what, p)
+    arr = check_real_array(what, p, copy=False)
     if arr.shape != (n_actions,):
         raise ValueError(f"{what} must have shape ({n_actions},); got {arr.shape}")
     if not np.all(np.isfinite(arr)) or np.any(arr < 0):
@@ -163,7 +149,7 @@ class TabularSkill(Skill):
     """
 
     def __init__(self, p: Any, name: str = "table") -> None:
-        arr = _real_array("p", p)
+        arr = check_real_array("p", p)
         if arr.ndim != 2 or arr.shape[0] < 1 or arr.shape[1] < 1:
             raise ValueError(f"p must have shape (S, A); got {arr.shape}")
         bad = ~np.isfinite(arr) | (arr < 0)
@@ -193,9 +179,7 @@ class TabularSkill(Skill):
         Raises:
             ValueError: If ``state`` is not an integer in ``0..n_states - 1``.
         """
-        if not (type(state) is int and 0 <= state < self.n_states):
-            state = check_integer("state", state, 0, self.n_states)
-        return self.p[state]
+        return self.p[check_integer("state", state, 0, self.n_states)]
 
 
 class UniformSkill(Skill):

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from priorlab.checks import check_integer, is_integer, is_real
+from priorlab.checks import check_integer, is_real
 from priorlab.envs.gridworld import CCW, CW, FWD, HEADINGS, GridWorld
 from priorlab.skills.base import Skill
 from priorlab.skills.files import read_skill_file, write_skill_file
@@ -115,8 +115,13 @@ class ObstacleAvoidance(Skill):
         self.n_states = world.n_states
 
     def sensor(self, state: int) -> np.ndarray:
-        """The eight neighbour readings of ``state``, relative to its heading."""
-        x, y, o = self.world.decode(_state_index(state, self.world))
+        """The eight neighbour readings of ``state``, relative to its heading.
+
+        Raises:
+            ValueError: If ``state`` is not a state index of the world (checked by
+                :meth:`GridWorld.decode`).
+        """
+        x, y, o = self.world.decode(state)
         return np.array(
             [
                 self.world.is_blocked(x + HEADINGS[(o + k) % 8][0], y + HEADINGS[(o + k) % 8][1])
@@ -218,14 +223,6 @@ def _check_boltzmann_finite(q: np.ndarray, temperature: float) -> None:
             f"{peak:g} / {temperature!r} overflows, so the Boltzmann probabilities would be "
             f"NaN; use a temperature of at least about {peak / sys.float_info.max:.3g}"
         )
-
-
-def _state_index(state: Any, world: GridWorld) -> int:
-    if not is_integer(state):
-        raise ValueError(f"a state must be a state index (int); got {state!r}")
-    if not 0 <= int(state) < world.n_states:
-        raise ValueError(f"state must lie in 0..{world.n_states - 1}; got {state}")
-    return int(state)
 
 
 class GoalHoming(Skill):

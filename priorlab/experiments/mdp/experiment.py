@@ -16,7 +16,7 @@ import pandas as pd
 
 from priorlab.ecm.mixture import SELECTION_RULES, Mixture
 from priorlab.envs.finite import FiniteMDPEnv
-from priorlab.experiments.common import MAX_RUNS, check_seed, spawn_generators
+from priorlab.experiments.common import MAX_RUNS, check_count, check_seed, spawn_generators
 from priorlab.experiments.mdp import kernel
 from priorlab.experiments.mdp.sweep import CONTROLLERS, QLearningConfig
 from priorlab.learners.tabular import QLearner
@@ -252,15 +252,12 @@ def run_controllers(
             (:func:`~priorlab.experiments.common.check_seed`) or ``runs`` not one in
             ``1..MAX_RUNS`` (checked before any generator is made).
     """
-    seed, runs = check_seed(seed), check_seed(runs, "runs")
-    if runs < 1:
-        raise ValueError(f"runs must be >= 1; got {runs}")
-    if runs > MAX_RUNS:
-        raise ValueError(
-            f"runs must lie in 1..{MAX_RUNS} (each run makes its own generator and error curve "
-            f"for both controllers, all held in memory; {MAX_RUNS} is the cap of priorlab "
-            f"reproduce --runs); got {runs}"
-        )
+    seed = check_seed(seed)
+    why = (
+        "each run makes its own generator and error curve for both controllers, all held in "
+        "memory; the cap of priorlab reproduce --runs"
+    )
+    runs = check_count("runs", runs, MAX_RUNS, why)
     mdp = (mdp or three_state_mdp()).with_gamma(config.gamma)
     q_star = value_iteration(mdp).q
     frames = []

@@ -17,7 +17,7 @@ import pandas as pd
 
 from priorlab.checks import check_integer
 from priorlab.envs.tag import TagConfig
-from priorlab.experiments.common import MAX_RUNS, Progress, check_seed, quiet
+from priorlab.experiments.common import MAX_RUNS, Progress, check_count, check_seed, quiet
 from priorlab.experiments.tag.experiment import run_experiment, run_method
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
@@ -122,7 +122,8 @@ def sensitivity(
         ValueError: If ``seeds`` or ``eval_games`` is not an integer in range, or ``seed`` is
             not a seed, before any game is played.
     """
-    seeds = check_integer("seeds", seeds, 1, MAX_RUNS + 1)
+    why = "each seed learns both curricula at every point of the grid"
+    seeds = check_count("seeds", seeds, MAX_RUNS, why)
     eval_games = check_integer("eval_games", eval_games, 1)
     seed = check_seed(seed)
     frames = []
