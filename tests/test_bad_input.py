@@ -93,7 +93,11 @@ CASES = {
     ),
     "curriculum seeds a float": (
         lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), seeds=1.5),
-        r"seeds must be an integer >= 1; got 1.5 \(float\)",
+        r"seeds must be an integer in 1\.\.1000; got 1.5 \(float\)",
+    ),
+    "curriculum seeds over the cap": (
+        lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), seeds=10**9),
+        r"seeds must lie in 1\.\.1000 \(each seed learns both methods' curricula",
     ),
     "curriculum evaluation games a bool": (
         lambda: tag.compare_curriculum(tag.paper_curriculum(0.01), seeds=1, eval_games=True),

@@ -301,11 +301,13 @@ def test_learning_config_accepts_values_just_inside():
 @pytest.mark.parametrize(
     ("field", "value", "match"),
     [
-        ("seeds", 2.5, "seeds must be an integer >= 1"),
-        ("seeds", "3", "seeds must be an integer >= 1"),
-        ("seeds", None, "seeds must be an integer >= 1"),
-        ("seeds", True, "seeds must be an integer >= 1"),
-        ("seeds", 0, "seeds must be an integer >= 1"),
+        ("seeds", 2.5, r"^seeds must be an integer in 1\.\.1000; got 2.5 \(float\)$"),
+        ("seeds", "3", r"^seeds must be an integer in 1\.\.1000; got '3' \(str\)$"),
+        ("seeds", None, r"^seeds must be an integer in 1\.\.1000; got None"),
+        ("seeds", True, r"^seeds must be an integer in 1\.\.1000; got True \(bool\)$"),
+        ("seeds", 0, r"^seeds must lie in 1\.\.1000 \(each seed learns both methods'.*; got 0$"),
+        ("seeds", 1001, r"^seeds must lie in 1\.\.1000 \(.*\); got 1001$"),
+        ("seeds", 10**9, r"^seeds must lie in 1\.\.1000 \(.*\); got 1000000000$"),
         ("eval_games", 10.0, "eval_games must be an integer >= 1"),
         ("eval_games", None, "eval_games must be an integer >= 1"),
         ("game", None, "game must be a TagConfig"),
@@ -331,3 +333,12 @@ def test_tag_experiment_config_accepts_values_just_inside():
         seeds=np.int64(1), eval_games=1, curriculum=list(paper_curriculum()), carry_weights=True
     )
     assert cfg.seeds == 1 and isinstance(cfg.curriculum, tuple)
+
+
+def test_tag_experiment_seeds_at_the_cap_are_accepted():
+    """Near miss: MAX_RUNS seeds (a numpy integer too) is a valid experiment; one more is not."""
+    from priorlab.experiments.common import MAX_RUNS
+
+    assert TagExperimentConfig(seeds=np.int64(MAX_RUNS)).seeds == MAX_RUNS
+    with pytest.raises(ValueError, match=rf"^seeds must lie in 1\.\.{MAX_RUNS} "):
+        TagExperimentConfig(seeds=MAX_RUNS + 1)

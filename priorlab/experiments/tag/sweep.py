@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 from priorlab.checks import check_integer, check_real, is_integer
 from priorlab.envs.tag import TagConfig
+from priorlab.experiments.common import MAX_RUNS, check_count
 from priorlab.paper import paper_facts
 
 __all__ = [
@@ -34,6 +35,7 @@ __all__ = [
     "custom_curriculum",
     "LearningConfig",
     "TagExperimentConfig",
+    "check_seeds",
     "SENSITIVITY_POINTS",
     "SENSITIVITY_BASE_SEED",
     "SENSITIVITY_SEEDS",
@@ -156,6 +158,17 @@ class LearningConfig:
         check_integer("period", self.period, low=1)
 
 
+def check_seeds(seeds: object) -> int:
+    """The number of seeds of a tag experiment: an integer in ``1..MAX_RUNS``.
+
+    Raises:
+        ValueError: If ``seeds`` is not an integer, or lies outside ``1..MAX_RUNS``
+            (:func:`~priorlab.experiments.common.check_count`).
+    """
+    why = "each seed learns both methods' curricula and plays their evaluation games"
+    return check_count("seeds", seeds, MAX_RUNS, why)
+
+
 @dataclass(frozen=True)
 class TagExperimentConfig:
     """The whole experiment of Sec. 4.1.
@@ -178,7 +191,8 @@ class TagExperimentConfig:
     Raises:
         ValueError: Naming the field that is not of its kind (``game`` a :class:`TagConfig`,
             ``learning`` a :class:`LearningConfig`, the curricula non-empty sequences of
-            :class:`Increment`, ``eval_games`` and ``seeds`` integers >= 1, ``eval_setup`` a
+            :class:`Increment`, ``eval_games`` an integer >= 1, ``seeds`` one in ``1..MAX_RUNS``
+            (:func:`check_seeds`), ``eval_setup`` a
             pair ``(1 or 2, bool)``, ``carry_weights`` a bool), or if the two methods do not
             end on the evaluation game's Runners.
     """
@@ -207,7 +221,7 @@ class TagExperimentConfig:
                 raise ValueError(f"{name} must be a non-empty sequence of Increment; got {value!r}")
             object.__setattr__(self, name, incs)
         check_integer("eval_games", self.eval_games, low=1)
-        check_integer("seeds", self.seeds, low=1)
+        check_seeds(self.seeds)
         setup = self.eval_setup
         if (
             not isinstance(setup, tuple | list)

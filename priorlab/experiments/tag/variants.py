@@ -27,6 +27,7 @@ from priorlab.experiments.tag.sweep import (
     Increment,
     LearningConfig,
     TagExperimentConfig,
+    check_seeds,
 )
 from priorlab.paper import paper_facts
 
@@ -67,7 +68,8 @@ def compare_curriculum(
     Args:
         curriculum: The incremental method's increments (the last one two Runners).
         period: Multiplexor period (default: :class:`LearningConfig`'s).
-        seeds: The first ``seeds`` of the reported seeds.
+        seeds: The first ``seeds`` of the reported seeds, 1 to
+            :data:`~priorlab.experiments.common.MAX_RUNS`.
         eval_games: Evaluation games per method and seed (default: the paper's 2,500).
         seed: Base seed.
 
@@ -85,7 +87,7 @@ def compare_curriculum(
     if eval_games is None:
         eval_games = paper_facts("tag")["evaluation_games"]
     key = (
-        check_integer("seeds", seeds, 1),
+        check_seeds(seeds),
         check_integer("eval_games", eval_games, 1),
         check_seed(seed),
     )
