@@ -143,3 +143,42 @@ def test_the_source_digest_changes_with_any_source_file(tmp_path, monkeypatch):
     before = jit.source_digest()
     (root / "learners.py").write_text("def f(): return 22\n")  # another size: mtimes may tie
     assert jit.source_digest() != before
+
+
+#: numpy functions whose float64 result may differ in the last bit from the C library's on some
+#: CPUs (numpy's own SIMD code, SVML on AVX-512) or that add in an order of their own.
+_NUMPY_MATH = {
+    "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "power", "float_power", "sqrt",
+    "cbrt", "sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "hypot", "sinh",
+    "cosh", "tanh", "dot", "matmul", "sum", "mean", "prod",
+}  # fmt: skip
+
+
+def test_every_compiled_twin_uses_the_c_librarys_math_not_numpys():
+    """No function that runs in both forms computes with numpy's math or ``**`` (issue 27).
+
+    A twin made by :func:`priorlab.jit.compiled` runs as plain Python in the readable loops
+    and compiled in the kernels. Compiled, ``np.exp`` or ``x ** y`` is the C library's scalar
+    function; in plain Python on numpy values it is numpy's ufunc, which on a CPU with AVX-512
+    rounds differently: the two forms would then differ on such machines only. ``math.*`` is the
+    C library's in both forms. Every kernel is imported, so every twin is made and read here.
+    """
+    import dis
+    import importlib
+
+    from priorlab import jit
+
+    for name in ("mdp", "divergence", "gridworld", "ablations", "tag"):
+        importlib.import_module(f"priorlab.experiments.{name}.kernel")
+    assert len(jit._TWINS) >= 20  # every kernel's formulas
+    found = []
+    for twin in jit._TWINS.values():
+        func = twin.py_func
+        code = list(dis.get_instructions(func))
+        for before, here in zip([None, *code], code, strict=False):
+            if here.opname == "BINARY_OP" and here.argrepr in ("**", "**=", "@", "@="):
+                found.append(f"{func.__qualname__}: {here.argrepr}")
+            elif here.opname in ("LOAD_METHOD", "LOAD_ATTR") and here.argval in _NUMPY_MATH:
+                if before is None or before.argval != "math":  # np.exp, or an array's .sum()
+                    found.append(f"{func.__qualname__}: {before and before.argval}.{here.argval}")
+    assert not found, found

@@ -1,5 +1,8 @@
 """Tests of priorlab.learners.tabular: Eq. (1), distributions, replay order."""
 
+import math
+from collections import namedtuple
+
 import numpy as np
 import pytest
 
@@ -17,6 +20,9 @@ _TARGET = compiled(q_learning_target)
 _UPDATE = compiled(q_learning_update, q_learning_target=_TARGET)
 _GREEDY = compiled(greedy_distribution)
 _EPSILON_GREEDY = compiled(epsilon_greedy_distribution, greedy_distribution=_GREEDY)
+#: The fields ``QLearner.step_size`` reads, as the mdp kernel hands them to its compiled twin.
+_StepSizeFields = namedtuple("_StepSizeFields", ["alpha", "alpha_decay", "visits"])
+_STEP_SIZE = compiled(QLearner.step_size)
 FORMS = {"ids": ["readable", "compiled"]}
 TARGET = pytest.mark.parametrize("target", [q_learning_target, _TARGET], **FORMS)
 UPDATE = pytest.mark.parametrize("update", [q_learning_update, _UPDATE], **FORMS)
@@ -121,6 +127,30 @@ def test_alpha_decay_step_sizes():
     for r in (1.0, 2.0, 6.0):
         learner.update(0, 0, r, 1, True)
     assert learner.q[0, 0] == pytest.approx(3.0)
+
+
+def test_decayed_step_size_is_the_c_librarys_pow_in_both_forms():
+    """``alpha / n ** omega`` is the same bits in the readable and the compiled form, on any CPU.
+
+    The compiled form calls the C library's scalar ``pow``, and so must the readable one
+    (``math.pow``, giving a Python ``float``). numpy's ``**`` on the ``np.int64`` count goes
+    through the ``np.power`` ufunc instead, which on a CPU with AVX-512 runs numpy's own SIMD
+    code (SVML) and rounds the last bit differently: the mdp kernel drifted 3.6e-15 from its
+    reference there (issue 27). On a CPU without AVX-512 the bits agree either way, so the type
+    of the result is what tells the two paths apart on every machine; the bits are checked too.
+    """
+    rng = np.random.default_rng(0)
+    decays = [0.5, 0.51, 0.6, 0.75, 0.8, 0.999, 1.0, *rng.uniform(0.01, 1.0, 5)]
+    counts = [*range(600), 10**6 - 1, 2**40]
+    for decay in decays:
+        learner = QLearner(1, 1, alpha=0.7, alpha_decay=float(decay))
+        fields = _StepSizeFields(learner.alpha, learner.alpha_decay, learner.visits)
+        for n in counts:
+            learner.visits[0, 0] = n
+            readable = learner.step_size(0, 0)
+            assert type(readable) is float, "the readable step size must not go through numpy"
+            assert readable == 0.7 / math.pow(n + 1, float(decay))
+            assert readable == _STEP_SIZE(fields, 0, 0), (decay, n)
 
 
 def test_act_is_seeded():

@@ -216,6 +216,12 @@ class QLearner:
         ``alpha`` itself, with no arithmetic. Compiled as it stands by the ``mdp`` kernel, so
         ``s`` and ``a`` are not checked here (the methods that call it check them).
 
+        The power is ``math.pow``, the C library's scalar ``pow``, which the compiled form
+        calls too (numba lowers a float power to it). numpy's ``**`` on an ``np.int64`` count
+        would go through the ``np.power`` ufunc instead, which on a CPU with AVX-512 runs
+        numpy's own SIMD code (SVML) and can round the last bit differently: the two forms
+        then drifted apart by about ``1e-15`` on such a machine only.
+
         Args:
             s: State.
             a: Action.
@@ -225,7 +231,7 @@ class QLearner:
         """
         if self.alpha_decay == 0.0:
             return self.alpha
-        return self.alpha / (self.visits[s, a] + 1) ** self.alpha_decay
+        return self.alpha / math.pow(self.visits[s, a] + 1, self.alpha_decay)
 
     def _state(self, name: str, s: object) -> int:
         """``s`` checked as a state index."""
