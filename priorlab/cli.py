@@ -8,7 +8,8 @@ experiment module is imported, while numba compiles, while worker threads run, w
 written -- prints one line and exits with 128 + the signal's number (130 for Ctrl-C). Every
 output file is written under a temporary name and renamed when complete (:mod:`priorlab.io`),
 and the temporary file of a write that the signal cut short is removed, so only complete files
-are left.
+are left. The signal handling is :mod:`priorlab.stopping` (never raised inside numba's compiler,
+which an exception raised half-way corrupts).
 """
 
 from __future__ import annotations
@@ -16,120 +17,21 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-import threading
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import NoReturn
 
 from priorlab.experiments import EXPERIMENTS, PAPER_EXPERIMENTS, load_experiment
 from priorlab.experiments.common import ReproduceOptions, StderrProgress
-
-__all__ = ["main", "build_parser", "Interrupted"]
-
-STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
-    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
+from priorlab.stopping import (
+    Interrupted,
+    StopRequest,
+    current_stop,
+    interruption_of,
+    stop_signals_raise,
 )
-"""The signals that stop ``priorlab`` cleanly (those the platform has)."""
 
-
-class Interrupted(KeyboardInterrupt):
-    """A stop signal, raised in the main thread by the handler of :func:`stop_signals_raise`.
-
-    A ``KeyboardInterrupt`` (so code that cleans up on Ctrl-C cleans up on SIGTERM too).
-
-    Attributes:
-        signum: The signal's number.
-    """
-
-    def __init__(self, signum: int) -> None:
-        super().__init__(signal.Signals(signum).name)
-        self.signum = signum
-
-
-class StopRequest:
-    """Whether a stop signal has arrived, and which (see :func:`stop_signals_raise`).
-
-    Attributes:
-        signum: The first stop signal's number, or ``None``.
-    """
-
-    def __init__(self) -> None:
-        self.signum: int | None = None
-
-    def check(self) -> None:
-        """Raise :class:`Interrupted` if a stop signal has arrived.
-
-        Called between pieces of work (at each progress line): a signal whose exception some
-        library swallowed (numba, interrupted while it compiles, reports it as "ignored")
-        still stops the run there.
-
-        Raises:
-            Interrupted: If a stop signal has arrived.
-        """
-        if self.signum is not None:
-            raise Interrupted(self.signum)
-
-
-_STOP = StopRequest()
-"""The stop request of the current :func:`stop_signals_raise` block."""
-
-
-@contextmanager
-def stop_signals_raise(restore: bool = True) -> Iterator[StopRequest]:
-    """Within the block, the first stop signal raises :class:`Interrupted` in the main thread.
-
-    Later signals are ignored (the first one's clean-up is already under way), and so is any
-    signal after the block has ended: a Ctrl-C that arrives while Python shuts down after the
-    work is complete cannot turn a finished run into a traceback. The signal is also recorded
-    in the :class:`StopRequest` the block yields, for when a library swallows the exception.
-    Outside the main thread (where Python cannot set handlers) the handlers stay as they are.
-
-    Args:
-        restore: Put the previous handlers back when the block ends (``False`` for the console
-            command, whose process ends right after: the stop signals are then ignored, so
-            that no window is left open while Python shuts down).
-
-    Yields:
-        The block's stop request.
-    """
-    global _STOP
-    stop = _STOP = StopRequest()
-    if threading.current_thread() is not threading.main_thread():
-        yield stop
-        return
-    armed = [True]
-
-    def handler(signum: int, frame: object) -> None:
-        if armed[0]:
-            armed[0] = False
-            stop.signum = signum
-            raise Interrupted(signum)
-
-    def unraisable(info: Any) -> None:
-        # Our Interrupted, raised inside a C callback (llvmlite's, while numba compiles), cannot
-        # propagate there; Python would print it as "Exception ignored". It is recorded in
-        # ``stop`` instead and stops the run at the next progress line.
-        if not isinstance(info.exc_value, Interrupted):
-            previous_hook(info)
-
-    previous = {sig: signal.signal(sig, handler) for sig in STOP_SIGNALS}
-    previous_hook, sys.unraisablehook = sys.unraisablehook, unraisable
-    try:
-        yield stop
-    finally:
-        armed[0] = False
-        if restore:
-            for sig, old in previous.items():
-                signal.signal(sig, old)
-            sys.unraisablehook = previous_hook
-        else:
-            # The process ends next. While Python shuts down it puts the default action back
-            # for every signal that has a Python handler, and a signal after that would kill
-            # a finished run (exit -2, not 0); an ignored signal it leaves ignored. (Blocking
-            # is not enough: threads of numpy's BLAS would still take the signal.)
-            for sig in STOP_SIGNALS:
-                signal.signal(sig, signal.SIG_IGN)
+__all__ = ["main", "build_parser", "Interrupted", "stop_signals_raise"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -410,7 +312,7 @@ def _run(
     printer = StderrProgress()
 
     def progress(message: str) -> None:
-        _STOP.check()
+        current_stop().check()
         printer(message)
 
     for name in names:
@@ -434,7 +336,7 @@ def _run(
             print(tag.sensitivity_table(rows).round(3).to_string(index=False))
     report = write_report(args.out)
     progress(f"report written to {report}")
-    _STOP.check()
+    current_stop().check()
 
 
 def _run_notebooks(args: argparse.Namespace) -> int:
@@ -445,32 +347,6 @@ def _run_notebooks(args: argparse.Namespace) -> int:
     except ValueError as exc:
         args.subparser.error(str(exc))
     return 0
-
-
-def _interruption(exc: BaseException) -> KeyboardInterrupt | None:
-    """The stop signal behind ``exc``: itself, or one in its chain of causes and contexts.
-
-    A signal that arrives while C code calls back into Python (numba loading a function from
-    its cache, for one) surfaces as that code's own error, a ``SystemError`` "returned a result
-    with an exception set" whose cause is our :class:`Interrupted`.
-
-    Args:
-        exc: The exception that ended the work.
-
-    Returns:
-        The ``KeyboardInterrupt`` (or :class:`Interrupted`), or ``None`` if there is none.
-    """
-    seen: set[int] = set()
-    pending: list[BaseException | None] = [exc]
-    while pending:
-        current = pending.pop()
-        if current is None or id(current) in seen:
-            continue
-        seen.add(id(current))
-        if isinstance(current, KeyboardInterrupt):
-            return current
-        pending += [current.__cause__, current.__context__]
-    return None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -497,7 +373,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.print_help()
             return 2
     except BaseException as exc:
-        interruption = _interruption(exc)
+        interruption = interruption_of(exc)
         if interruption is None and (stop.signum is None or isinstance(exc, SystemExit)):
             raise
         # After a stop signal any failure is its consequence (a library interrupted mid-way).

@@ -173,3 +173,147 @@ sys.exit(main())
     )
     assert result.returncode == 2, result.stderr
     assert result.stderr.strip().endswith("survived"), result.stderr
+
+
+# -- the race of issue 20, provoked rather than waited for ---------------------------------------
+
+#: Fresh numba compiles in the main thread, a SIGINT at a random moment of each (the compile
+#: takes about 0.2 s): most signals land inside numba's or llvmlite's Python code. Before
+#: priorlab.stopping deferred them, about one process in two of 40 compiles died of a
+#: segmentation fault, and others printed "Exception ignored ... ctypes callback".
+_COMPILE_RACE = """
+import os, random, signal, sys, threading, time, traceback
+import numpy as np
+import numba
+from priorlab.stopping import Interrupted, stop_signals_raise
+
+SOURCE = '''
+def kernel_{i}(x, y):
+    s = 0.0
+    for k in range(x.shape[0]):
+        s += x[k] * y + {i}
+    out = np.empty(3)
+    out[0] = s
+    return out
+'''
+rnd = random.Random(int(sys.argv[1]))
+interrupted = deferred = raised_inside = 0
+for i in range(int(sys.argv[2])):
+    space = {"np": np, "__name__": "__main__"}
+    exec(SOURCE.format(i=i), space)
+    fn = numba.njit(space[f"kernel_{i}"])
+    delay = rnd.uniform(0.0, 0.25)
+    timer = threading.Timer(delay, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    try:
+        with stop_signals_raise() as stop:
+            timer.start()
+            fn(np.ones(3), 2.0)
+            time.sleep(max(0.0, delay - (time.monotonic() - start)) + 0.05)
+    except Interrupted as exc:
+        interrupted += 1
+        where = traceback.extract_tb(exc.__traceback__)[-1].filename
+        raised_inside += "/numba/" in where or "/llvmlite/" in where
+    finally:
+        timer.cancel()
+        timer.join()
+    deferred += stop.deferred > 0
+print(interrupted, deferred, raised_inside)
+"""
+
+#: A pool at its widest (8 threads on 2 cores) running compiled (nogil) runs of random lengths,
+#: and a burst of three SIGINTs at a random moment of each map (at the start of the pool,
+#: mid-run, as the last runs finish), under priorlab's handler and under Python's own (which
+#: raises each time, as in a notebook's kernel). When the map has ended, every run it started
+#: must have finished. The pool of concurrent.futures, shut down with wait=True in a finally,
+#: fails this: a second Ctrl-C cuts its Thread.join short, which in Python 3.11 marks the
+#: still-running thread as stopped.
+_POOL_RACE = """
+import contextlib, os, random, signal, sys, threading, time
+import numba
+from priorlab.stopping import stop_signals_raise
+from priorlab.threads import map_in_threads
+
+@numba.njit(nogil=True)
+def spin(n):
+    s = 0.0
+    for i in range(n):
+        s += (i % 7) * 0.5
+    return s
+
+spin(10)
+started, finished = [], []
+def run(n):
+    started.append(n)
+    spin(n)
+    finished.append(n)
+
+def burst():
+    for _ in range(3):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.03)
+
+def settle(seconds):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            time.sleep(0.02)
+        except KeyboardInterrupt:  # the rest of a burst
+            pass
+
+rnd = random.Random(int(sys.argv[1]))
+interrupted = 0
+for i in range(int(sys.argv[2])):
+    started.clear(); finished.clear()
+    sizes = [rnd.randrange(1, 8_000_000) for _ in range(16)]
+    timer = threading.Timer(rnd.uniform(0.0, 0.25), burst)
+    handler = stop_signals_raise() if i % 2 else contextlib.nullcontext()
+    after = None
+    try:
+        with handler:
+            timer.start()
+            map_in_threads(run, sizes, 8)
+            time.sleep(0.35)  # a late burst lands here, outside the pool
+    except KeyboardInterrupt:
+        interrupted += 1
+        after = (len(started), len(finished))
+    settle(0.15)
+    if after is not None and after[0] != after[1]:
+        print(f"map {i}: {after[0] - after[1]} runs still running", file=sys.stderr)
+        sys.exit(1)
+print(interrupted)
+"""
+
+
+def _loaded(script, *args, timeout=300):
+    """Run ``script`` in a new Python beside a CPU-heavy process; its result."""
+    hog = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        return subprocess.run(
+            [sys.executable, "-c", script, *map(str, args)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
+    finally:
+        hog.kill()
+        hog.wait()
+
+
+def test_signals_inside_numba_compiles_never_corrupt_it():
+    """40 compiles, a SIGINT in each: every one interrupts, none inside numba, no harm done."""
+    result = _loaded(_COMPILE_RACE, 0, 40)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "Exception ignored" not in result.stderr, result.stderr[-3000:]
+    interrupted, deferred, raised_inside = map(int, result.stdout.split())
+    assert interrupted == 40
+    assert raised_inside == 0
+    assert deferred >= 10, "the race was not provoked: too few signals landed inside numba"
+
+
+def test_no_compiled_run_outlives_an_interrupted_pool():
+    """24 maps of 8 threads, a burst of SIGINTs in each: no run is left running after a map."""
+    result = _loaded(_POOL_RACE, 1, 24)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "Traceback" not in result.stderr, result.stderr[-3000:]
+    assert int(result.stdout) >= 10, "the race was not provoked: too few maps were interrupted"

@@ -3,8 +3,9 @@
 Every module's imports are read with ``ast``, those inside functions included (an import
 hidden in a function is still an arrow a reader must follow). The order, bottom to top:
 
-0. ``checks``, ``sampling``, ``io``, ``paper``, ``stats``, ``jit``, ``mdp`` (and the package helper
-   ``_lazy``): arrays, files and numbers, knowing nothing of agents;
+0. ``checks``, ``sampling``, ``io``, ``paper``, ``stats``, ``jit``, ``stopping``, ``threads``,
+   ``mdp`` (and the package helper ``_lazy``): arrays, files, numbers, signals and threads,
+   knowing nothing of agents;
 1. ``envs``; 2. ``learners``; 3. ``skills``; 4. ``ecm``; 5. ``agent``; 6. ``experiments``;
 7. the faces: ``cli``, ``report``, ``widgets``, ``plotting``, ``exercises``, ``course``,
    ``notebooks``, ``__main__`` and the package ``priorlab`` itself (its ``__init__``).
@@ -22,7 +23,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "priorlab"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_lazy", "checks", "sampling", "io", "paper", "stats", "jit", "mdp"),
+    ("_lazy", "checks", "sampling", "io", "paper", "stats", "jit", "stopping", "threads", "mdp"),
     ("envs",),
     ("learners",),
     ("skills",),

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from priorlab.course.editions import nbgrader_meta, questions
-from priorlab.experiments.common import map_in_threads
+from priorlab.threads import map_in_threads
 
 DEFAULT_TIME_LIMIT = 300
 """Seconds a submission may run in :func:`grade_notebook` (a notebook runs in under 60)."""

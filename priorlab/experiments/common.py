@@ -3,18 +3,16 @@
 Its options (:class:`ReproduceOptions`, with the door checks :func:`check_seed` and
 :func:`check_count`, and the caps :data:`MAX_RUNS` and :data:`MAX_MAPS`), its progress line
 (:class:`StderrProgress`, :func:`quiet`), the seed streams (:func:`spawn_generators`,
-:func:`world_seeds`) and the worker threads (:func:`map_in_threads`).
+:func:`world_seeds`). The worker threads are :mod:`priorlab.threads`.
 """
 
 from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable, Iterable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol, TypeVar
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -31,12 +29,7 @@ __all__ = [
     "quiet",
     "spawn_generators",
     "world_seeds",
-    "map_in_threads",
 ]
-
-_T = TypeVar("_T")
-_R = TypeVar("_R")
-
 
 #: The most independent runs per condition ``priorlab reproduce --runs`` accepts: each is a
 #: learning run of up to 3,000,000 steps (25x25 grid world), so 1,000 of them take about a day
@@ -210,39 +203,3 @@ def world_seeds(
     seed, world_index = check_seed(seed), check_seed(world_index, "world_index")
     gh_seed, runs_seed = np.random.SeedSequence([seed, world_index]).spawn(2)
     return gh_seed, runs_seed
-
-
-def map_in_threads(
-    fn: Callable[[_T], _R],
-    items: Iterable[_T],
-    workers: int,
-    on_result: Callable[[int, _R], None] | None = None,
-) -> list[_R]:
-    """``[fn(x) for x in items]`` computed by ``workers`` threads, in the order of ``items``.
-
-    If the calling thread is interrupted (Ctrl-C raises ``KeyboardInterrupt`` there while it
-    waits) or ``fn`` raises, the items not yet started are cancelled and only the running ones
-    are waited for, so an interrupted ``priorlab reproduce`` stops within one run's time rather
-    than finishing every queued run first (what ``with ThreadPoolExecutor()`` would do).
-
-    Args:
-        fn: The work of one item (runs in a worker thread; it must not write files).
-        items: The inputs.
-        workers: Number of threads (>= 1).
-        on_result: Called in the calling thread as ``on_result(i, result)`` when result ``i``
-            is in, in order (for progress lines).
-
-    Returns:
-        The results.
-    """
-    pool = ThreadPoolExecutor(max_workers=int(workers))
-    try:
-        futures = [pool.submit(fn, x) for x in items]
-        results = []
-        for i, future in enumerate(futures):
-            results.append(future.result())
-            if on_result is not None:
-                on_result(i, results[-1])
-        return results
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)

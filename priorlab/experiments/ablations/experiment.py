@@ -24,7 +24,7 @@ from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
 from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.common import check_seed, map_in_threads, quiet, world_seeds
+from priorlab.experiments.common import check_seed, quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.experiments.gridworld.loop import (
     evaluate_point,
@@ -35,6 +35,7 @@ from priorlab.experiments.gridworld.loop import (
 from priorlab.learners.tabular import QLearner
 from priorlab.sampling import check_rng
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
+from priorlab.threads import map_in_threads
 
 from . import kernel as akernel
 from .learner_options import _learner_arrays

@@ -22,12 +22,13 @@ import numpy as np
 import pandas as pd
 
 from priorlab.envs.gridworld import MAX_MAP_CELLS, GridWorld, homing_map_text
-from priorlab.experiments.common import map_in_threads, quiet, world_seeds
+from priorlab.experiments.common import quiet, world_seeds
 from priorlab.experiments.gridworld import kernel
 from priorlab.experiments.gridworld.loop import Setup, optimal_values, run_fast, run_reference
 from priorlab.experiments.gridworld.sweep import AGENTS, AgentSpec, GridConfig, WorldSpec
 from priorlab.skills.base import Skill, check_distribution, check_skill_states
 from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
+from priorlab.threads import map_in_threads
 
 
 def learn_homing_q(

@@ -10,7 +10,6 @@ numbers), as in the grid-world experiment; the SBA of axis 1 (``"SBA-T"``) reuse
 from __future__ import annotations
 
 import os
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from typing import Any
 
@@ -20,6 +19,7 @@ import pandas as pd
 from priorlab.envs.gridworld import random_map
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import check_seed, quiet
+from priorlab.threads import WorkerPool
 
 from .sweep import BUDGETS, RELATIVE_TEMPERATURE, SIZES, TOLERANCE, FamilyConfig
 
@@ -210,8 +210,7 @@ def run_family(
     workers = config.workers or min(os.cpu_count() or 2, 8)
     rows: list[dict[str, Any]] = []
     maps: list[dict[str, Any]] = []
-    pool = ThreadPoolExecutor(max_workers=int(workers))
-    try:
+    with WorkerPool(int(workers)) as pool:
         for size in family.sizes:
             progress(
                 f"{size}: {family.maps} maps x {len(AGENT_NAMES)} agents x {family.runs} "
@@ -241,8 +240,6 @@ def run_family(
                 rows.extend(job.result() for job in jobs)
                 if (i + 1) % 5 == 0 or i + 1 == family.maps:
                     progress(f"{size}: {i + 1} of {family.maps} maps done")
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
     return pd.DataFrame(rows), pd.DataFrame(maps)
 
 

@@ -32,7 +32,7 @@ from priorlab.envs.tag import (
     TagGame,
     game_outcome,
 )
-from priorlab.experiments.common import Progress, check_seed, map_in_threads, quiet
+from priorlab.experiments.common import Progress, check_seed, quiet
 from priorlab.experiments.tag import kernel
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
@@ -44,6 +44,7 @@ from priorlab.experiments.tag.sweep import (
 from priorlab.learners.linear_q import LinearQ, active_bins
 from priorlab.sampling import categorical, check_rng
 from priorlab.stats import wilson_interval
+from priorlab.threads import map_in_threads
 
 __all__ = [
     "N_FEATURES",
