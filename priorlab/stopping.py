@@ -42,6 +42,7 @@ __all__ = [
     "StopRequest",
     "current_stop",
     "deferred",
+    "is_deferred",
     "stop_signals_raise",
     "interruption_of",
 ]
@@ -134,6 +135,11 @@ def deferred() -> Iterator[None]:
         yield
     finally:
         _DEFERRED[0] -= 1
+
+
+def is_deferred() -> bool:
+    """Whether the main thread is inside a :func:`deferred` block."""
+    return _DEFERRED[0] > 0
 
 
 class _Redelivery:

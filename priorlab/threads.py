@@ -2,49 +2,96 @@
 
 Compiled runs release the GIL (numba's ``nogil``), so threads run them in parallel on every
 core. The rule that matters: no work started by a pool is still running when the pool's block
-(or :func:`map_in_threads`) has been left, whatever way it is left (the results are in, the
-work raised, or the main thread was interrupted: Ctrl-C raises ``KeyboardInterrupt`` or
-:class:`priorlab.stopping.Interrupted` there while it waits). On every way out the work not yet
-started is cancelled and the running work is waited for, and that wait is not cut short by a
-further interruption (it is kept and raised after); an interrupted run therefore stops within
-one run's time.
+(or :func:`map_in_threads`) has been left, whatever way it is left: the results are in, the
+work raised, or the main thread was interrupted (Ctrl-C raises ``KeyboardInterrupt``, or
+:class:`priorlab.stopping.Interrupted`, there while it waits). On every way out the work not
+yet started is cancelled and the running work is waited for; an interrupted run therefore
+stops within one run's time.
 
-The wait is on the futures, never ``Thread.join`` (issue 20): in Python 3.11 a ``join`` cut
-short by Ctrl-C marks a thread that is still running as stopped, so Python's shutdown stopped
-waiting for it and finalized the interpreter while it was still inside a compiled run, which
-``concurrent.futures``' own ``shutdown(wait=True)`` in a ``finally`` did when the signal came
-as the last runs finished.
+How the wait is kept whole (issue 20):
+
+* it waits for the work itself (a count of running items that each item keeps), never with
+  ``Thread.join``: in Python 3.11 a ``join`` cut short by Ctrl-C marks a thread that is still
+  running as stopped (``Thread._wait_for_tstate_lock`` releases its lock), so Python's shutdown
+  no longer waited for it and finalized the interpreter under a compiled run; that is what
+  ``concurrent.futures``' own ``shutdown(wait=True)`` in a ``finally`` did;
+* work that has not started when the wait begins never starts, even if a worker thread has
+  already taken it off the queue;
+* a further stop signal cannot cut the wait short: under :func:`priorlab.stopping.
+  stop_signals_raise` it is ignored or deferred; under Python's own SIGINT handler (a
+  notebook's kernel) the pool's block lets the first Ctrl-C raise as usual and drops the
+  ones that follow it until the block has been left.
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Iterable
-from concurrent.futures import Future, ThreadPoolExecutor, wait
-from typing import TypeVar
+import signal
+import threading
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import CancelledError, Future, ThreadPoolExecutor
+from contextlib import contextmanager
+from typing import Any, TypeVar
 
 from priorlab.checks import check_integer
-from priorlab.stopping import deferred
+from priorlab.stopping import deferred, is_deferred
 
 __all__ = ["WorkerPool", "map_in_threads", "MAX_WORKERS"]
 
 _T = TypeVar("_T")
 _R = TypeVar("_R")
 
-#: The most threads :func:`map_in_threads` starts (more than cores buys nothing for runs that
-#: each keep one core busy).
+#: The most threads a pool starts (more than cores buys nothing for runs that each keep one
+#: core busy).
 MAX_WORKERS = 64
 
 _POOLS = itertools.count()
 
 
+@contextmanager
+def _one_interruption() -> Iterator[None]:
+    """Under Python's own SIGINT handler, in the main thread: only the first Ctrl-C raises.
+
+    And not while the pool waits for its work (a :func:`~priorlab.stopping.deferred` block):
+    a first Ctrl-C then is raised when the block ends (unless another exception is on its way
+    out). Later ones are dropped until the block has been left.
+    """
+    if (
+        threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield
+        return
+    state = {"raised": False, "pending": False}
+
+    def handler(signum: int, frame: Any) -> None:
+        if state["raised"] or state["pending"]:
+            return
+        if is_deferred():
+            state["pending"] = True
+            return
+        state["raised"] = True
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    failed = False
+    try:
+        yield
+    except BaseException:
+        failed = True
+        raise
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        if state["pending"] and not failed:
+            raise KeyboardInterrupt
+
+
 class WorkerPool:
-    """A pool of worker threads whose threads have all ended when its ``with`` block ends.
+    """A pool of worker threads none of whose work is running once its ``with`` block ends.
 
     ``with WorkerPool(workers) as pool: future = pool.submit(fn, x)``. On leaving the block,
     however it is left, the work not yet started is cancelled and the running work is waited
-    for (see the module docstring); a ``KeyboardInterrupt`` that arrives during that wait is
-    raised after it, unless another exception is already on its way out.
+    for (see the module docstring).
 
     Args:
         workers: Number of threads, 1 to :data:`MAX_WORKERS`.
@@ -55,58 +102,61 @@ class WorkerPool:
 
     def __init__(self, workers: int) -> None:
         workers = check_integer("workers", workers, 1, MAX_WORKERS + 1)
-        prefix = f"priorlab-worker-{next(_POOLS)}-"
-        self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix=prefix)
+        self._pool = ThreadPoolExecutor(
+            max_workers=workers, thread_name_prefix=f"priorlab-worker-{next(_POOLS)}-"
+        )
         self._futures: list[Future] = []
+        self._state = threading.Condition()
+        self._running = 0
+        self._closed = False
+        self._signals = _one_interruption()
 
-    def submit(self, fn: Callable[..., _R], *args: object) -> Future:
+    def _track(self, fn: Callable[..., _R], args: tuple[Any, ...]) -> _R:
+        with self._state:
+            if self._closed:  # taken off the queue after the wait began: never started
+                raise CancelledError
+            self._running += 1
+        try:
+            return fn(*args)
+        finally:
+            with self._state:
+                self._running -= 1
+                self._state.notify_all()
+
+    def submit(self, fn: Callable[..., _R], *args: Any) -> Future:
         """Run ``fn(*args)`` in a worker thread.
 
         Returns:
             Its future.
         """
-        future = self._pool.submit(fn, *args)
+        future = self._pool.submit(self._track, fn, args)
         self._futures.append(future)
         return future
 
     def __enter__(self) -> WorkerPool:
+        self._signals.__enter__()
         return self
 
-    def __exit__(self, kind: type[BaseException] | None, *_: object) -> None:
+    def __exit__(self, kind: type[BaseException] | None, *rest: Any) -> None:
         try:
             self.join()
-        except KeyboardInterrupt:
-            if kind is None:
-                raise  # else the exception already on its way out is the one to report
+        finally:
+            self._signals.__exit__(kind, *rest)
 
     def join(self) -> None:
-        """Cancel the work not yet started and wait until the running work has finished.
+        """Cancel the work not yet started and wait until no work is running.
 
-        The wait is on the work's futures, never ``Thread.join``: in Python 3.11 an interrupted
-        ``join`` marks a thread that is still running as stopped (it releases the thread's own
-        lock, see ``Thread._wait_for_tstate_lock``), and Python's shutdown then no longer waits
-        for it. It is a :func:`priorlab.stopping.deferred` block, so a stop signal meanwhile is
-        raised after it; under Python's own handler a ``KeyboardInterrupt`` that lands in the
-        wait is kept and raised once the work has finished. The idle threads then end at once
-        (they are told to), and Python's shutdown waits for them as for any thread.
-
-        Raises:
-            KeyboardInterrupt: One that arrived during the wait.
+        A :func:`priorlab.stopping.deferred` block: a stop signal meanwhile is raised after it.
         """
-        postponed: list[KeyboardInterrupt] = []
         with deferred():
+            with self._state:
+                self._closed = True
             for future in self._futures:
                 future.cancel()
             self._pool.shutdown(wait=False, cancel_futures=True)
-            running = [f for f in self._futures if not f.cancelled()]
-            while running:
-                try:
-                    wait(running)
-                    running = [f for f in running if not f.done()]
-                except KeyboardInterrupt as exc:
-                    postponed.append(exc)
-        if postponed:
-            raise postponed[0]
+            with self._state:
+                while self._running:
+                    self._state.wait()
 
 
 def map_in_threads(
@@ -117,7 +167,7 @@ def map_in_threads(
 ) -> list[_R]:
     """``[fn(x) for x in items]`` computed by ``workers`` threads, in the order of ``items``.
 
-    Every worker thread has ended when this returns or raises (:class:`WorkerPool`).
+    None of the work is running when this returns or raises (:class:`WorkerPool`).
 
     Args:
         fn: The work of one item (runs in a worker thread; it must not write files).

@@ -11,15 +11,20 @@ from __future__ import annotations
 
 import functools
 import sys
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from numbers import Real
 from typing import Any
 
 import numpy as np
 
+from priorlab.exercises.data import Opaque
+
 __all__ = [
     "article",
     "choice",
+    "collected",
     "describe",
     "finite_number",
     "finite_numbers",
@@ -42,8 +47,15 @@ def article(value: Any) -> str:
     Returns:
         The type's name after ``"a"`` or ``"an"``.
     """
-    name = type(value).__name__
+    name = _type_name(value)
     return f"an {name}" if name[0] in "aeiou" or name == "ndarray" else f"a {name}"
+
+
+def _type_name(value: Any) -> str:
+    """The name of ``value``'s type; for a value that did not travel, the type it had."""
+    if isinstance(value, Opaque):
+        return value.type_name.rsplit(".", 1)[-1]
+    return type(value).__name__
 
 
 def describe(value: Any, limit: int | None = 60) -> str:
@@ -62,7 +74,7 @@ def describe(value: Any, limit: int | None = 60) -> str:
         return f"the string {value!r}"
     if isinstance(value, bool | np.bool_):
         return f"the bool {value}"
-    return f"{type(value).__name__} {value!r}"[:limit]
+    return f"{_type_name(value)} {value!r}"[:limit]
 
 
 def is_real(value: Any) -> bool:
@@ -193,13 +205,41 @@ def finite_numbers(answer: Any, n: int, what: str) -> tuple[np.ndarray | None, s
     return np.array(values), ""
 
 
+_SINK = threading.local()
+
+
+@contextmanager
+def collected() -> Iterator[list[str]]:
+    """Within the block, this thread's verdict lines are kept in a list instead of printed.
+
+    The grader decides many submissions at once, one thread each: every verdict line a checker
+    says (:func:`say`) lands in its own thread's list.
+
+    Yields:
+        The list the lines are appended to.
+    """
+    lines: list[str] = []
+    previous = getattr(_SINK, "lines", None)
+    _SINK.lines = lines
+    try:
+        yield lines
+    finally:
+        _SINK.lines = previous
+
+
 def say(message: str) -> None:
     """Print ``message`` and its newline in one write (``print`` writes the newline apart).
+
+    Inside :func:`collected`, append it to the block's list instead.
 
     Args:
         message: A verdict, or a line of one.
     """
-    sys.stdout.write(message + "\n")
+    lines = getattr(_SINK, "lines", None)
+    if lines is not None:
+        lines.append(message)
+    else:
+        sys.stdout.write(message + "\n")
 
 
 def not_yet(message: str) -> bool:

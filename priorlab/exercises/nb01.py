@@ -13,7 +13,8 @@ from typing import Any
 import numpy as np
 
 from priorlab.ecm.mixture import Mixture
-from priorlab.exercises.answers import finite_number, finite_numbers, not_yet
+from priorlab.exercises.answers import finite_number, finite_numbers, not_yet, say
+from priorlab.exercises.questions import graded
 from priorlab.learners.tabular import (
     epsilon_greedy_distribution,
     q_learning_target,
@@ -48,6 +49,7 @@ _Q4_WEIGHTS = ((1.0, 0.0), (0.0, 1.0), (1.0, 3.0))
 # --- Question 1: V^pi by hand --------------------------------------------------------------
 
 
+@graded()
 def q1(answer: Any) -> bool:
     """Question 1: ``V^pi`` of the lazy policy "always action 0" at ``gamma = 0.5``, by hand.
 
@@ -64,7 +66,7 @@ def q1(answer: Any) -> bool:
     truth = evaluate_policy(three_state_mdp(Q1_GAMMA), _LAZY, method="exact")
     if np.all(np.abs(values - truth) <= _TOL):
         worth = np.round(truth, 3).tolist()
-        print(f"Correct! At gamma = {Q1_GAMMA} the lazy policy is worth {worth}.")
+        say(f"Correct! At gamma = {Q1_GAMMA} the lazy policy is worth {worth}.")
         return True
     at_09 = evaluate_policy(three_state_mdp(0.9), _LAZY, method="exact")
     if np.allclose(values, at_09, atol=_TOL):
@@ -102,6 +104,7 @@ def _switch_gamma(tol: float = 1e-9) -> float:
     return (low + high) / 2
 
 
+@graded()
 def q2(answer: Any) -> bool:
     """Question 2: the smallest ``gamma`` at which travelling from home is optimal.
 
@@ -124,7 +127,7 @@ def q2(answer: Any) -> bool:
             if value < truth
             else ""
         )
-        print(
+        say(
             "Correct! At home the optimal action switches from rest to travel; the exact switch "
             f"is at gamma = {truth:.5f}.{side}"
         )
@@ -167,6 +170,7 @@ def q3_givens() -> dict[str, Any]:
     }
 
 
+@graded()
 def q3(answer: Any) -> bool:
     """Question 3: the target and the new ``Q-hat(s, a)`` of Eq. (1) for :func:`q3_givens`.
 
@@ -187,7 +191,7 @@ def q3(answer: Any) -> bool:
     )
     ok = np.abs(values - [target, new_q]) <= _TOL
     if ok.all():
-        print(
+        say(
             f"Correct! target = {target:.3f}, and Eq. (1) moves Q-hat(road, push on) from "
             f"{q[g['s'], g['a']]:g} a quarter of the way to it: {new_q:.4f}."
         )
@@ -242,6 +246,7 @@ def q4_givens() -> dict[str, Any]:
     }
 
 
+@graded()
 def q4(answer: Any) -> bool:
     """Question 4: ``p_ECM(travel | home)`` under the three ECM weightings of :func:`q4_givens`.
 
@@ -261,7 +266,7 @@ def q4(answer: Any) -> bool:
     truth = np.array([Mixture(w).distribution(sources)[1] for w in g["weights"]])
     ok = np.abs(values - truth) <= _TOL
     if ok.all():
-        print(
+        say(
             "Correct! The on-policy ECM executes the learner's own distribution, the "
             "off-policy one the static controller's, and any other weights a blend of the two."
         )

@@ -21,7 +21,8 @@ from priorlab.envs.counterexamples import (
     tsitsiklis_van_roy_gamma_threshold,
     two_state_gamma_threshold,
 )
-from priorlab.exercises.answers import finite_number, finite_numbers, items, not_yet
+from priorlab.exercises.answers import finite_number, finite_numbers, items, not_yet, say
+from priorlab.exercises.questions import graded
 from priorlab.experiments.divergence import beta_threshold_from_eigenvalues, expected_growth_rate
 
 __all__ = [
@@ -88,7 +89,7 @@ def _check_threshold(
                 f" Your {value:g} lies just below it, where {below}: right to 3 decimals, but "
                 "the exact threshold is where it changes."
             )
-        print(f"Correct! {correct}{side}")
+        say(f"Correct! {correct}{side}")
         return True
     direction = "higher" if value < truth else "lower"
     if abs(value - truth) <= 5 * tol:
@@ -98,6 +99,7 @@ def _check_threshold(
     return not_yet(f"the threshold is {direction}. {hint}")
 
 
+@graded()
 def q1(answer: Any) -> bool:
     """Question 1: above which ``gamma`` repeated w -> 3w updates diverge, for alpha in (0, 1].
 
@@ -124,6 +126,7 @@ def q1(answer: Any) -> bool:
     )
 
 
+@graded()
 def q2(answer: Any) -> bool:
     """Question 2: above which ``gamma`` least-squares DP diverges on T&VR's chain.
 
@@ -148,6 +151,7 @@ def q2(answer: Any) -> bool:
     )
 
 
+@graded()
 def q5(answer: Any) -> bool:
     """Question 5: the smallest ECM weight ``beta`` that keeps expected TD(0) bounded.
 
@@ -200,6 +204,7 @@ def _on_policy_factor(gamma: float = BAIRD_GAMMA) -> float:
     return float(1.0 - problem.alpha * (1.0 - problem.gamma) * (x7 @ x7))
 
 
+@graded()
 def q3(answer: Any) -> bool:
     """Question 3: ``[c, c ** 1000]`` for on-policy updates on Baird's problem.
 
@@ -218,7 +223,7 @@ def q3(answer: Any) -> bool:
     left = truth**ON_POLICY_UPDATES
     c_ok = abs(c - truth) <= _TOL_5 + _SLACK
     if c_ok and abs(fraction - left) <= _TOL_3 + _SLACK:
-        print(
+        say(
             f"Correct! c = {truth:.5f}: each update removes {1 - truth:.1e} of v(7), so after "
             f"{ON_POLICY_UPDATES:,} updates {left:.1%} of it is still there."
         )
@@ -258,11 +263,11 @@ def fraction_agrees(answer: Any, measured: Any) -> bool:
     pair, _ = finite_numbers(answer, 2, "a list [c, fraction]")
     value, _ = finite_number(measured)
     if pair is None or value is None:
-        print("(No fraction in Question 3's answer yet: nothing to compare with the run.)")
+        say("(No fraction in Question 3's answer yet: nothing to compare with the run.)")
         return False
     agrees = abs(pair[1] - value) <= _TOL_3 + _SLACK
     verdict = "agrees" if agrees else "does NOT agree"
-    print(
+    say(
         f"The run's v(7) after {ON_POLICY_UPDATES:,} expected updates, as a fraction of its "
         f"start, {verdict} with your answer to Question 3 (to 3 decimals)."
     )
@@ -272,6 +277,7 @@ def fraction_agrees(answer: Any, measured: Any) -> bool:
 # --- Question 4: predict whether the ECM keeps the weights bounded --------------------------
 
 
+@graded()
 def q4(answer: Any) -> bool:
     """Question 4: the prediction, for each beta of :data:`PREDICTION_BETAS`, of boundedness.
 
@@ -300,7 +306,7 @@ def q4(answer: Any) -> bool:
             f"beta = {beta}: {'bounded' if ok else 'grows'} (growth rate {rate:+.4f})"
             for beta, ok, rate in zip(PREDICTION_BETAS, truth, rates, strict=True)
         )
-        print(f"Correct! {verdicts}. So the threshold at gamma = {BAIRD_GAMMA} lies between them.")
+        say(f"Correct! {verdicts}. So the threshold at gamma = {BAIRD_GAMMA} lies between them.")
         return True
     return not_yet(
         "at least one prediction is wrong. Section 6's growth rate of A(beta) decides: "

@@ -42,9 +42,11 @@ from priorlab.exercises.answers import (
     finite_number,
     is_real,
     not_yet,
+    say,
     whole_number,
 )
 from priorlab.exercises.nb05_family import FAMILY, q7
+from priorlab.exercises.questions import graded
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.skills.gridworld import softmax
@@ -256,6 +258,7 @@ def _tra_sample_converged(config: gw.GridConfig) -> tuple[int, int]:
 _NO_CONFIG = "pass the notebook's `config` (a GridConfig) as the second argument."
 
 
+@graded()
 def q1(answer: Any, config: Any = None) -> bool:
     """Question 1: at state A, P(the executed action is FWD) per condition, epsilon-greedy rule.
 
@@ -280,26 +283,27 @@ def q1(answer: Any, config: Any = None) -> bool:
         if abs(values[cond.name] - truth) > TOLERANCE:
             wrong.append((cond.name, abs(values[cond.name] - p_ecm[0]) <= TOLERANCE))
     if not wrong:
-        print(
+        say(
             "Correct! Where nothing is learned yet, the condition's skills alone decide what the "
             "greedy part of the rule does at the obstacle."
         )
         return True
     names = ", ".join(name for name, _ in wrong)
     if any(is_p_ecm for _, is_p_ecm in wrong):
-        print(
+        say(
             f"Not yet ({names}): that is p_ECM(FWD) itself; the rule takes the greedy action of "
             f"p_ECM with probability 1 - epsilon (ties shared) and a uniform one with epsilon = "
             f"{eps:g}."
         )
     else:
-        print(
+        say(
             f"Not yet ({names}): stack p_0 and the condition's skills in order, mix them with "
             "Mixture(condition.weights), then apply the epsilon-greedy rule to p_ECM."
         )
     return False
 
 
+@graded()
 def q2(answer: Any, config: Any = None) -> bool:
     """Question 2 (predict, then run): the single skill with the lower censored mean on 10x10.
 
@@ -325,7 +329,7 @@ def q2(answer: Any, config: Any = None) -> bool:
         return not_yet(f"the library could not run the two conditions with this config ({err}).")
     best = [k for k in ("OA", "GH") if means[k] == min(means.values())]
     if text in best:
-        print(
+        say(
             f"Correct! On 10x10 {text} alone has a censored mean of {means[text]:,.0f} learning "
             f"steps, the other skill alone {max(means.values()):,.0f}."
         )
@@ -337,6 +341,7 @@ def q2(answer: Any, config: Any = None) -> bool:
     )
 
 
+@graded()
 def q3(answer: Any) -> bool:
     """Question 3: at state B, the greedy action of ``p_ECM`` for each ``w_OA`` (w_0 = w_GH = 1).
 
@@ -352,7 +357,7 @@ def q3(answer: Any) -> bool:
     rows = _sources(state_b(), ("OA", "GH"))
     wrong = _not_greedy(actions, lambda w: Mixture([1.0, w, 1.0]).distribution(rows))
     if not wrong:
-        print(
+        say(
             "Correct! Below w_0 the learner's learned turn wins; above it OA's FWD does, "
             "whatever the learner has learned; at equal weights GH breaks the tie."
         )
@@ -364,6 +369,7 @@ def q3(answer: Any) -> bool:
     )
 
 
+@graded()
 def q4(answer: Any) -> bool:
     """Question 4: at state A, the greedy action of OA+GH's ``p_ECM`` for each temperature of GH.
 
@@ -384,7 +390,7 @@ def q4(answer: Any) -> bool:
 
     wrong = _not_greedy(actions, p_ecm)
     if not wrong:
-        print(
+        say(
             "Correct! A sharp GH becomes as strong as a one-hot skill: at a low enough "
             "temperature it outvotes OA's split advice."
         )
@@ -396,6 +402,7 @@ def q4(answer: Any) -> bool:
     )
 
 
+@graded()
 def q5(answer: Any) -> bool:
     """Question 5: at state B under the sampling rule, P(not the learner's greedy action).
 
@@ -417,18 +424,19 @@ def q5(answer: Any) -> bool:
         if abs(values[cond.name] - truth) > TOLERANCE:
             wrong.append(cond.name)
     if not wrong:
-        print(
+        say(
             "Correct! Under sampling, an agent leaves its learned action only where a skill "
             "disagrees with it, and only as often as that skill's share of p_ECM."
         )
         return True
-    print(
+    say(
         f"Not yet ({', '.join(wrong)}): sampling executes a ~ p_ECM, so the answer is "
         f"1 - p_ECM({given['greedy']}) under each condition's weights."
     )
     return False
 
 
+@graded()
 def q6(answer: Any, config: Any = None) -> bool:
     """Question 6 (predict, then run): TRA runs that converge on 10x10 under the sampling rule.
 
@@ -455,7 +463,7 @@ def q6(answer: Any, config: Any = None) -> bool:
     if not 0 <= value <= runs:
         return not_yet(f"a number of runs lies between 0 and {runs}.")
     if abs(value - truth) <= COUNT_TOLERANCE:
-        print(f"Correct! {truth} of the {runs} TRA runs converge under sampling.")
+        say(f"Correct! {truth} of the {runs} TRA runs converge under sampling.")
         return True
     direction = "fewer" if value > truth else "more"
     return not_yet(

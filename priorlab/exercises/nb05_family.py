@@ -20,7 +20,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from priorlab.exercises.answers import choice, describe, not_yet
+from priorlab.exercises.answers import choice, describe, not_yet, say
+from priorlab.exercises.questions import graded
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments import mapfamily as mf
 
@@ -54,6 +55,7 @@ def family_medians(config: gw.GridConfig) -> dict[str, float]:
     return {size: float(medians[size]) for size in FAMILY.sizes}
 
 
+@graded()
 def q7(answer: Any, config: Any = None) -> bool:
     """Question 7 (predict, then run): the family's 25x25 median ratio against its 10x10 one.
 
@@ -81,7 +83,7 @@ def q7(answer: Any, config: Any = None) -> bool:
     small, large = medians["10x10"], medians["25x25"]
     truth = "larger" if large > small else "smaller"
     if text == truth:
-        print(
+        say(
             f"Correct! Over the family's {FAMILY.maps} maps per size ({FAMILY.runs} runs per "
             f"agent per map), the median TRA/SBA ratio is {large:.1f} at 25x25 against "
             f"{small:.1f} at 10x10: {truth}."

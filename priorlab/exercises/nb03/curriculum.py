@@ -16,7 +16,8 @@ from typing import Any
 
 import pandas as pd
 
-from priorlab.exercises.answers import describe, not_yet
+from priorlab.exercises.answers import describe, not_yet, say
+from priorlab.exercises.questions import graded
 from priorlab.experiments.tag import (
     EVALUATION_BASE_SEED,
     Increment,
@@ -180,6 +181,7 @@ def _measurement_line(s: dict[str, Any]) -> str:
     )
 
 
+@graded()
 def q3(answer: Any) -> bool:
     """Question 3: a decomposition of the 4,000 games and a prediction of its outcome.
 
@@ -203,8 +205,8 @@ def q3(answer: Any) -> bool:
         return not_yet(f"{exc}.")
     prediction = answer["prediction"].strip().lower()
     if prediction == outcome(s):
-        print(_measurement_line(s))
-        print(f'Correct! You predicted "{prediction}", and so it is.')
+        say(_measurement_line(s))
+        say(f'Correct! You predicted "{prediction}", and so it is.')
         return True
     return not_yet(
         f'"{prediction}" is not what the measurement on the 10 reported seeds shows. '
@@ -231,14 +233,14 @@ def q3_run(answer: Any) -> Any:
     cur = answer.get("curriculum") if isinstance(answer, dict) else None
     problem = _curriculum_problem(cur)
     if problem is not None:
-        print(f"Nothing to run yet: {problem}.")
+        say(f"Nothing to run yet: {problem}.")
         return None
     try:
         rows = _curriculum_rows(cur)
     except ValueError as exc:
-        print(f"Nothing to run: {exc}.")
+        say(f"Nothing to run: {exc}.")
         return None
-    print(_measurement_line(summarise(rows)))
+    say(_measurement_line(summarise(rows)))
     title = " / ".join(
         f"{_SETUP_NAMES[(i.n_runners, i.defender)].split(' (')[0]} {i.games:,}" for i in cur
     )

@@ -10,9 +10,6 @@
 
 from __future__ import annotations
 
-import signal
-import threading
-import time
 import types
 from functools import partial
 from typing import Any
@@ -20,7 +17,9 @@ from typing import Any
 import numpy as np
 
 from priorlab.ecm.multiplexor import Multiplexor, active_source
-from priorlab.exercises.answers import describe, not_yet
+from priorlab.exercises.answers import describe, not_yet, say
+from priorlab.exercises.data import Probe, Tabulated, TooSlow
+from priorlab.exercises.questions import graded
 
 #: Seconds a single call of the student's schedule may take in question 2 (the checked steps go
 #: up to 2**40: a schedule that steps through ``t`` one at a time would never finish).
@@ -58,6 +57,7 @@ def q1_givens() -> dict[str, Any]:
     return {"periods": (4, 3, 5), "start": 1, "steps": (2, 3, 8, 12, 59, 1000)}
 
 
+@graded()
 def q1(active_at: Any) -> bool:
     """Question 1: the source in control at each step of :func:`q1_givens` (a list of ints).
 
@@ -102,9 +102,7 @@ def q1(active_at: Any) -> bool:
             f"starts, how long each holds control, and where each step falls in its cycle "
             f"(step mod the cycle's length)."
         )
-    print(
-        f"Correct! The cycle is {mux.cycle} steps long, starting with source {mux.start}: {truth}."
-    )
+    say(f"Correct! The cycle is {mux.cycle} steps long, starting with source {mux.start}: {truth}.")
     return True
 
 
@@ -122,11 +120,30 @@ def q2_givens() -> dict[str, Any]:
     return {"periods": (6, 2, 3), "start": 2}
 
 
-def _q2_steps(cycle: int) -> list[int]:
-    """Steps the schedule is checked on: several whole cycles, and far-away steps."""
+def schedule_probe(rng: np.random.Generator) -> Probe:
+    """The steps question 2 asks the schedule: fifty whole cycles, and far-away steps.
+
+    The far steps are two cycles after each of three bases drawn from ``rng`` near ``10**6``,
+    ``10**9`` and ``2**40`` (the grader draws its own, so no table of known steps passes).
+
+    Args:
+        rng: The generator of the far bases.
+
+    Returns:
+        The probe: the steps, :data:`Q2_SECONDS_PER_CALL` per call, :data:`Q2_SECONDS_IN_ALL`
+        in all, and :func:`uses_library` to report whether the function asks the library.
+    """
+    g = q2_givens()
+    cycle = sum(g["periods"])
     near = list(range(50 * cycle + 7))
-    far = [base + k for base in (10**6, 10**9 + 3, 2**40) for k in range(2 * cycle)]
-    return near + far
+    bases = [int(b + rng.integers(0, b // 4)) for b in (10**6, 10**9, 2**40)]
+    far = [base + k for base in bases for k in range(2 * cycle)]
+    return Probe(
+        tuple(near + far),
+        Q2_SECONDS_PER_CALL,
+        Q2_SECONDS_IN_ALL,
+        inspect="priorlab.exercises.nb03.schedule:uses_library",
+    )
 
 
 #: Names whose use in the schedule's code means it asks the library instead of computing.
@@ -200,96 +217,68 @@ def _has_contents(cell: Any) -> bool:
     return True
 
 
-class _TooSlow(Exception):
-    """Raised inside the student's schedule when a call takes too long."""
+def uses_library(fn: Any) -> bool:
+    """Whether the schedule ``fn`` calls the library's multiplexor (run in the student's kernel).
 
+    The kernel's word only: a student who hides the call gets past it, and the question's
+    points still need the right answers on the grader's steps.
 
-def _call_with_limit(fn: Any, t: int, seconds: float) -> Any:
-    """``fn(t)``, stopped with :class:`_TooSlow` after ``seconds`` (main thread: SIGALRM).
+    Args:
+        fn: The student's schedule.
 
-    Outside the main thread (where signals cannot be used) the call runs in a daemon thread
-    that is abandoned if it does not finish in time.
+    Returns:
+        What :func:`_uses_library` finds (``False`` for an object too odd to inspect).
     """
-    if threading.current_thread() is threading.main_thread() and hasattr(signal, "setitimer"):
-
-        def alarm(signum, frame):
-            raise _TooSlow
-
-        previous = signal.signal(signal.SIGALRM, alarm)
-        # repeat every 0.1 s after the first alarm, in case the student's code swallows one
-        signal.setitimer(signal.ITIMER_REAL, seconds, 0.1)
-        try:
-            return fn(t)
-        finally:
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, previous)
-    box: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            box["value"] = fn(t)
-        except BaseException as exc:  # reported to the caller below
-            box["error"] = exc
-
-    worker = threading.Thread(target=target, daemon=True)
-    worker.start()
-    worker.join(seconds)
-    if worker.is_alive():
-        raise _TooSlow
-    if "error" in box:
-        raise box["error"]
-    return box["value"]
+    try:
+        return bool(_uses_library(fn))
+    except Exception:  # an object too odd to inspect: judge it by its answers alone
+        return False
 
 
+@graded(probes={0: schedule_probe})
 def q2(schedule: Any) -> bool:
     """Question 2: a function ``schedule(step) -> source index`` for :func:`q2_givens`.
 
-    The function is compared with :class:`~priorlab.ecm.Multiplexor` on fifty whole cycles and
-    on steps far beyond them (``10**6``, ``10**9 + 3``, ``2**40`` and the two cycles after each).
-    A function that uses the library's multiplexor (``Multiplexor``, ``active_source``) is
-    refused: the question asks for the rule in arithmetic on ``t``. Each call may take at most
-    :data:`Q2_SECONDS_PER_CALL`, all of them :data:`Q2_SECONDS_IN_ALL`.
+    The function is asked the steps of :func:`schedule_probe` (fifty whole cycles and steps
+    far beyond them) where it runs, and compared with :class:`~priorlab.ecm.Multiplexor` on its
+    answers. A function that uses the library's multiplexor (``Multiplexor``,
+    ``active_source``) is refused (:func:`uses_library`): the question asks for the rule in
+    arithmetic on ``t``. Each call may take at most :data:`Q2_SECONDS_PER_CALL`, all of them
+    :data:`Q2_SECONDS_IN_ALL`.
 
     Args:
-        schedule: The student's function of one int.
+        schedule: The student's function of one int (it arrives as a
+            :class:`~priorlab.exercises.data.Tabulated` of its answers).
 
     Returns:
         Whether it agrees with the multiplexor on every step checked.
     """
     g = q2_givens()
     mux = Multiplexor(periods=g["periods"], start=g["start"])
-    if not callable(schedule) or isinstance(schedule, type):
+    if not isinstance(schedule, Tabulated):
         return not_yet(
             "give a function of the step, def schedule(t): ..., "
             f"not {describe(schedule, limit=None)}."
         )
-    try:
-        uses_library = _uses_library(schedule)
-    except Exception:  # an object too odd to inspect: judge it by its answers alone
-        uses_library = False
-    if uses_library:
+    if schedule.inspected is True:
         return not_yet(
             "your schedule uses the library's multiplexor (Multiplexor or "
             "active_source); write the rule yourself, with arithmetic on t: the cycle's length, "
             "t % cycle, and which source holds which positions of the cycle."
         )
-    deadline = time.perf_counter() + Q2_SECONDS_IN_ALL
-    for t in _q2_steps(mux.cycle):
-        left = deadline - time.perf_counter()
+    for t in schedule.inputs:
         try:
-            if left <= 0:
-                raise _TooSlow
-            got = _call_with_limit(schedule, t, min(Q2_SECONDS_PER_CALL, left))
-        except _TooSlow:
+            got = schedule(t)
+        except TooSlow:
             return not_yet(
                 f"schedule({t:,}) took too long (each call may take "
                 f"{Q2_SECONDS_PER_CALL:g} s, all of them {Q2_SECONDS_IN_ALL:g} s). The steps go "
                 f"up to 2**40: do not step through t one at a time; use t % cycle, the position "
                 f"of t in the {mux.cycle}-step cycle."
             )
-        except KeyboardInterrupt:
-            raise
-        except BaseException as exc:  # the student's code: report whatever it raises
+        except KeyError:
+            return not_yet(f"schedule({t}) gave no answer.")
+        except Exception as exc:  # what the student's function raised, as it travelled
             return not_yet(f"schedule({t}) raised {_describe(exc)}.")
         if not _is_int(got):
             return not_yet(
@@ -302,7 +291,7 @@ def q2(schedule: Any) -> bool:
                 f"at step {t}. Which source holds control at step 0, and for how many steps? "
                 f"Where does step {t} fall in the {mux.cycle}-step cycle?"
             )
-    print(
+    say(
         f"Correct! Your schedule agrees with Multiplexor(periods={g['periods']}, "
         f"start={g['start']}) on every step checked."
     )

@@ -23,6 +23,7 @@ import numpy as np
 from priorlab.ecm.mixture import Mixture, selection_probabilities
 from priorlab.envs.gridworld import ACTIONS
 from priorlab.exercises.answers import never_raises, not_yet, say
+from priorlab.exercises.questions import graded
 from priorlab.skills.gridworld import GoalHoming
 
 #: Tolerance of the answers asked "to 3 decimals" (each entry).
@@ -170,6 +171,7 @@ def _fmt(p: np.ndarray, decimals: int = 3) -> str:
 _FAILED = "checking failed with {kind}: {error}"
 
 
+@graded()
 @never_raises(_FAILED)
 def q1(answer: Any) -> bool:
     """Question 1: GH's Boltzmann row ``p(.|s)`` for :func:`q1_givens`, to 3 decimals.
@@ -202,6 +204,7 @@ def q1(answer: Any) -> bool:
     return not_yet("compute exp(Q(s,a)/T) for each action, then divide by their sum.")
 
 
+@graded()
 @never_raises(_FAILED)
 def q2(answer: Any) -> bool:
     """Question 2: the largest GH probability at ``T = 1`` far from G (:func:`q2_givens`).
@@ -239,6 +242,7 @@ def q2(answer: Any) -> bool:
     )
 
 
+@graded()
 @never_raises(_FAILED)
 def q3(answer: Any) -> bool:
     """Question 3: ``p_ECM(.|s)`` for :func:`q3_givens`, to 3 decimals.
@@ -271,6 +275,7 @@ def q3(answer: Any) -> bool:
     return not_yet("multiply each source's row by its weight, add the rows, divide by sum w.")
 
 
+@graded(answers=2)
 @never_raises(_FAILED)
 def q4(p_sample: Any, p_eps_greedy: Any) -> bool:
     """Question 4: each action's probability under both selection rules, on question 3's p_ECM.

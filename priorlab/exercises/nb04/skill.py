@@ -19,6 +19,8 @@ import pandas as pd
 
 from priorlab.envs.gridworld import ACTIONS, HEADINGS, ORIENTATIONS, GridWorld
 from priorlab.exercises.answers import never_raises, not_yet, say
+from priorlab.exercises.data import Probe
+from priorlab.exercises.questions import graded
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import spawn_generators
 from priorlab.skills.base import FunctionSkill
@@ -33,6 +35,26 @@ BUDGET = 100_000
 #: until facing NE, then FWD") would reach it; from these cells the goal lies due East, due
 #: North, and off every diagonal. Starts outside the world's free cells, or on G, are skipped.
 EXTRA_STARTS = ((1, 1, 4), (8, 8, 6), (4, 6, 4), (5, 4, 7), (2, 1, 0))
+
+
+#: Seconds one call of the student's skill may take, and all of them together.
+SECONDS_PER_CALL = 1.0
+SECONDS_IN_ALL = 20.0
+
+
+def skill_probe(rng: np.random.Generator) -> Probe:
+    """The states question 5 asks the skill: every state of the 10x10 world.
+
+    Its homing world has the same states, so one table serves both.
+
+    Args:
+        rng: Unused (every state is asked); a probe's signature.
+
+    Returns:
+        The probe.
+    """
+    n = GridWorld(map_name="gridworld-10x10").n_states
+    return Probe(tuple(range(n)), SECONDS_PER_CALL, SECONDS_IN_ALL)
 
 
 def _acted_in(world: GridWorld) -> np.ndarray:
@@ -275,6 +297,7 @@ def skill_table(
     return pd.DataFrame.from_dict(rows, orient="index")
 
 
+@graded(probes={0: skill_probe})
 @never_raises("checking your skill failed with {kind}: {error}")
 def q5(fn: Any, world: GridWorld | None = None, seed: int = 0) -> bool:
     """Question 5: a "face the goal, then go" skill, and the ECM that mixes it with OA.

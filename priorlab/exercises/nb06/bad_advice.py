@@ -28,9 +28,11 @@ from priorlab.exercises.answers import (
     finite_number,
     never_raises,
     not_yet,
+    say,
     verdict,
     whole_number,
 )
+from priorlab.exercises.questions import graded
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.learners.tabular import greedy_distribution
@@ -195,6 +197,7 @@ def _close(a: np.ndarray, b: Any) -> bool:
 # --- the questions -----------------------------------------------------------------------------
 
 
+@graded()
 @never_raises()
 def q1(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     """Question 1 (predict, then run): the bad skill that costs the fixed 1:1 mixture the most.
@@ -231,6 +234,7 @@ def q1(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     )
 
 
+@graded()
 @never_raises()
 def q2(answer: Any) -> bool:
     """Question 2: the weights ``w_j = g_j l_j(s)`` after one adaptive step at state A.
@@ -247,7 +251,7 @@ def q2(answer: Any) -> bool:
     givens = adaptive_step_givens()
     truth = _weights_truth()
     if _close(values, truth):
-        print(f"Correct! w = {np.round(truth, 3).tolist()} (learner, GH, WALL).")
+        say(f"Correct! w = {np.round(truth, 3).tolist()} (learner, GH, WALL).")
         return True
     before = _adaptive_before_step(givens).weights_at(0)
     ecm = _adaptive_after_step(givens)
@@ -270,6 +274,7 @@ def q2(answer: Any) -> bool:
     return not_yet(hint)
 
 
+@graded()
 @never_raises()
 def q3(answer: Any) -> bool:
     """Question 3: ``p_ECM(FWD|s)`` at state A, fixed weights and after the adaptive step.
@@ -286,7 +291,7 @@ def q3(answer: Any) -> bool:
     fixed, adaptive = _strike_truth()
     ok = np.abs(values - np.array([fixed, adaptive])) <= TOLERANCE
     if ok.all():
-        print(
+        say(
             f"Correct! p(FWD) = {fixed:.3f} with fixed weights, {adaptive:.3f} after one "
             "adaptive step: the strike is less likely, not yet unlikely."
         )
@@ -304,6 +309,7 @@ def q3(answer: Any) -> bool:
     return not_yet(hint)
 
 
+@graded()
 @never_raises()
 def q4(answer: Any, config: Any = None, worlds: Any = None) -> bool:
     """Question 4: the greedy path length of the naive-shaping task's optimal Q on 25x25.
@@ -324,7 +330,7 @@ def q4(answer: Any, config: Any = None, worlds: Any = None) -> bool:
         return not_yet(setting)
     length, optimal, reached = _shaped_length(*setting)
     if value == length and reached:
-        print(
+        say(
             f"Correct! {length} steps, {length - optimal} more than the task's shortest path "
             f"({optimal}): the shaped task's optimum is a detour."
         )

@@ -17,15 +17,19 @@ from functools import lru_cache
 from typing import Any
 
 import gymnasium
+import numpy as np
 
 from priorlab.exercises.answers import (
     choice,
     describe,
     never_raises,
     not_yet,
+    say,
     verdict,
     whole_number,
 )
+from priorlab.exercises.data import Probe
+from priorlab.exercises.questions import graded
 from priorlab.experiments import ablations as ab
 
 #: The two CliffWalking skills of question 6.
@@ -33,6 +37,18 @@ CLIFF_SKILLS = ("safe", "edge")
 #: CliffWalking: columns per row, and the start state (the agent is never below its row).
 _COLS, _START = 12, 36
 _UP, _RIGHT, _DOWN = 0, 1, 2
+
+
+def cliff_probe(rng: np.random.Generator) -> Probe:
+    """The observations question 5 asks the skill: all 48 cells of CliffWalking.
+
+    Args:
+        rng: Unused (every state is asked); a probe's signature.
+
+    Returns:
+        The probe.
+    """
+    return Probe(tuple(range(4 * _COLS)), 1.0, 10.0)
 
 
 def _safe_path(obs: int) -> int:
@@ -98,6 +114,7 @@ def _edge_verdict(skill: Any) -> tuple[bool, str]:
     return False, "Not yet: followed from the start, it does not reach G within 100 steps."
 
 
+@graded(probes={0: cliff_probe})
 @never_raises()
 def q5(skill: Any) -> bool:
     """Question 5: a CliffWalking skill (a function) that takes the 13-step path along the cliff.
@@ -113,7 +130,7 @@ def q5(skill: Any) -> bool:
         Whether the skill is right.
     """
     ok, verdict = _edge_verdict(skill)
-    print(verdict)
+    say(verdict)
     return ok
 
 
@@ -135,7 +152,7 @@ def edge_path_note(skill: Any) -> bool:
     except Exception:  # noqa: BLE001 -- a note never raises
         ok = False
     if not ok:
-        print(
+        say(
             "Note: your edge_path is not yet the 13-step edge path (question 5), so the rows "
             'and the figure labelled "edge" below show the runs of your function, and the '
             "text after question 6 describes those of the edge path."
@@ -143,6 +160,7 @@ def edge_path_note(skill: Any) -> bool:
     return ok
 
 
+@graded()
 @never_raises()
 def q6(answer: Any, seeds: Any = 4) -> bool:
     """Question 6 (predict, then run): the skill that gives the fixed mixture the better start.

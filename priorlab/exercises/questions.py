@@ -1,0 +1,139 @@
+"""A graded question: its checker, what its answers are, and the one path both verdicts take.
+
+A checker is written once, as a function of the answer's *value* (``q1(answer)``), and
+decorated with :func:`graded`, which says how many of its leading arguments are the answer
+and how an answer that is a function is asked (a :class:`~priorlab.exercises.data.Probe`).
+The decorated function is what a notebook's check cell calls: it turns the answer into data
+and back (:mod:`priorlab.exercises.data`) before the checker sees it, exactly as the grader
+does with the data that leaves a submission's kernel (:meth:`Question.grade`). So the hint a
+student reads and the grade are one verdict on one value, and a checker never handles an
+object a kernel made.
+
+Arguments after the answers (a notebook's ``config``, ``worlds``, ``cliff_seeds``) are the
+student's context: the check cell passes them, the grader does not (a question is graded on
+the setting it states).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from priorlab.exercises.answers import collected, not_yet
+from priorlab.exercises.data import Probe, Tabulated, from_data, to_data
+
+__all__ = ["Question", "graded", "HINT_SEED"]
+
+#: Seed of the inputs a check cell asks a function answer (the grader draws its own).
+HINT_SEED = 0
+
+
+@dataclass(frozen=True)
+class Question:
+    """The rules of one graded question (made by :func:`graded`).
+
+    Attributes:
+        name: The checker's name, ``"qK"``.
+        check: The checker itself, on answer values (it prints its verdict with
+            :func:`~priorlab.exercises.answers.say` and returns whether the answer is right).
+        answers: How many leading arguments of the checker are the answer.
+        probes: ``argument index -> probe(rng)``: how an answer that is a function is asked.
+    """
+
+    name: str
+    check: Callable[..., bool]
+    answers: int = 1
+    probes: Mapping[int, Callable[[np.random.Generator], Probe]] = field(default_factory=dict)
+
+    def probe_data(self, rng: np.random.Generator) -> list[dict[str, Any] | None]:
+        """The probe of each answer (``None`` where the answer is not a function), as data."""
+        return [
+            self.probes[i](rng).as_data() if i in self.probes else None for i in range(self.answers)
+        ]
+
+    def to_data(self, values: tuple[Any, ...], probes: list[dict[str, Any] | None]) -> list[Any]:
+        """The answer values as data, functions asked on ``probes`` (:meth:`probe_data`)."""
+        return [
+            to_data(v, Probe.from_data(p) if p else None)
+            for v, p in zip(values, probes, strict=True)
+        ]
+
+    def values(self, answers: list[Any], probes: list[dict[str, Any] | None]) -> list[Any]:
+        """The answer values of data; a function's ``inputs`` are those the asker's probe drew.
+
+        Raises:
+            ValueError: If the data cannot be read, or there are not :attr:`answers` of them.
+        """
+        if len(answers) != self.answers:
+            raise ValueError(f"expected {self.answers} answer(s), got {len(answers)}")
+        values = [from_data(a) for a in answers]
+        for value, probe in zip(values, probes, strict=True):
+            if isinstance(value, Tabulated) and probe is not None:
+                value.inputs = tuple(probe["inputs"])
+        return values
+
+    def grade(
+        self, answers: list[Any], probes: list[dict[str, Any] | None], **context: Any
+    ) -> tuple[bool, str]:
+        """The verdict on answers that came as data: whether right, and the verdict's text.
+
+        Args:
+            answers: One datum per answer (:func:`~priorlab.exercises.data.to_data`'s form).
+            probes: The probes the grader asked the answers with (:meth:`probe_data`).
+            **context: Keyword arguments of the checker (``variant``, when there are variants).
+
+        Returns:
+            ``(right, text)``; data that cannot be read is a wrong answer that says why.
+        """
+        try:
+            values = self.values(answers, probes)
+        except ValueError as exc:
+            return False, f"Not yet: the answer could not be read ({exc})."
+        with collected() as lines:
+            try:
+                right = bool(self.check(*values, **context))
+            except Exception as exc:  # a checker never raises; say so if one does
+                lines.append(f"Not yet: the checker failed on this answer ({type(exc).__name__}).")
+                right = False
+        return right, "\n".join(lines)
+
+
+def graded(
+    answers: int = 1,
+    probes: Mapping[int, Callable[[np.random.Generator], Probe]] | None = None,
+) -> Callable[[Callable[..., bool]], Callable[..., bool]]:
+    """Make ``check`` a graded question's checker (see the module docstring).
+
+    Args:
+        answers: How many leading arguments are the answer.
+        probes: ``argument index -> probe(rng)`` for answers that are functions.
+
+    Returns:
+        A decorator. The decorated checker takes the same arguments, passes its answers
+        through data and back (functions asked on the probe drawn with :data:`HINT_SEED`),
+        and has the attribute ``question``, the :class:`Question`.
+    """
+
+    def decorate(check: Callable[..., bool]) -> Callable[..., bool]:
+        question = Question(check.__name__, check, answers, dict(probes or {}))
+
+        @functools.wraps(check)
+        def checker(*args: Any, **kwargs: Any) -> bool:
+            head, rest = args[:answers], args[answers:]
+            if len(head) < answers:  # an answer given by keyword: read it from there
+                return check(*args, **kwargs)
+            probes = question.probe_data(np.random.default_rng(HINT_SEED))
+            try:
+                values = question.values(question.to_data(tuple(head), probes), probes)
+            except ValueError as exc:
+                return not_yet(f"the answer could not be read ({exc}).")
+            return check(*values, *rest, **kwargs)
+
+        checker.question = question  # type: ignore[attr-defined]
+        return checker
+
+    return decorate
