@@ -95,12 +95,15 @@ class WorkerPool:
 
     Args:
         workers: Number of threads, 1 to :data:`MAX_WORKERS`.
+        on_abort: Called (in the calling thread) when the block is left by an exception,
+            before the wait: a way to make the running work end sooner (the grader kills its
+            kernels). ``None`` for nothing.
 
     Raises:
         ValueError: If ``workers`` is not an integer in ``1..MAX_WORKERS``.
     """
 
-    def __init__(self, workers: int) -> None:
+    def __init__(self, workers: int, on_abort: Callable[[], None] | None = None) -> None:
         workers = check_integer("workers", workers, 1, MAX_WORKERS + 1)
         self._pool = ThreadPoolExecutor(
             max_workers=workers, thread_name_prefix=f"priorlab-worker-{next(_POOLS)}-"
@@ -110,6 +113,7 @@ class WorkerPool:
         self._running = 0
         self._closed = False
         self._signals = _one_interruption()
+        self._on_abort = on_abort
 
     def _track(self, fn: Callable[..., _R], args: tuple[Any, ...]) -> _R:
         with self._state:
@@ -139,6 +143,9 @@ class WorkerPool:
 
     def __exit__(self, kind: type[BaseException] | None, *rest: Any) -> None:
         try:
+            if kind is not None and self._on_abort is not None:
+                with deferred():
+                    self._on_abort()
             self.join()
         finally:
             self._signals.__exit__(kind, *rest)
@@ -164,6 +171,7 @@ def map_in_threads(
     items: Iterable[_T],
     workers: int,
     on_result: Callable[[int, _R], None] | None = None,
+    on_abort: Callable[[], None] | None = None,
 ) -> list[_R]:
     """``[fn(x) for x in items]`` computed by ``workers`` threads, in the order of ``items``.
 
@@ -175,6 +183,7 @@ def map_in_threads(
         workers: Number of threads, 1 to :data:`MAX_WORKERS`.
         on_result: Called in the calling thread as ``on_result(i, result)`` when result ``i``
             is in, in order (for progress lines).
+        on_abort: As :class:`WorkerPool`'s.
 
     Returns:
         The results.
@@ -182,7 +191,7 @@ def map_in_threads(
     Raises:
         ValueError: If ``workers`` is not an integer in ``1..MAX_WORKERS``.
     """
-    with WorkerPool(workers) as pool:
+    with WorkerPool(workers, on_abort) as pool:
         futures = [pool.submit(fn, x) for x in items]
         results = []
         for i, future in enumerate(futures):

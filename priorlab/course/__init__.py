@@ -55,13 +55,16 @@ from priorlab.course.editions import (
     write_edition,
 )
 from priorlab.course.grading import (
+    DEFAULT_CELL_TIME_LIMIT,
     DEFAULT_TIME_LIMIT,
     Grade,
+    Grader,
     grade_notebook,
     grade_notebooks,
     grades_csv,
-    read_submission,
 )
+from priorlab.course.reading import read_course, read_submission
+from priorlab.course.sandbox import Sandbox, choose_sandbox
 
 __all__ = [
     "BEGIN_SOLUTION",
@@ -71,6 +74,7 @@ __all__ = [
     "STUB",
     "EDITIONS",
     "DEFAULT_TIME_LIMIT",
+    "DEFAULT_CELL_TIME_LIMIT",
     "nbgrader_meta",
     "find_cell",
     "strip_markers",
@@ -81,6 +85,10 @@ __all__ = [
     "write_edition",
     "Question",
     "Grade",
+    "Grader",
+    "Sandbox",
+    "choose_sandbox",
+    "read_course",
     "read_submission",
     "grade_notebook",
     "grade_notebooks",

@@ -1,26 +1,70 @@
-"""Grading a class's submissions as ``nbgrader autograde`` does, without its database.
+"""Grading submissions: each in its sandbox, every verdict decided in the grader's process.
 
-The instructor's grade cells (hidden tests included) replace those of the submission, matched by
-``grade_id``; the notebook runs in a fresh kernel with a time limit for the whole notebook; a
-question earns its points when its grade cell ran without an error (see :mod:`priorlab.course`).
+For each submission (:func:`grade_notebook`):
+
+1. it is read with every door checked, and its instructor notebook found
+   (:mod:`priorlab.course.reading`; the instructor notebooks and their checkers were read
+   before any student code ran, :func:`~priorlab.course.reading.read_course`);
+2. the grader draws the inputs it will ask each function answer (from its own generator, so no
+   table of known inputs passes), and makes the notebook to run: the student's cells, the
+   instructor's check calls, and a capture cell after each;
+3. the notebook runs in a fresh kernel inside the submission's sandbox
+   (:mod:`priorlab.course.sandbox`, :mod:`priorlab.course.running`), with the notebook's and
+   each cell's time limits;
+4. each question is decided here, by its checker, from the answer *values* its capture cell
+   sent (:meth:`~priorlab.exercises.questions.Question.grade`). Nothing else the kernel did
+   counts: not an error or its absence, not a printed verdict, not a variable ``ok_1``, not a
+   patched checker or an IPython hook, not the student's edits to grade cells. A question
+   whose capture never came (the kernel died or was stopped before it) earns nothing, and the
+   grade says so; the others keep what they earned.
 """
 
 from __future__ import annotations
 
 import csv
 import io
-import json
-import time
+import tempfile
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from priorlab.course.editions import nbgrader_meta, questions
+import numpy as np
+
+from priorlab.course.reading import (
+    CAPTURE_KEY,
+    InstructorNotebook,
+    execution_notebook,
+    instructor_for,
+    read_course,
+    read_submission,
+)
+from priorlab.course.running import Run
+from priorlab.course.sandbox import Sandbox
+from priorlab.exercises.data import ANSWER_MIME
 from priorlab.threads import map_in_threads
 
-DEFAULT_TIME_LIMIT = 300
-"""Seconds a submission may run in :func:`grade_notebook` (a notebook runs in under 60)."""
+__all__ = [
+    "DEFAULT_TIME_LIMIT",
+    "DEFAULT_CELL_TIME_LIMIT",
+    "MAX_TIME_LIMIT",
+    "MAX_JOBS",
+    "Grade",
+    "Grader",
+    "grade_notebook",
+    "grade_notebooks",
+    "grades_csv",
+]
+
+#: Seconds a whole submission may run (the slowest notebook runs in about a minute).
+DEFAULT_TIME_LIMIT = 600.0
+#: Seconds one cell may run.
+DEFAULT_CELL_TIME_LIMIT = 240.0
+#: The longest time limit accepted (a day: more is a typo).
+MAX_TIME_LIMIT = 86_400.0
+#: The most submissions graded at once.
+MAX_JOBS = 32
 
 
 @dataclass
@@ -31,21 +75,27 @@ class Grade:
         notebook: The submission.
         points: ``grade_id -> points earned``, in notebook order.
         max_points: ``grade_id -> points it is worth``.
-        problems: ``grade_id -> why it earned nothing`` (the error of its cell, "not run", ...).
-        error: The first error of the run: a cell that raised, the time limit, a dead kernel;
-            ``""`` if every cell ran cleanly.
+        problems: ``grade_id -> why it earned nothing`` ("not answered: the kernel died at
+            code cell 12", the checker's hint, ...).
+        verdicts: ``grade_id -> the checker's verdict`` (``Correct! ...`` or ``Not yet: ...``).
+        error: Why the run failed or stopped early (``""`` if every cell ran cleanly).
         failed_cells: Every code cell that raised: ``(number, grade_id or "", error)``, the
-            number counting code cells from 1.
+            number counting the submission's code cells from 1.
         seconds: How long the run took.
+        executed: The notebook as it ran, the capture cells left out (for feedback).
+        instructor: The instructor notebook's file name (``""`` if none was found).
     """
 
     notebook: Path
     points: dict[str, float] = field(default_factory=dict)
     max_points: dict[str, float] = field(default_factory=dict)
     problems: dict[str, str] = field(default_factory=dict)
+    verdicts: dict[str, str] = field(default_factory=dict)
     error: str = ""
     failed_cells: list[tuple[int, str, str]] = field(default_factory=list)
     seconds: float = 0.0
+    executed: Any = None
+    instructor: str = ""
 
     @property
     def total(self) -> float:
@@ -73,85 +123,204 @@ class Grade:
         return out
 
 
-def read_submission(path: Path) -> Any:
-    """Read a submitted notebook, checking that it is one.
-
-    Args:
-        path: The submitted file.
-
-    Returns:
-        The notebook node.
-
-    Raises:
-        ValueError: One line naming the file and the problem (missing, a folder, not a
-            notebook, unreadable).
-    """
-    import nbformat
-
-    path = Path(path)
-    if not path.exists():
-        raise ValueError(f"{path}: no such file")
-    if not path.is_file():
-        raise ValueError(f"{path}: not a file")
-    if path.suffix != ".ipynb":
-        raise ValueError(f"{path}: not a notebook (expected a .ipynb file)")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
-        raise ValueError(f"{path}: cannot be read as a notebook ({exc})") from None
-    if not isinstance(data, dict) or not isinstance(data.get("cells"), list):
-        raise ValueError(f"{path}: not a valid notebook (no list of cells)")
-    try:
-        return nbformat.reads(json.dumps(data), as_version=4)
-    except Exception as exc:  # nbformat's validation errors have no common base class
-        raise ValueError(f"{path}: not a valid notebook ({type(exc).__name__})") from None
-
-
 def _error_text(cell: Any) -> str:
     """``Name: first line of the message`` of the error a cell raised, ``""`` if none."""
     for output in cell.get("outputs", []):
         if output.get("output_type") == "error":
             value = str(output.get("evalue", "")).strip().splitlines()
-            return f"{output.get('ename', 'Error')}: {value[0] if value else ''}".rstrip(": ")
+            return f"{output.get('ename', 'Error')}: {value[0] if value else ''}".rstrip(": ")[:300]
     return ""
 
 
-def instructor_for(submission: Any, path: Path, instructors: Sequence[Path]) -> Path:
-    """The instructor notebook of a submission: by ``metadata.priorlab.notebook``, else name.
+def _captured(cell: Any, key: str) -> tuple[list[Any] | None, str]:
+    """The answer data a capture cell sent, or why there is none."""
+    for output in cell.get("outputs", []):
+        data = output.get("data", {}) if output.get("output_type") == "display_data" else {}
+        sent = data.get(ANSWER_MIME)
+        if isinstance(sent, dict) and sent.get("question") == key:
+            if "toolarge" in sent:
+                return None, "the answer was too large to grade"
+            answers = sent.get("answers")
+            if isinstance(answers, list):
+                return answers, ""
+            return None, "the answer came in a form the grader cannot read"
+    error = _error_text(cell)
+    if error:
+        return None, f"the answer could not be read ({error})"
+    return None, "no answer was sent"
+
+
+def _is_capture(cell: Any) -> bool:
+    meta = cell.get("metadata", {}).get("priorlab")
+    return isinstance(meta, dict) and CAPTURE_KEY in meta
+
+
+class Grader:
+    """Grades submissions of one course (the instructor notebooks read once, first).
 
     Args:
-        submission: The submitted notebook node.
-        path: Its file (its name is the fallback, for a notebook made without the editions).
         instructors: The instructor notebooks.
+        sandbox: Where each submission's kernel runs.
+        time_limit: Seconds a whole submission may run.
+        cell_time_limit: Seconds one cell may run.
+        rng: The generator of the inputs function answers are asked (default: fresh entropy,
+            so that a student cannot know them).
+        scratch: Where the private folders are made (default: the system's temp folder).
 
-    Returns:
-        The instructor notebook's path.
+    Attributes:
+        course: The instructor notebooks as read, by file name.
+        stopping: Set once :meth:`stop` has been called.
+        finished: The results :func:`grade_notebooks` has finished, by position.
 
     Raises:
-        ValueError: If none matches.
+        ValueError: If an instructor notebook is not of the course's form, or a limit is out
+            of range.
     """
-    by_name = {Path(p).name: Path(p) for p in instructors}
-    recorded = submission.metadata.get("priorlab", {}).get("notebook")
-    for name in (recorded, Path(path).name):
-        if isinstance(name, str) and name in by_name:
-            return by_name[name]
-    raise ValueError(
-        f"{path}: not a notebook of this course (expected one of {', '.join(sorted(by_name))})"
-    )
+
+    def __init__(
+        self,
+        instructors: Sequence[Path],
+        sandbox: Sandbox,
+        time_limit: float = DEFAULT_TIME_LIMIT,
+        cell_time_limit: float = DEFAULT_CELL_TIME_LIMIT,
+        rng: np.random.Generator | None = None,
+        scratch: Path | None = None,
+    ) -> None:
+        self.course: dict[str, InstructorNotebook] = read_course(instructors)
+        self.sandbox = sandbox
+        self.time_limit = check_seconds("time limit", time_limit)
+        self.cell_time_limit = check_seconds("cell time limit", cell_time_limit)
+        self._rng = rng if rng is not None else np.random.default_rng()
+        self._rng_lock = threading.Lock()
+        self.scratch = Path(scratch) if scratch is not None else None
+        self._runs: set[Run] = set()
+        self._runs_lock = threading.Lock()
+        self.stopping = threading.Event()
+        self.finished: dict[int, Grade | ValueError] = {}
+
+    def stop(self) -> None:
+        """Stop grading: kill every running kernel; grades not finished say so."""
+        self.stopping.set()
+        with self._runs_lock:
+            runs = list(self._runs)
+        for run in runs:
+            run.kill("grading was stopped")
+
+    def grade(self, path: Path) -> Grade:
+        """Grade one submission (see the module docstring).
+
+        Args:
+            path: The submission.
+
+        Returns:
+            The grade.
+
+        Raises:
+            ValueError: If ``path`` is not a notebook of the course (one line naming why).
+        """
+        path = Path(path)
+        submission = read_submission(path)
+        instructor = instructor_for(submission, path, self.course)
+        grade = Grade(
+            notebook=path,
+            max_points={a.grade_id: a.points for a in instructor.asked},
+            instructor=instructor.name,
+        )
+        with self._rng_lock:
+            probes = {a.key: a.question.probe_data(self._rng) for a in instructor.asked}
+        nb, missing = execution_notebook(submission, instructor, probes)
+        if self.stopping.is_set():
+            grade.error = "grading was stopped"
+            return _unanswered(grade, instructor, "grading was stopped before it ran")
+        private = Path(tempfile.mkdtemp(prefix="priorlab-grade-", dir=self.scratch))
+        run = Run(self.sandbox, private, private / "work")
+        with self._runs_lock:
+            self._runs.add(run)
+        try:
+            self.sandbox.prepare(private, path)
+            result = run.execute(nb, self.time_limit, self.cell_time_limit)
+        finally:
+            with self._runs_lock:
+                self._runs.discard(run)
+            self.sandbox.release(private)
+        grade.seconds = result.seconds
+        self._decide(grade, instructor, result.notebook, probes, missing, result.stopped)
+        return grade
+
+    def _decide(
+        self,
+        grade: Grade,
+        instructor: InstructorNotebook,
+        nb: Any,
+        probes: dict[str, list[Any]],
+        missing: list[str],
+        stopped: str,
+    ) -> None:
+        """Fill ``grade`` from the run: each question by its checker, on its captured data."""
+        captures = {c.metadata["priorlab"][CAPTURE_KEY]: c for c in nb.cells if _is_capture(c)}
+        code = [c for c in nb.cells if c.cell_type == "code" and not _is_capture(c)]
+        for number, cell in enumerate(code, start=1):
+            text = _error_text(cell)
+            if text:
+                grade_id = cell.get("metadata", {}).get("nbgrader", {})
+                grade_id = grade_id.get("grade_id", "") if isinstance(grade_id, dict) else ""
+                grade.failed_cells.append((number, str(grade_id)[:60], text))
+        last_run = max((i for i, c in enumerate(code, 1) if c.get("execution_count")), default=0)
+        if stopped:
+            grade.error = f"{stopped} (after code cell {last_run})"
+        elif grade.failed_cells:
+            number, _, text = grade.failed_cells[0]
+            grade.error = f"code cell {number} raised {text}"
+        for asked in instructor.asked:
+            cell = captures.get(asked.key)
+            answers, why = (None, "not run") if cell is None else _captured(cell, asked.key)
+            if answers is None and cell is not None and cell.get("execution_count") is None:
+                why = f"not answered: {stopped or 'the run stopped'} before its check"
+            if answers is None or self.stopping.is_set():
+                grade.points[asked.grade_id] = 0.0
+                grade.problems[asked.grade_id] = why if answers is None else "grading was stopped"
+                continue
+            right, verdict = asked.question.grade(answers, probes[asked.key])
+            grade.verdicts[asked.grade_id] = verdict
+            grade.points[asked.grade_id] = asked.points if right else 0.0
+            notes = []
+            if asked.key in missing:
+                notes.append("its grade cell is missing: the answer was read at the end")
+            if not right:
+                notes.append(verdict.splitlines()[-1] if verdict else "not right")
+            if notes:
+                grade.problems[asked.grade_id] = "; ".join(notes)
+        executed = nb.copy()
+        executed.cells = [c for c in nb.cells if not _is_capture(c)]
+        grade.executed = executed
+
+
+def _unanswered(grade: Grade, instructor: InstructorNotebook, why: str) -> Grade:
+    for asked in instructor.asked:
+        grade.points[asked.grade_id] = 0.0
+        grade.problems[asked.grade_id] = why
+    return grade
+
+
+def check_seconds(name: str, value: Any) -> float:
+    """A time limit in seconds: a finite number in ``(0, MAX_TIME_LIMIT]``.
+
+    Raises:
+        ValueError: Naming the limit, if it is not a number, not finite or out of range.
+    """
+    from priorlab.checks import check_real
+
+    return check_real(name, value, 0.0, MAX_TIME_LIMIT, low_open=True)
 
 
 def grade_notebook(
     path: Path,
     instructors: Sequence[Path],
+    sandbox: Sandbox,
     time_limit: float = DEFAULT_TIME_LIMIT,
+    cell_time_limit: float = DEFAULT_CELL_TIME_LIMIT,
 ) -> Grade:
-    """Grade one submitted notebook (see the module docstring for the rules).
-
-    Args:
-        path: The submission.
-        instructors: The instructor notebooks; the submission's is found by
-            :func:`instructor_for`.
-        time_limit: Seconds the whole notebook may run.
+    """Grade one submission with a :class:`Grader` of ``instructors``.
 
     Returns:
         The grade.
@@ -159,100 +328,50 @@ def grade_notebook(
     Raises:
         ValueError: If ``path`` is not a notebook of the course.
     """
-    from nbclient import NotebookClient
-    from nbclient.exceptions import CellTimeoutError, DeadKernelError
-
-    path = Path(path)
-    submission = read_submission(path)
-    instructor = instructor_for(submission, path, instructors)
-    asked = questions(instructor)
-    grade = Grade(notebook=path, max_points={q.grade_id: q.points for q in asked})
-    by_id = {q.grade_id: q for q in asked}
-    graded_cells: dict[str, Any] = {}
-    for cell in submission.cells:
-        grade_id = nbgrader_meta(cell).get("grade_id")
-        if grade_id in by_id and grade_id not in graded_cells:
-            # The instructor's cell, hidden tests included, whatever the student made of it.
-            cell.cell_type = "code"
-            cell.source = by_id[grade_id].source
-            cell.setdefault("outputs", [])
-            cell.setdefault("execution_count", None)
-            cell.metadata["nbgrader"] = dict(nbgrader_meta(cell), grade=True, solution=False)
-            graded_cells[grade_id] = cell
-    submission.cells = [  # the install cell of a Colab hand-out: the grader has priorlab
-        c for c in submission.cells if not c.get("metadata", {}).get("priorlab", {}).get("install")
-    ]
-    for cell in submission.cells:
-        if cell.cell_type == "code":
-            cell.outputs, cell.execution_count = [], None
-    start = time.monotonic()
-    client = NotebookClient(
-        submission,
-        kernel_name="python3",
-        allow_errors=True,
-        timeout_func=lambda cell: max(1, int(time_limit - (time.monotonic() - start))),
-        resources={"metadata": {"path": str(path.parent.resolve())}},
-    )
-    try:
-        client.execute()
-    except CellTimeoutError:
-        grade.error = f"the time limit of {time_limit:g} s was reached"
-    except DeadKernelError:
-        grade.error = "the kernel died (out of memory, or the code ended Python)"
-    grade.seconds = time.monotonic() - start
-    code_cells = [c for c in submission.cells if c.cell_type == "code"]
-    for index, cell in enumerate(code_cells):
-        if _error_text(cell):
-            grade_id = str(nbgrader_meta(cell).get("grade_id", ""))
-            grade.failed_cells.append((index + 1, grade_id, _error_text(cell)))
-    if not grade.error and grade.failed_cells:
-        number, _, text = grade.failed_cells[0]
-        grade.error = f"code cell {number} raised {text}"
-    for grade_id in grade.max_points:
-        cell = graded_cells.get(grade_id)
-        if cell is None:
-            grade.points[grade_id], grade.problems[grade_id] = 0.0, "its grade cell is missing"
-        elif cell.execution_count is None:
-            grade.points[grade_id], grade.problems[grade_id] = 0.0, "not run"
-        elif _error_text(cell):
-            grade.points[grade_id], grade.problems[grade_id] = 0.0, _error_text(cell)
-        else:
-            grade.points[grade_id] = grade.max_points[grade_id]
-    return grade
+    return Grader(instructors, sandbox, time_limit, cell_time_limit).grade(path)
 
 
 def grade_notebooks(
+    grader: Grader,
     paths: Sequence[Path],
-    instructors: Sequence[Path],
-    time_limit: float = DEFAULT_TIME_LIMIT,
     workers: int = 1,
     on_grade: Callable[[Grade], None] | None = None,
-) -> list[Grade]:
+) -> list[Grade | ValueError]:
     """Grade several submissions, ``workers`` kernels at a time, in the order given.
 
-    Every path is checked first (:func:`read_submission`, :func:`instructor_for`), so a bad one
-    stops the command before any notebook runs.
+    A submission that is not a notebook of the course is its own result, the
+    ``ValueError`` that says why; the others are graded. If the calling thread is
+    interrupted, every kernel is killed (:meth:`Grader.stop`) and the interruption raised once
+    the running submissions have ended (within seconds); the grades finished by then are in
+    ``grader.finished``.
 
     Args:
+        grader: The grader.
         paths: The submissions.
-        instructors: The instructor notebooks.
-        time_limit: Seconds each notebook may run.
-        workers: Notebooks graded at a time (each in its own kernel).
+        workers: Submissions graded at a time (each in its own kernel).
         on_grade: Called with each grade as it is ready (for progress lines), or ``None``.
 
     Returns:
-        The grades, in the order of ``paths``.
-
-    Raises:
-        ValueError: For the first path that is not a notebook of the course.
+        One grade (or refusal) per path, in order.
     """
-    for path in paths:
-        instructor_for(read_submission(Path(path)), Path(path), instructors)
+    finished = grader.finished
+    finished.clear()
+
+    def one(item: tuple[int, Path]) -> Grade | ValueError:
+        index, path = item
+        try:
+            result: Grade | ValueError = grader.grade(path)
+        except ValueError as exc:
+            result = exc
+        finished[index] = result
+        return result
+
     return map_in_threads(
-        lambda path: grade_notebook(path, instructors, time_limit),
-        [Path(p) for p in paths],
-        max(1, int(workers)),
-        on_result=None if on_grade is None else lambda _, grade: on_grade(grade),
+        one,
+        list(enumerate(Path(p) for p in paths)),
+        workers,
+        on_result=None if on_grade is None else lambda _, g: on_grade(g),
+        on_abort=grader.stop,
     )
 
 
