@@ -140,101 +140,16 @@ def build_parser() -> argparse.ArgumentParser:
     nb.add_argument(
         "--timeout", type=int, default=600, metavar="S", help="per-cell timeout (default: 600)"
     )
-    course = sub.add_parser(
-        "course",
-        help="the class: student and solution editions of the notebooks, and grading",
-        description=(
-            "Teach a class from the notebooks (see notebooks/README.md). The notebooks in "
-            "notebooks/ are the instructor edition; 'student' and 'solutions' write the other "
-            "two editions, 'grade' grades completed student notebooks."
-        ),
-    )
-    course.set_defaults(subparser=course)
-    csub = course.add_subparsers(dest="course_command", metavar="ACTION", parser_class=_Parser)
-    for name, what in (
-        (
-            "student",
-            "the student edition: solutions replaced by stubs, no hidden tests, no outputs",
-        ),
-        ("solutions", "the completed edition (it grades to full marks)"),
-    ):
-        edition = csub.add_parser(name, help=f"write {what}", description=f"Write {what}.")
-        edition.set_defaults(subparser=edition)
-        edition.add_argument("out_dir", type=Path, metavar="DIR", help="folder to write")
-        edition.add_argument(
-            "--install",
-            default=None,
-            metavar="REQUIREMENT",
-            help="add a first cell that pip-installs this (for Colab), e.g. "
-            "'priorlab @ git+https://github.com/OWNER/priorlab'",
-        )
-    grade = csub.add_parser(
-        "grade",
-        help="grade completed notebooks: points per question and total",
-        description=(
-            "Run each completed notebook in a fresh kernel (the instructor's check cells, hidden "
-            "tests included, replace the submission's) and print each question's points and "
-            "the total. A notebook that fails midway keeps the points earned by the questions "
-            "that ran, and the error is named."
-        ),
-    )
-    grade.set_defaults(subparser=grade)
-    grade.add_argument("paths", nargs="+", type=Path, metavar="NOTEBOOK", help="submissions")
-    grade.add_argument(
-        "--csv", type=Path, default=None, metavar="FILE", help="also write the grades as CSV"
-    )
-    grade.add_argument(
-        "--time-limit",
-        type=float,
-        default=None,
-        metavar="S",
-        help="seconds each notebook may run (default: 300)",
-    )
-    grade.add_argument(
-        "--jobs", type=int, default=1, metavar="N", help="notebooks graded at once (default: 1)"
-    )
+    from priorlab.course.command import add_parser as add_course_parser
+
+    add_course_parser(sub, _Parser)
     return parser
 
 
 def _course(args: argparse.Namespace) -> int:
-    from priorlab import course
-    from priorlab.io import write_text
-    from priorlab.notebooks import notebook_paths
+    from priorlab.course.command import run
 
-    parser = args.subparser
-    if args.course_command is None:
-        parser.print_help()
-        return 2
-    instructors = notebook_paths()
-    if not instructors:
-        parser.error(
-            "the instructor notebooks are not in this install (they are not shipped, since they "
-            "hold the solutions); run 'priorlab course' from a clone of the repository"
-        )
-    try:
-        if args.course_command in course.EDITIONS:
-            for path in course.write_edition(
-                args.course_command, args.out_dir, instructors, install=args.install
-            ):
-                print(path)
-            return 0
-        limit = course.DEFAULT_TIME_LIMIT if args.time_limit is None else args.time_limit
-        if not limit > 0 or args.jobs < 1:
-            parser.error("--time-limit must be > 0 and --jobs >= 1")
-        if args.csv is not None and args.csv.is_dir():
-            parser.error(f"--csv {args.csv}: is a folder")
-        grades = course.grade_notebooks(
-            args.paths,
-            instructors,
-            time_limit=limit,
-            workers=args.jobs,
-            on_grade=lambda grade: print("\n".join(grade.lines()), flush=True),
-        )
-        if args.csv is not None:
-            write_text(args.csv, course.grades_csv(grades))
-    except ValueError as exc:
-        parser.error(str(exc))
-    return 0
+    return run(args)
 
 
 def _out_dir(text: str) -> Path:

@@ -37,6 +37,8 @@ __all__ = [
     "remove_stale_temporaries",
     "LOCK_NAME",
     "check_outputs",
+    "check_output_file",
+    "check_output_folder",
     "input_problem",
     "cannot_write",
     "leave_a_deleted_folder",
@@ -324,3 +326,84 @@ def check_outputs(out: Path, folders: list[str]) -> None:
     for target in [out / "report.md", *(out / name / "summary.json" for name in folders)]:
         if target.is_dir():
             raise ValueError(f"cannot write {target}: it is a folder")
+
+
+def check_output_file(path: Path, option: str) -> Path:
+    """Check, before any work, that ``path`` can be written as a whole new regular file.
+
+    The file is later written atomically (a temporary name, then a rename); a rename would
+    *replace* whatever ``path`` is, so anything but a regular file there is refused: a folder,
+    a device, a FIFO or socket, a symbolic link to one of them. Its folder must exist, be a
+    folder, and take a new file (a probe file is made and removed).
+
+    Args:
+        path: The file to write.
+        option: The option that named it, for the message (``"--csv"``).
+
+    Returns:
+        ``path``.
+
+    Raises:
+        ValueError: ``"--csv PATH: reason"``.
+    """
+    path = Path(path)
+    if not str(path).strip():
+        raise ValueError(f"{option}: name a file; got ''")
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        info = None
+        if path.is_symlink():
+            raise ValueError(f"{option} {path}: a dangling symbolic link") from None
+    except OSError as exc:
+        raise ValueError(f"{option} {path}: {exc.strerror or exc}") from None
+    if info is not None and not stat.S_ISREG(info.st_mode):
+        kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
+        raise ValueError(f"{option} {path}: {kind}; name a file to write")
+    folder = path.parent
+    if not folder.exists():
+        raise ValueError(f"{option} {path}: its folder {folder} does not exist")
+    if not folder.is_dir():
+        raise ValueError(f"{option} {path}: {folder} is a file, not a folder")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ValueError(f"{option} {cannot_write(folder, exc)}") from None
+    return path
+
+
+def check_output_folder(path: Path, option: str) -> Path:
+    """Check, before any work, that ``path`` is a folder that can be made or written into.
+
+    Args:
+        path: The folder.
+        option: The option or argument that named it, for the message.
+
+    Returns:
+        ``path``.
+
+    Raises:
+        ValueError: ``"OPTION PATH: reason"`` (a file, a dangling link, not writable, below a
+            file).
+    """
+    path = Path(path)
+    if not str(path).strip():
+        raise ValueError(f"{option}: name a folder; got ''")
+    if path.is_symlink() and not path.exists():
+        raise ValueError(f"{option} {path}: a dangling symbolic link")
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{option} {path}: a file, not a folder")
+    existing = path
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ValueError(f"{option} {path}: {existing} is a file, not a folder")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=existing)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ValueError(f"{option} {cannot_write(existing, exc)}") from None
+    return path

@@ -1,8 +1,8 @@
-"""``priorlab course``: the student and solution editions, and grading, on a small notebook.
+"""``priorlab course``'s editions (priorlab.course.editions), on a small notebook.
 
 The notebook below has the course's format (nbgrader's cells): two questions, the second after a
-story cell. The grading tests hand in the kinds of submission a class produces: complete,
-untouched, wrong, with the test cell edited, failing midway, too slow, not a notebook.
+story cell. Grading is tested in ``test_course_grading.py`` (on notebook 01's real checkers, in
+the sandbox) and, for the six notebooks end to end, in ``test_course_notebooks.py``.
 """
 
 import json
@@ -123,106 +123,15 @@ def test_solution_source_strips_markers(instructor):
     assert namespace["p_other"] == 0.25
 
 
-def test_untouched_student_edition_grades_zero(tmp_path, instructor):
-    """Run All goes through (no error), and every question earns nothing."""
-    grade = course.grade_notebook(_submit(tmp_path, _student(instructor)), [instructor])
-    assert grade.points == {"q1": 0.0, "q2": 0.0}
-    assert grade.max_total == 3.0
-    assert "AssertionError" in grade.problems["q1"]
-    assert "code cell" in grade.error and "AssertionError" in grade.error
-
-
-def test_solutions_grade_to_full_marks(tmp_path, instructor):
-    """The completed edition earns every point."""
-    grade = course.grade_notebook(
-        _submit(tmp_path, course.solutions_edition(instructor)), [instructor]
-    )
-    assert grade.points == {"q1": 2.0, "q2": 1.0} and grade.error == ""
-
-
-@pytest.mark.parametrize(
-    "answer",
-    ["p_best = 0.6667", "p_best = 2 / 3 + 0.01", "p_best = '0.667'", "p_best = True"],
-    ids=["rounded-but-within", "near-miss", "string", "bool"],
-)
-def test_each_answer_scores_by_the_checker(tmp_path, instructor, answer):
-    """Only an answer the checker accepts earns question 1's points; question 2 is unaffected."""
-    nb = _answer(_student(instructor), "q1-answer", answer)
-    nb = _answer(nb, "q2-answer", "p_other = 0.25")
-    grade = course.grade_notebook(_submit(tmp_path, nb), [instructor])
-    expected = 2.0 if answer == "p_best = 0.6667" else 0.0
-    assert grade.points == {"q1": expected, "q2": 1.0}
-
-
-def test_an_edited_test_cell_is_restored(tmp_path, instructor):
-    """A student who deletes the check, or makes it pass, still faces the instructor's test."""
-    nb = _student(instructor)
-    course.find_cell(nb, "q1").source = "ok_1 = True"
-    course.find_cell(nb, "q2").source = "pass"
-    grade = course.grade_notebook(_submit(tmp_path, nb), [instructor])
-    assert grade.points == {"q1": 0.0, "q2": 0.0}
-
-
-def test_a_deleted_test_cell_earns_nothing(tmp_path, instructor):
-    """Removing a grade cell does not skip its question."""
-    nb = _answer(_student(instructor), "q2-answer", "p_other = 0.25")
-    nb.cells = [c for c in nb.cells if course.nbgrader_meta(c).get("grade_id") != "q2"]
-    grade = course.grade_notebook(_submit(tmp_path, nb), [instructor])
-    assert grade.points["q2"] == 0.0 and "missing" in grade.problems["q2"]
-
-
-def test_failure_midway_keeps_earlier_points_and_names_the_error(tmp_path, instructor):
-    """A cell that raises costs what depends on it; the report names the cell and error."""
-    nb = _answer(_student(instructor), "q1-answer", "p_best = (3 - 0.5 * 2) / 3")
-    nb = _answer(nb, "q2-answer", "p_other = undefined_name")
-    grade = course.grade_notebook(_submit(tmp_path, nb), [instructor])
-    assert grade.points == {"q1": 2.0, "q2": 0.0}
-    assert "NameError" in grade.error and "code cell 5" in grade.error
-    assert "NameError" in grade.problems["q2"]
-
-
-def test_time_limit_stops_the_run_and_keeps_earned_points(tmp_path, instructor):
-    """An endless cell: the limit ends it, earlier points stay, the rest are 'not run'."""
-    nb = _answer(_student(instructor), "q1-answer", "p_best = (3 - 0.5 * 2) / 3")
-    nb = _answer(nb, "q2-answer", "import time\nwhile True:\n    time.sleep(0.1)")
-    grade = course.grade_notebook(_submit(tmp_path, nb), [instructor], time_limit=15)
-    assert grade.points == {"q1": 2.0, "q2": 0.0}
-    assert grade.problems["q2"] == "not run" and "time limit" in grade.error
-
-
 def test_a_renamed_submission_is_found_by_its_metadata(tmp_path, instructor):
-    """The student edition records its notebook's name; a renamed file still grades."""
-    out = tmp_path / "student"
-    (path,) = course.write_edition("student", out, [instructor])
+    """The student edition records its notebook's name, which the grader reads first."""
+    from priorlab.course.reading import read_submission
+
+    (path,) = course.write_edition("student", tmp_path / "student", [instructor])
     renamed = path.with_name("01-demo-jane.ipynb")
     path.rename(renamed)
-    grade = course.grade_notebook(renamed, [instructor])
-    assert set(grade.points) == {"q1", "q2"}
-
-
-@pytest.mark.parametrize(
-    "make, message",
-    [
-        (lambda p: p / "missing.ipynb", "no such file"),
-        (lambda p: p, "not a file"),
-        (lambda p: (p / "notes.txt").write_text("x") and p / "notes.txt", "not a notebook"),
-        (lambda p: (p / "x.ipynb").write_text("{not json") and p / "x.ipynb", "cannot be read"),
-        (lambda p: (p / "y.ipynb").write_text("[1, 2]") and p / "y.ipynb", "not a valid"),
-        (
-            lambda p: (
-                nbformat.write(nbformat.v4.new_notebook(), p / "99-other.ipynb")
-                or p / "99-other.ipynb"
-            ),
-            "not a notebook of this course",
-        ),
-    ],
-    ids=["missing", "folder", "text-file", "bad-json", "json-not-notebook", "other-notebook"],
-)
-def test_bad_submissions_are_one_line_errors(tmp_path, instructor, make, message):
-    """Each bad path is refused before anything runs, with one line naming it."""
-    path = make(tmp_path)
-    with pytest.raises(ValueError, match=message):
-        course.grade_notebooks([path], [instructor])
+    nb = read_submission(renamed)
+    assert nb.metadata["priorlab"]["notebook"] == instructor.name
 
 
 def test_edition_refuses_the_instructor_folder(instructor):
@@ -233,21 +142,15 @@ def test_edition_refuses_the_instructor_folder(instructor):
         course.write_edition("teacher", instructor.parent / "x", [instructor])
 
 
-def test_grades_csv_has_one_row_per_question_and_a_total(tmp_path, instructor):
-    """The CSV an instructor loads into a spreadsheet."""
-    grade = course.grade_notebook(_submit(tmp_path, _student(instructor)), [instructor])
-    rows = course.grades_csv([grade]).splitlines()
-    assert rows[0] == "notebook,question,points,max_points,problem"
-    assert [r.split(",")[1] for r in rows[1:]] == ["q1", "q2", "total"]
-
-
-def test_cli_bad_paths_exit_2_with_one_line(tmp_path, capsys):
-    """``priorlab course grade`` with a bad path: exit code 2, one line, no traceback."""
-    with pytest.raises(SystemExit) as info:
-        main(["course", "grade", str(tmp_path / "nope.ipynb")])
-    assert info.value.code == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("priorlab: error:") and "nope.ipynb" in err[0]
+def test_an_existing_notebook_is_overwritten_only_with_force(tmp_path, instructor):
+    """A hand-out folder that already holds the notebook: refused, unless force."""
+    (path,) = course.write_edition("student", tmp_path / "out", [instructor])
+    path.write_text("a student's work")
+    with pytest.raises(ValueError, match="pass --force"):
+        course.write_edition("student", tmp_path / "out", [instructor])
+    assert path.read_text() == "a student's work"
+    course.write_edition("student", tmp_path / "out", [instructor], force=True)
+    assert "a student's work" not in path.read_text()
 
 
 def test_cli_course_without_action_prints_help():
@@ -258,25 +161,24 @@ def test_cli_course_without_action_prints_help():
     assert result.returncode == 2 and "student" in result.stdout
 
 
+def test_cli_missing_submission_is_one_line(tmp_path, capsys):
+    """``priorlab course grade`` with a missing path: exit code 2, one line, no traceback."""
+    with pytest.raises(SystemExit) as info:
+        main(["course", "grade", str(tmp_path / "nope.ipynb"), "--sandbox", "none"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("priorlab: error:") and "nope.ipynb" in err[0]
+
+
 def test_install_cell_for_colab(tmp_path, instructor):
-    """``--install`` puts a pip cell first; a requirement with quotes or newlines is refused."""
+    """``--install`` puts a pip cell first: the requirement a Python string, no shell."""
     (path,) = course.write_edition(
         "student", tmp_path / "colab", [instructor], install="priorlab @ git+https://x/y"
     )
     first = nbformat.read(path, as_version=4).cells[0]
-    assert first.cell_type == "code" and '%pip install -q "priorlab @ git+https://x/y"' in (
-        first.source
-    )
+    assert first.cell_type == "code" and "'priorlab @ git+https://x/y'])" in first.source
+    assert first.metadata["priorlab"]["install"] is True
     assert course.find_cell(nbformat.read(path, as_version=4), "q1").source
-    for bad in ("", 'a" ; rm -rf /', "a\nb"):
-        with pytest.raises(ValueError, match="one pip requirement"):
+    for bad in ("", 'a" ; rm -rf /', "a\nb", "priorlab $(touch X)", "-r x.txt", "a b"):
+        with pytest.raises(ValueError, match="pip requirement"):
             course.write_edition("student", tmp_path / "bad", [instructor], install=bad)
-
-
-def test_grader_leaves_out_the_install_cell(tmp_path, instructor):
-    """A Colab hand-out's pip cell is not run by the grader (it would install from the web)."""
-    (path,) = course.write_edition(
-        "solutions", tmp_path / "colab", [instructor], install="no-such-package-xyz"
-    )
-    grade = course.grade_notebook(path, [instructor])
-    assert grade.total == 3.0 and grade.error == ""

@@ -1,8 +1,9 @@
 """The six course notebooks, end to end: both editions, graded as a class would hand them in.
 
-The untouched student edition must run through (only the restored hidden tests fail) and earn
-nothing; the solutions edition must earn every point. Each notebook runs twice here, two at a
-time, which makes this the longest test of the suite (about as long as running the notebooks).
+The untouched student edition must run through without an error and earn nothing; the
+solutions edition must earn every point. Each runs in the grader's sandbox (bubblewrap where it
+works, as CI has it). Each notebook runs twice here, two at a time, which makes this the longest
+test of the suite (about as long as running the notebooks).
 """
 
 import json
@@ -49,7 +50,8 @@ def graded(tmp_path_factory):
     }
     flat = [p for edition in course.EDITIONS for p in paths[edition]]
     flat += [_experimenting_student(base, name) for name in CHANGED_CONFIG]
-    grades = course.grade_notebooks(flat, NOTEBOOKS, workers=2)
+    grader = course.Grader(NOTEBOOKS, course.choose_sandbox("auto"))
+    grades = course.grade_notebooks(grader, flat, workers=2)
     out: dict[str, dict] = {edition: {} for edition in (*course.EDITIONS, "experimenting")}
     for path, grade in zip(flat, grades, strict=True):
         out[path.parent.name][path.name] = grade
@@ -93,15 +95,11 @@ def test_student_edition_gives_nothing_away(notebook):
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
 def test_untouched_student_edition_grades_zero(graded, notebook):
-    """Run All goes through; only the restored hidden tests fail; every question earns 0."""
+    """Run All goes through without an error; every question earns 0."""
     grade = graded["student"][notebook.name]
     assert grade.total == 0, grade.lines()
-    assert "time limit" not in grade.error and "kernel died" not in grade.error, grade.error
-    graded_ids = set(grade.max_points)
-    for number, grade_id, error in grade.failed_cells:
-        assert grade_id in graded_ids, f"code cell {number} failed outside a check cell: {error}"
-        assert error.startswith("AssertionError"), (grade_id, error)
-    assert {g for _, g, _ in grade.failed_cells} == graded_ids
+    assert grade.error == "" and grade.failed_cells == [], (grade.error, grade.failed_cells)
+    assert set(grade.problems) == set(grade.max_points)
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
@@ -110,16 +108,11 @@ def test_solutions_edition_grades_full_marks(graded, notebook):
     grade = graded["solutions"][notebook.name]
     assert grade.total == grade.max_total > 0, grade.lines()
     assert grade.error == "", grade.error
+    assert all("Correct!" in v for v in grade.verdicts.values()), grade.verdicts
 
 
 @pytest.mark.parametrize("name", sorted(CHANGED_CONFIG))
 def test_a_student_who_changes_the_config_meets_no_error(graded, name):
-    """With another epsilon, Run All still goes through: only the restored hidden tests fail.
-
-    The student edition has no hidden tests, so the student sees hints, never an error.
-    """
+    """With another epsilon, Run All still goes through without an error."""
     grade = graded["experimenting"][name]
-    assert "time limit" not in grade.error and "kernel died" not in grade.error, grade.error
-    for number, grade_id, error in grade.failed_cells:
-        assert grade_id in grade.max_points, f"code cell {number} failed: {error}"
-        assert error.startswith("AssertionError"), (grade_id, error)
+    assert grade.error == "" and grade.failed_cells == [], (grade.error, grade.failed_cells)

@@ -205,14 +205,67 @@ def solutions_edition(notebook: Any) -> Any:
     return nb
 
 
+def check_requirement(install: str) -> str:
+    """``install`` if it is one pip requirement (``priorlab``, ``priorlab @ git+https://...``).
+
+    Args:
+        install: What ``--install`` was given.
+
+    Returns:
+        It, stripped.
+
+    Raises:
+        ValueError: If it is not exactly one requirement (several, options, shell syntax).
+    """
+    from packaging.requirements import InvalidRequirement, Requirement
+
+    text = str(install).strip()
+    if not text or any(c in text for c in "\n\r\0"):
+        raise ValueError(f"--install {install!r}: give one pip requirement")
+    try:
+        Requirement(text)
+    except InvalidRequirement as exc:
+        raise ValueError(f"--install {install!r}: not one pip requirement ({exc})") from None
+    return text
+
+
+def install_cell(install: str) -> Any:
+    """The first cell of a hand-out for sessions without a shared install (Colab).
+
+    It runs pip in the kernel's own Python with the requirement as one argument: no shell and
+    no IPython ``%`` line (which would expand ``$`` and ``{}``) ever reads it.
+
+    Args:
+        install: One requirement (:func:`check_requirement`).
+
+    Returns:
+        The cell, marked so that the grader leaves it out.
+    """
+    import nbformat
+
+    requirement = check_requirement(install)
+    cell = nbformat.v4.new_code_cell(
+        "# Installs priorlab into this session (Colab): run once.\n"
+        "import subprocess, sys\n"
+        f'subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", {requirement!r}])'
+    )
+    cell.metadata["priorlab"] = {"install": True}  # the grader leaves it out
+    return cell
+
+
 def write_edition(
-    edition: str, out_dir: Path, notebooks: Sequence[Path], install: str | None = None
+    edition: str,
+    out_dir: Path,
+    notebooks: Sequence[Path],
+    install: str | None = None,
+    force: bool = False,
 ) -> list[Path]:
     """Write the ``edition`` (``"student"`` or ``"solutions"``) of ``notebooks`` into ``out_dir``.
 
     Each notebook keeps its file name and records it in ``metadata.priorlab.notebook``, so that
-    :func:`~priorlab.course.grading.grade_notebook` finds its instructor version even after a
-    student renames the file.
+    the grader finds its instructor version even after a student renames the file. Every
+    target is checked before anything is written: a notebook already there (a student's work,
+    perhaps) is overwritten only with ``force``.
 
     Args:
         edition: One of :data:`EDITIONS`.
@@ -220,37 +273,44 @@ def write_edition(
             themselves.
         notebooks: The instructor notebooks.
         install: A pip requirement (e.g. ``"priorlab @ git+https://..."``) for a first cell
-            ``%pip install -q ...``, for sessions without a shared install (Colab); ``None``
-            for none.
+            that installs it, for sessions without a shared install (Colab); ``None`` for none.
+        force: Overwrite notebooks already in ``out_dir``.
 
     Returns:
         The files written.
 
     Raises:
-        ValueError: For an unknown edition or an ``out_dir`` that holds the instructor notebooks.
+        ValueError: For an unknown edition, an ``out_dir`` that holds the instructor notebooks
+            or is not a writable folder, a notebook already there (without ``force``), or an
+            ``install`` that is not one requirement.
     """
     import nbformat
 
+    from priorlab.io import check_output_file, check_output_folder
+
     if edition not in EDITIONS:
         raise ValueError(f"unknown edition {edition!r}; expected one of {', '.join(EDITIONS)}")
-    out_dir = Path(out_dir)
+    out_dir = check_output_folder(Path(out_dir), edition)
     sources = {Path(p).resolve().parent for p in notebooks}
     if out_dir.exists() and out_dir.resolve() in sources:
         raise ValueError(f"{out_dir} holds the instructor notebooks; choose another folder")
-    if install is not None and (not install.strip() or any(c in install for c in '\n\r"')):
-        raise ValueError(f"--install {install!r}: give one pip requirement, without quotes")
-    make = student_edition if edition == "student" else solutions_edition
+    if install is not None:
+        check_requirement(install)
+    targets = [out_dir / Path(p).name for p in notebooks]
+    for target in targets:
+        if target.exists() and not force:
+            raise ValueError(
+                f"{target} exists (a student's work may be in it); pass --force to overwrite"
+            )
     ensure_dir(out_dir)
+    for target in targets:
+        check_output_file(target, edition)
+    make = student_edition if edition == "student" else solutions_edition
     written = []
-    for path in notebooks:
+    for path, target in zip(notebooks, targets, strict=True):
         nb = make(Path(path))
         nb.metadata.setdefault("priorlab", {})["notebook"] = Path(path).name
         if install is not None:
-            cell = nbformat.v4.new_code_cell(
-                "# Installs priorlab into this session (Colab): run once.\n"
-                f'%pip install -q "{install}"'
-            )
-            cell.metadata["priorlab"] = {"install": True}  # the grader leaves it out
-            nb.cells.insert(0, cell)
-        written.append(write_text(out_dir / Path(path).name, nbformat.writes(nb) + "\n"))
+            nb.cells.insert(0, install_cell(install))
+        written.append(write_text(target, nbformat.writes(nb) + "\n"))
     return written

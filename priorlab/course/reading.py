@@ -11,7 +11,7 @@ a new notebook made from it (:func:`execution_notebook`): the submission's cells
 outputs cleared, each grade cell's source replaced by the instructor's check call (its hidden
 tests left out: they decide nothing here), and after it a *capture cell* that sends the
 question's answer values out of the kernel as data
-(:func:`~priorlab.exercises.data.emit`). A question whose grade cell the student deleted is
+(:func:`~priorlab.exercises.sending.emit`). A question whose grade cell the student deleted is
 captured at the end of the notebook.
 """
 
@@ -291,7 +291,7 @@ def _capture_cell(asked: Asked, probes: list[dict[str, Any] | None]) -> Any:
     names = list(asked.answer_names)
     by_name = {n: p for n, p in zip(names, probes, strict=True) if p is not None}
     source = (
-        '__import__("priorlab.exercises.data", fromlist=["emit"]).emit('
+        '__import__("priorlab.exercises.sending", fromlist=["emit"]).emit('
         f"{asked.key!r}, {names!r}, globals(), {by_name!r})"
     )
     cell = nbformat.v4.new_code_cell(source)

@@ -87,9 +87,9 @@ def _client_class() -> type:
 
 
 def _kernel_manager(sandbox: Sandbox, private: Path) -> Any:
-    from jupyter_client import KernelManager
+    from jupyter_client import AsyncKernelManager
 
-    class _SandboxedKernelManager(KernelManager):
+    class _SandboxedKernelManager(AsyncKernelManager):
         """A kernel started inside the sandbox; interrupts travel as messages."""
 
         def format_kernel_cmd(self, extra_arguments=None):  # noqa: D102 (jupyter_client's)
@@ -211,7 +211,9 @@ class Run:
                 watchdog.cancel()
                 self.kill("finished")
                 try:
-                    km.cleanup_resources()
+                    from jupyter_core.utils import run_sync
+
+                    run_sync(km.cleanup_resources)()
                 except Exception:  # the kernel is gone; its files go with the folder
                     pass
         if self._why and self._why != "finished" and not result.stopped:

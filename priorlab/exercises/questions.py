@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 
 from priorlab.exercises.answers import collected, not_yet
-from priorlab.exercises.data import Probe, Tabulated, from_data, to_data
+from priorlab.exercises.data import Probe, Tabulated, from_data
+from priorlab.exercises.sending import to_data
 
 __all__ = ["Question", "graded", "HINT_SEED"]
 
@@ -82,7 +83,7 @@ class Question:
         """The verdict on answers that came as data: whether right, and the verdict's text.
 
         Args:
-            answers: One datum per answer (:func:`~priorlab.exercises.data.to_data`'s form).
+            answers: One datum per answer (:func:`~priorlab.exercises.sending.to_data`'s form).
             probes: The probes the grader asked the answers with (:meth:`probe_data`).
             **context: Keyword arguments of the checker (``variant``, when there are variants).
 
