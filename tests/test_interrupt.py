@@ -308,7 +308,9 @@ def test_signals_inside_numba_compiles_never_corrupt_it():
     interrupted, deferred, raised_inside = map(int, result.stdout.split())
     assert interrupted == 40
     assert raised_inside == 0
-    assert deferred >= 10, "the race was not provoked: too few signals landed inside numba"
+    # Quiet, about 40 of 40 land inside numba; under the full suite's load 9 did once. The old
+    # handler crashed with a handful.
+    assert deferred >= 3, "the race was not provoked: too few signals landed inside numba"
 
 
 def test_no_compiled_run_outlives_an_interrupted_pool():

@@ -210,6 +210,12 @@ class Run:
             finally:
                 watchdog.cancel()
                 self.kill("finished")
+                process = getattr(getattr(km, "provisioner", None), "process", None)
+                if process is not None:
+                    try:
+                        process.wait(timeout=10)  # reaped: no zombie left per submission
+                    except Exception:  # a kernel that will not die is reported by the OS
+                        pass
                 try:
                     from jupyter_core.utils import run_sync
 
