@@ -522,3 +522,38 @@ def test_grades_csv_has_one_row_per_question_and_a_total(tmp_path):
     rows = course.grades_csv([grade]).splitlines()
     assert rows[0] == "notebook,question,points,max_points,problem"
     assert [r.split(",")[1] for r in rows[1:]] == ["q1", "q2", "q3", "q4", "total"]
+
+
+@needs_bwrap
+def test_a_duplicated_grade_cell_is_read_once(tmp_path, grader):
+    """Two cells with grade id q1: the first decides (its answer then), the copy is plain code."""
+    path = submission(tmp_path, RIGHT, after=[WRONG["q1"]])
+    nb = nbformat.read(path, as_version=4)
+    copy = nbformat.v4.new_code_cell("ok_1 = check.q1(v_lazy)")
+    copy.metadata["nbgrader"] = dict(nb.cells[2].metadata["nbgrader"])
+    nb.cells.append(copy)
+    nbformat.write(nb, path)
+    grade = grader.grade(path)
+    assert grade.total == 8, grade.lines()
+
+
+@needs_bwrap
+def test_the_sandbox_shows_only_what_a_kernel_needs(tmp_path, grader):
+    """/etc/shadow, the grader's own cache and the clone's notebooks are not there to read."""
+    import priorlab
+
+    clone = Path(priorlab.__file__).resolve().parent.parent
+    from priorlab.jit import CACHE_DIR
+
+    grader_files = [str(CACHE_DIR)] if CACHE_DIR is not None else []
+    hidden = ["/etc/shadow", str(INSTRUCTOR), str(clone / "README.md"), *grader_files]
+    probe = f"import os\nprint('VISIBLE', [p for p in {hidden!r} if os.path.exists(p)])"
+    grade = grader.grade(submission(tmp_path, WRONG, after=[probe]))
+    printed = [
+        o.get("text", "")
+        for c in grade.executed.cells
+        if c.cell_type == "code"
+        for o in c.get("outputs", [])
+        if o.get("output_type") == "stream"
+    ]
+    assert any("VISIBLE []" in text for text in printed), printed

@@ -4,10 +4,10 @@ The grader runs every submission in its own Jupyter kernel; with :data:`BWRAP` (
 ``bwrap``: the sandbox Flatpak uses, packaged by Debian, Ubuntu, Fedora and most Linux
 distributions) that kernel runs in new namespaces (:func:`Sandbox.kernel_command`):
 
-* it sees the system folders, the Python installation and priorlab **read-only**, and nothing
-  else of the machine: not the instructor's notebooks, not another submission, not the
-  grader's home (its own home and working folder are a private folder the grader made, with
-  the submission copied in);
+* it sees the system folders (``/usr``, ``/lib``, a few files of ``/etc``), the Python
+  installation and priorlab **read-only**, and nothing else of the machine: not the
+  instructor's notebooks, not another submission, not the grader's home (its own home and
+  working folder are a private folder the grader made, with the submission copied in);
 * no network (a new network namespace with only its own loopback) and its own process tree
   (a new PID namespace: when the kernel is killed, at the time limit or when grading stops,
   every process the submission started goes with it, detached ones included);
@@ -59,7 +59,14 @@ DEFAULT_PROCESS_LIMIT = 256
 #: space to start).
 MIN_MEMORY = 1024**3
 #: System folders the kernel sees read-only, where they exist.
-_SYSTEM = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/etc", "/opt")
+_SYSTEM = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64")
+#: The few files of ``/etc`` a kernel needs (the dynamic linker, the time zone, names of users,
+#: fonts for matplotlib), not the rest: a grader run as root would otherwise show a submission
+#: files such as ``/etc/shadow`` that root may read.
+_ETC = (
+    "ld.so.cache", "ld.so.conf", "ld.so.conf.d", "localtime", "timezone", "nsswitch.conf",
+    "passwd", "group", "fonts", "alternatives", "mime.types", "os-release", "host.conf",
+)  # fmt: skip
 
 _UNITS = {"": 1, "k": 1024, "m": 1024**2, "g": 1024**3, "t": 1024**4}
 
@@ -200,6 +207,10 @@ class Sandbox:
                 args += ["--ro-bind", folder, folder]
             elif Path(folder).is_symlink():
                 args += ["--symlink", os.readlink(folder), folder]
+        for name in _ETC:
+            path = Path("/etc") / name
+            if path.exists() or path.is_symlink():
+                args += ["--ro-bind-try", str(path), str(path)]
         for path in self.visible():
             args += ["--ro-bind", str(path), str(path)]
         args += [
