@@ -1,10 +1,25 @@
-"""``priorlab course``: the class's commands (the editions, grading), every door checked first.
+"""``priorlab course``: the class's commands, every door checked first.
+
+::
+
+    priorlab course student OUT [--roster FILE --secret-file FILE] [--source DIR] [--install REQ]
+                                [--force]
+    priorlab course solutions OUT [--roster FILE --secret-file FILE] [--source DIR] [--force]
+    priorlab course grade SUBMITTED... [--roster FILE --secret-file FILE] [--source DIR]
+                          [--csv FILE] [--feedback DIR] [--graded DIR] [--due ISO-DATETIME]
+                          [--predictions recorded|made] [--time-limit S] [--cell-time-limit S]
+                          [--jobs N] [--sandbox auto|bwrap|none] [--memory-limit SIZE]
+                          [--config FILE]
+    priorlab course nbgrader DIR [--source DIR] [--force]
 
 Every argument and every output path is checked before any notebook runs; a problem is one line
 ``priorlab: error: ...`` and exit code 2. Grading prints one line on standard error saying what
-protects the submissions (:meth:`~priorlab.course.sandbox.Sandbox.describe`), then each grade as
-it is ready; a stop signal kills every kernel at once, writes the grades finished so far and
-exits with 128 + the signal's number (the CLI's handler, :mod:`priorlab.stopping`).
+protects the submissions (:meth:`~priorlab.course.sandbox.Sandbox.describe`), then each grade
+as it is ready, and a line for each file it skips (with why); the exit code is 1 when some file
+was skipped. A stop signal kills every kernel at once, writes the grades finished so far and
+exits with 128 + the signal's number (:mod:`priorlab.stopping`). ``--config FILE`` reads the
+same options from a TOML file (``predictions = "made"``, ``due = "2027-01-15T23:59+01:00"``);
+the command line overrides it.
 """
 
 from __future__ import annotations
@@ -16,13 +31,59 @@ from typing import Any
 
 from priorlab.stopping import Interrupted
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "run", "instructor_notebooks"]
+
+#: The options ``--config`` may set, and their types.
+_CONFIG = {
+    "roster": Path,
+    "secret_file": Path,
+    "source": Path,
+    "csv": Path,
+    "feedback": Path,
+    "graded": Path,
+    "due": str,
+    "predictions": str,
+    "time_limit": float,
+    "cell_time_limit": float,
+    "jobs": int,
+    "sandbox": str,
+    "memory_limit": str,
+}
+
+
+def _common(parser: Any, roster: bool = True) -> None:
+    parser.add_argument(
+        "--source",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="the instructor notebooks' folder (default: notebooks/ of the clone priorlab "
+        "runs from, or of the current folder); needed with a plain install",
+    )
+    if roster:
+        parser.add_argument(
+            "--roster",
+            type=Path,
+            default=None,
+            metavar="FILE",
+            help="a CSV with a column 'id': one edition (or grade) per student, each with "
+            "their own numbers",
+        )
+        parser.add_argument(
+            "--secret-file",
+            type=Path,
+            default=None,
+            metavar="FILE",
+            help="the instructor's secret the variants are drawn from (with --roster; never "
+            "written into an edition)",
+        )
 
 
 def add_parser(sub: Any, parser_class: type) -> None:
     """Add ``course`` and its actions to the ``priorlab`` command's sub-parsers."""
     from priorlab.course.grading import DEFAULT_CELL_TIME_LIMIT, DEFAULT_TIME_LIMIT, MAX_JOBS
     from priorlab.course.sandbox import DEFAULT_MEMORY_LIMIT, SANDBOXES
+    from priorlab.exercises.predictions import MODES
 
     course = sub.add_parser(
         "course",
@@ -30,7 +91,8 @@ def add_parser(sub: Any, parser_class: type) -> None:
         description=(
             "Teach a class from the notebooks (see notebooks/README.md). The notebooks in "
             "notebooks/ are the instructor edition; 'student' and 'solutions' write the other "
-            "two editions, 'grade' grades completed student notebooks."
+            "two editions, 'grade' grades completed student notebooks, 'nbgrader' lays out a "
+            "course for nbgrader."
         ),
     )
     course.set_defaults(subparser=course)
@@ -44,11 +106,12 @@ def add_parser(sub: Any, parser_class: type) -> None:
     ):
         edition = csub.add_parser(name, help=f"write {what}", description=f"Write {what}.")
         edition.set_defaults(subparser=edition)
-        edition.add_argument("out_dir", type=Path, metavar="DIR", help="folder to write")
+        edition.add_argument("out_dir", type=Path, metavar="OUT", help="folder to write")
+        _common(edition)
         edition.add_argument(
             "--force",
             action="store_true",
-            help="overwrite notebooks already in DIR (refused by default: a student's work "
+            help="overwrite notebooks already in OUT (refused by default: a student's work "
             "may be in them)",
         )
         if name == "student":
@@ -61,30 +124,60 @@ def add_parser(sub: Any, parser_class: type) -> None:
             )
     grade = csub.add_parser(
         "grade",
-        help="grade completed notebooks: points per question and total",
+        help="grade handed-in notebooks: points per question, a gradebook, feedback",
         description=(
-            "Run each completed notebook in a fresh kernel in its own sandbox and decide every "
+            "Run each handed-in notebook in a fresh kernel in its own sandbox and decide every "
             "question here, from the values of its answer variables (never from what the "
-            "notebook prints or raises). A notebook that fails or stops midway keeps the "
-            "points of the questions answered before."
+            "notebook prints or raises). SUBMITTED is a folder of student folders "
+            "(SUBMITTED/<id>/<notebook>.ipynb or SUBMITTED/<id>/<assignment>/<notebook>.ipynb, "
+            "as nbgrader collects them) or notebook files."
         ),
     )
     grade.set_defaults(subparser=grade)
-    grade.add_argument("paths", nargs="+", type=Path, metavar="NOTEBOOK", help="submissions")
+    grade.add_argument("paths", nargs="+", type=Path, metavar="SUBMITTED", help="what to grade")
+    _common(grade)
     grade.add_argument(
-        "--csv", type=Path, default=None, metavar="FILE", help="also write the grades as CSV"
+        "--csv", type=Path, default=None, metavar="FILE", help="the gradebook: a row per student"
+    )
+    grade.add_argument(
+        "--feedback",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="an HTML page per student and notebook: DIR/<id>/<notebook>.html",
+    )
+    grade.add_argument(
+        "--graded",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="keep the executed notebooks: DIR/<id>/<notebook>.ipynb",
+    )
+    grade.add_argument(
+        "--due",
+        default=None,
+        metavar="ISO-DATETIME",
+        help="the deadline: the gradebook's 'late' column compares nbgrader's timestamp.txt "
+        "with it (without a time zone: UTC)",
+    )
+    grade.add_argument(
+        "--predictions",
+        default=None,
+        choices=MODES,
+        help="how a 'predict, then run' question scores: right or wrong as recorded before "
+        "its experiment (recorded, the default), or for being made",
     )
     grade.add_argument(
         "--time-limit",
         type=float,
-        default=DEFAULT_TIME_LIMIT,
+        default=None,
         metavar="S",
         help=f"seconds each whole notebook may run (default: {DEFAULT_TIME_LIMIT:g})",
     )
     grade.add_argument(
         "--cell-time-limit",
         type=float,
-        default=DEFAULT_CELL_TIME_LIMIT,
+        default=None,
         metavar="S",
         help=f"seconds one cell may run (default: {DEFAULT_CELL_TIME_LIMIT:g}); a cell past "
         "it is interrupted and the run goes on",
@@ -92,61 +185,176 @@ def add_parser(sub: Any, parser_class: type) -> None:
     grade.add_argument(
         "--jobs",
         type=int,
-        default=1,
+        default=None,
         metavar="N",
         help=f"notebooks graded at once, 1 to {MAX_JOBS} (default: 1)",
     )
     grade.add_argument(
         "--sandbox",
-        default="auto",
+        default=None,
         choices=SANDBOXES,
         help="where each kernel runs: bwrap (bubblewrap: private folder, no network, capped), "
         "none (a plain process, with a warning), auto (bwrap where it works; default)",
     )
     grade.add_argument(
         "--memory-limit",
-        default=f"{DEFAULT_MEMORY_LIMIT // 1024**3}G",
+        default=None,
         metavar="SIZE",
-        help="address space each kernel may use, e.g. 4G (default) or 6G",
+        help=f"address space each kernel may use (default: {DEFAULT_MEMORY_LIMIT // 1024**3}G)",
     )
+    grade.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="a TOML file with any of these options (names as here, with _ for -)",
+    )
+    lay = csub.add_parser(
+        "nbgrader",
+        help="lay out an nbgrader course: source/<notebook>/ and nbgrader_config.py",
+        description=(
+            "Write DIR/source/NN-name/NN-name.ipynb (one assignment per notebook) and "
+            "DIR/nbgrader_config.py with the settings these notebooks need, so that "
+            "nbgrader's own generate_assignment, autograde, generate_feedback and export work."
+        ),
+    )
+    lay.set_defaults(subparser=lay)
+    lay.add_argument("out_dir", type=Path, metavar="DIR", help="the course folder to write")
+    _common(lay, roster=False)
+    lay.add_argument("--force", action="store_true", help="overwrite files already in DIR")
+
+
+def instructor_notebooks(source: Path | None) -> list[Path]:
+    """The instructor notebooks: ``--source``, else the clone's (see the module docstring).
+
+    Raises:
+        ValueError: If none are found, saying to pass ``--source``.
+    """
+    from priorlab.notebooks import notebook_paths
+
+    if source is not None:
+        found = sorted(Path(source).glob("[0-9][0-9]-*.ipynb"))
+        if not Path(source).is_dir() or not found:
+            raise ValueError(
+                f"--source {source}: no instructor notebooks (NN-name.ipynb) in that folder"
+            )
+        return found
+    found = notebook_paths() or sorted(Path("notebooks").glob("[0-9][0-9]-*.ipynb"))
+    if not found:
+        raise ValueError(
+            "the instructor notebooks are not in this install (they are not shipped, since "
+            "they hold the solutions): pass --source DIR, the notebooks/ folder of a clone"
+        )
+    return found
+
+
+def _roster(args: argparse.Namespace) -> tuple[Any, bytes | None]:
+    from priorlab.course.variants import read_roster, read_secret
+
+    roster_file, secret_file = getattr(args, "roster", None), getattr(args, "secret_file", None)
+    if (roster_file is None) != (secret_file is None):
+        raise ValueError("--roster and --secret-file go together: give both, or neither")
+    if roster_file is None:
+        return None, None
+    return read_roster(roster_file), read_secret(secret_file)
 
 
 def _editions(args: argparse.Namespace, instructors: list[Path]) -> int:
     from priorlab.course.editions import write_edition
 
+    roster, secret = _roster(args)
     for path in write_edition(
         args.course_command,
         args.out_dir,
         instructors,
         install=getattr(args, "install", None),
         force=args.force,
+        roster=roster,
+        secret=secret,
     ):
         print(path)
     return 0
 
 
-def _grade(args: argparse.Namespace, instructors: list[Path]) -> int:
+def _apply_config(args: argparse.Namespace) -> None:
+    """Fill the options not given on the command line from ``--config`` (a TOML file)."""
+    import tomllib
+
+    from priorlab.course.grading import DEFAULT_CELL_TIME_LIMIT, DEFAULT_TIME_LIMIT
+    from priorlab.course.sandbox import DEFAULT_MEMORY_LIMIT
+
+    defaults = {
+        "predictions": "recorded",
+        "time_limit": DEFAULT_TIME_LIMIT,
+        "cell_time_limit": DEFAULT_CELL_TIME_LIMIT,
+        "jobs": 1,
+        "sandbox": "auto",
+        "memory_limit": f"{DEFAULT_MEMORY_LIMIT // 1024**3}G",
+    }
+    settings: dict[str, Any] = {}
+    if args.config is not None:
+        try:
+            settings = tomllib.loads(Path(args.config).read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ValueError(f"--config {args.config}: cannot be read ({exc})") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"--config {args.config}: not TOML ({exc})") from None
+        for key, value in settings.items():
+            name = key.replace("-", "_")
+            if name not in _CONFIG:
+                raise ValueError(f"--config {args.config}: unknown setting {key!r}")
+            kind = _CONFIG[name]
+            if kind is float and isinstance(value, int) and not isinstance(value, bool):
+                value = float(value)
+            if kind is Path and isinstance(value, str):
+                value = Path(value)
+            if not isinstance(value, kind) or isinstance(value, bool):
+                raise ValueError(f"--config {args.config}: {key} must be a {kind.__name__}")
+            if getattr(args, name) is None:
+                setattr(args, name, value)
+    for name, value in defaults.items():
+        if getattr(args, name) is None:
+            setattr(args, name, value)
+
+
+def _grade(args: argparse.Namespace) -> int:
+    from priorlab.course.gradebook import find_submissions, parse_due
     from priorlab.course.grading import MAX_JOBS, Grader, check_seconds, grade_notebooks
     from priorlab.course.sandbox import choose_sandbox, parse_memory
-    from priorlab.io import check_output_file, write_text
+    from priorlab.io import check_output_file, check_output_folder
 
     parser = args.subparser
     try:
+        _apply_config(args)
         time_limit = check_seconds("--time-limit", args.time_limit)
         cell_limit = check_seconds("--cell-time-limit", args.cell_time_limit)
         if not 1 <= args.jobs <= MAX_JOBS:
             raise ValueError(f"--jobs must lie in 1..{MAX_JOBS}; got {args.jobs}")
         memory = parse_memory(args.memory_limit)
+        due = parse_due(args.due) if args.due is not None else None
         if args.csv is not None:
             check_output_file(args.csv, "--csv")
-        for path in args.paths:
-            if not path.exists():
-                raise ValueError(f"{path}: no such file")
+        for option in ("feedback", "graded"):
+            if getattr(args, option) is not None:
+                check_output_folder(getattr(args, option), f"--{option}")
+        instructors = instructor_notebooks(args.source)
+        roster, secret = _roster(args)
+        submissions = find_submissions(args.paths, roster)
         sandbox = choose_sandbox(args.sandbox, memory)
-        grader = Grader(instructors, sandbox, time_limit, cell_limit)
+        grader = Grader(
+            instructors,
+            sandbox,
+            time_limit,
+            cell_limit,
+            secret=secret,
+            predictions=args.predictions,
+        )
     except ValueError as exc:
         parser.error(str(exc))
     print(f"priorlab: {sandbox.describe()}", file=sys.stderr, flush=True)
+    todo = [s for s in submissions if not s.problem]
+    for skipped in (s for s in submissions if s.problem):
+        print(f"{skipped.path}: {skipped.problem} (not graded)", flush=True)
 
     def show(result: Any) -> None:
         if isinstance(result, ValueError):
@@ -155,21 +363,51 @@ def _grade(args: argparse.Namespace, instructors: list[Path]) -> int:
             print("\n".join(result.lines()), flush=True)
 
     try:
-        results = grade_notebooks(grader, args.paths, args.jobs, on_grade=show)
+        results = grade_notebooks(grader, [(s.path, s.student) for s in todo], args.jobs, show)
     except Interrupted:
-        if args.csv is not None:
-            done = [grader.finished[i] for i in sorted(grader.finished)]
-            _write_csv(args.csv, done, write_text)
+        done = [(todo[i], grader.finished[i]) for i in sorted(grader.finished)]
+        _outputs(args, grader, submissions, done, roster, due)
         raise
+    _outputs(args, grader, submissions, list(zip(todo, results, strict=True)), roster, due)
+    refused = any(isinstance(r, ValueError) for r in results)
+    return 1 if refused or len(todo) < len(submissions) else 0
+
+
+def _outputs(
+    args: argparse.Namespace,
+    grader: Any,
+    submissions: list[Any],
+    done: list[tuple[Any, Any]],
+    roster: Any,
+    due: Any,
+) -> None:
+    """Write the gradebook, the feedback pages and the graded copies of what is done."""
+    import nbformat
+
+    from priorlab.course.gradebook import feedback_page, gradebook_csv
+    from priorlab.io import write_text
+
+    skipped = [(s, None) for s in submissions if s.problem]
     if args.csv is not None:
-        _write_csv(args.csv, results, write_text)
-    return 1 if any(isinstance(r, ValueError) for r in results) else 0
+        write_text(args.csv, gradebook_csv([*done, *skipped], grader.course, roster, due))
+    for sub, grade in done:
+        if isinstance(grade, ValueError) or grade.executed is None:
+            continue
+        if args.graded is not None:
+            target = Path(args.graded) / sub.student / grade.instructor
+            write_text(target, nbformat.writes(nbformat.from_dict(grade.executed)) + "\n")
+        if args.feedback is not None:
+            target = Path(args.feedback) / sub.student / Path(grade.instructor).with_suffix(".html")
+            write_text(target, feedback_page(grade, sub.student))
 
 
-def _write_csv(path: Path, results: list[Any], write_text: Any) -> None:
-    from priorlab.course.grading import grades_csv
+def _nbgrader(args: argparse.Namespace) -> int:
+    from priorlab.course.nbgrader import write_course
 
-    write_text(path, grades_csv([r for r in results if not isinstance(r, ValueError)]))
+    instructors = instructor_notebooks(args.source)
+    for path in write_course(args.out_dir, instructors, force=args.force):
+        print(path)
+    return 0
 
 
 def run(args: argparse.Namespace) -> int:
@@ -179,22 +417,17 @@ def run(args: argparse.Namespace) -> int:
         The exit code: 0; 1 when some submission could not be graded; 2 for bad input.
     """
     from priorlab.io import cannot_write
-    from priorlab.notebooks import notebook_paths
 
     parser = args.subparser
     if args.course_command is None:
         parser.print_help()
         return 2
-    instructors = notebook_paths()
-    if not instructors:
-        parser.error(
-            "the instructor notebooks are not in this install (they are not shipped, since they "
-            "hold the solutions); run 'priorlab course' from a clone of the repository"
-        )
     try:
         if args.course_command in ("student", "solutions"):
-            return _editions(args, instructors)
-        return _grade(args, instructors)
+            return _editions(args, instructor_notebooks(args.source))
+        if args.course_command == "nbgrader":
+            return _nbgrader(args)
+        return _grade(args)
     except ValueError as exc:
         parser.error(str(exc))
     except OSError as exc:  # a full disk, a folder made read-only meanwhile

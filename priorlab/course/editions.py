@@ -253,12 +253,44 @@ def install_cell(install: str) -> Any:
     return cell
 
 
+#: The line a student's edition binds its checker with (their own numbers).
+SEED_LINE = "check = check.variant({seed})  # your own numbers: keep this line"
+
+
+def with_seed(nb: Any, seed: int) -> Any:
+    """``nb`` with its checker bound to ``seed``: :data:`SEED_LINE` after the checker import.
+
+    Args:
+        nb: An edition of a notebook (changed in place).
+        seed: The student's notebook seed.
+
+    Returns:
+        ``nb``.
+
+    Raises:
+        ValueError: If no cell imports the checker ``as check``.
+    """
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        lines = cell.source.splitlines()
+        for i, line in enumerate(lines):
+            imports = line.startswith(("from priorlab.exercises import", "import priorlab."))
+            if imports and line.rstrip().endswith(" as check"):
+                lines.insert(i + 1, SEED_LINE.format(seed=seed))
+                cell.source = "\n".join(lines)
+                return nb
+    raise ValueError("no cell imports the checker as 'check'")
+
+
 def write_edition(
     edition: str,
     out_dir: Path,
     notebooks: Sequence[Path],
     install: str | None = None,
     force: bool = False,
+    roster: Any = None,
+    secret: bytes | None = None,
 ) -> list[Path]:
     """Write the ``edition`` (``"student"`` or ``"solutions"``) of ``notebooks`` into ``out_dir``.
 
@@ -275,6 +307,11 @@ def write_edition(
         install: A pip requirement (e.g. ``"priorlab @ git+https://..."``) for a first cell
             that installs it, for sessions without a shared install (Colab); ``None`` for none.
         force: Overwrite notebooks already in ``out_dir``.
+        roster: A :class:`~priorlab.course.variants.Roster`: one edition per student, in
+            ``out_dir/<id>/``, each bound to the student's own numbers (:func:`with_seed`).
+            Its solutions editions have no outputs (the stored ones are the published
+            numbers'). ``None``: one edition for everyone.
+        secret: The instructor's secret (with ``roster``).
 
     Returns:
         The files written.
@@ -296,20 +333,36 @@ def write_edition(
         raise ValueError(f"{out_dir} holds the instructor notebooks; choose another folder")
     if install is not None:
         check_requirement(install)
-    targets = [out_dir / Path(p).name for p in notebooks]
+    if (roster is None) != (secret is None):
+        raise ValueError("a roster and a secret go together")
+    students = list(roster.ids) if roster is not None else [None]
+    jobs = [
+        (sid, Path(p), (out_dir / sid if sid else out_dir) / Path(p).name)
+        for sid in students
+        for p in notebooks
+    ]
+    targets = [target for _, _, target in jobs]
     for target in targets:
         if target.exists() and not force:
             raise ValueError(
                 f"{target} exists (a student's work may be in it); pass --force to overwrite"
             )
-    ensure_dir(out_dir)
     for target in targets:
+        ensure_dir(target.parent)
         check_output_file(target, edition)
     make = student_edition if edition == "student" else solutions_edition
+    editions = {Path(p): make(Path(p)) for p in notebooks}
     written = []
-    for path, target in zip(notebooks, targets, strict=True):
-        nb = make(Path(path))
-        nb.metadata.setdefault("priorlab", {})["notebook"] = Path(path).name
+    for sid, path, target in jobs:
+        nb = copy.deepcopy(editions[path])
+        nb.metadata.setdefault("priorlab", {})["notebook"] = path.name
+        if sid is not None:
+            from priorlab.course.variants import notebook_seed
+
+            with_seed(nb, notebook_seed(secret, sid, path.name[:2]))  # type: ignore[arg-type]
+            for cell in nb.cells:
+                if cell.cell_type == "code":
+                    cell.outputs, cell.execution_count = [], None
         if install is not None:
             nb.cells.insert(0, install_cell(install))
         written.append(write_text(target, nbformat.writes(nb) + "\n"))

@@ -42,7 +42,10 @@ from priorlab.course.reading import (
 )
 from priorlab.course.running import Run
 from priorlab.course.sandbox import Sandbox
+from priorlab.course.variants import notebook_seed
 from priorlab.exercises.data import ANSWER_MIME
+from priorlab.exercises.predictions import MODES
+from priorlab.exercises.variants import question_variant, takes_variant
 from priorlab.threads import map_in_threads
 
 __all__ = [
@@ -166,6 +169,11 @@ class Grader:
         rng: The generator of the inputs function answers are asked (default: fresh entropy,
             so that a student cannot know them).
         scratch: Where the private folders are made (default: the system's temp folder).
+        secret: The instructor's secret (:func:`~priorlab.course.variants.read_secret`): with
+            it, each student's questions are their own variant, from their id; ``None``: the
+            published questions for everyone.
+        predictions: How predictions score, ``"recorded"`` (right or wrong) or ``"made"``
+            (:data:`~priorlab.exercises.predictions.MODES`).
 
     Attributes:
         course: The instructor notebooks as read, by file name.
@@ -185,7 +193,13 @@ class Grader:
         cell_time_limit: float = DEFAULT_CELL_TIME_LIMIT,
         rng: np.random.Generator | None = None,
         scratch: Path | None = None,
+        secret: bytes | None = None,
+        predictions: str = "recorded",
     ) -> None:
+        if predictions not in MODES:
+            raise ValueError(f"predictions must be one of {', '.join(MODES)}; got {predictions!r}")
+        self.secret = secret
+        self.predictions = predictions
         self.course: dict[str, InstructorNotebook] = read_course(instructors)
         self.sandbox = sandbox
         self.time_limit = check_seconds("time limit", time_limit)
@@ -206,11 +220,19 @@ class Grader:
         for run in runs:
             run.kill("grading was stopped")
 
-    def grade(self, path: Path) -> Grade:
+    def variants(self, instructor: InstructorNotebook, student: str | None) -> dict[str, Any]:
+        """Each question's variant for ``student`` (``None`` for all without a secret)."""
+        seed = None
+        if self.secret is not None and student is not None:
+            seed = notebook_seed(self.secret, student, instructor.number)
+        return {a.grade_id: question_variant(seed, a.grade_id) for a in instructor.asked}
+
+    def grade(self, path: Path, student: str | None = None) -> Grade:
         """Grade one submission (see the module docstring).
 
         Args:
             path: The submission.
+            student: Whose it is (with a secret, their variant is graded).
 
         Returns:
             The grade.
@@ -226,8 +248,12 @@ class Grader:
             max_points={a.grade_id: a.points for a in instructor.asked},
             instructor=instructor.name,
         )
+        variants = self.variants(instructor, student)
         with self._rng_lock:
-            probes = {a.key: a.question.probe_data(self._rng) for a in instructor.asked}
+            probes = {
+                a.key: a.question.probe_data(self._rng, variants[a.grade_id])
+                for a in instructor.asked
+            }
         nb, missing = execution_notebook(submission, instructor, probes)
         if self.stopping.is_set():
             grade.error = "grading was stopped"
@@ -244,7 +270,7 @@ class Grader:
                 self._runs.discard(run)
             self.sandbox.release(private)
         grade.seconds = result.seconds
-        self._decide(grade, instructor, result.notebook, probes, missing, result.stopped)
+        self._decide(grade, instructor, result.notebook, probes, missing, result.stopped, variants)
         return grade
 
     def _decide(
@@ -255,6 +281,7 @@ class Grader:
         probes: dict[str, list[Any]],
         missing: list[str],
         stopped: str,
+        variants: dict[str, Any],
     ) -> None:
         """Fill ``grade`` from the run: each question by its checker, on its captured data."""
         captures = {c.metadata["priorlab"][CAPTURE_KEY]: c for c in nb.cells if _is_capture(c)}
@@ -280,7 +307,12 @@ class Grader:
                 grade.points[asked.grade_id] = 0.0
                 grade.problems[asked.grade_id] = why if answers is None else "grading was stopped"
                 continue
-            right, verdict = asked.question.grade(answers, probes[asked.key])
+            context = {}
+            if variants[asked.grade_id] is not None and takes_variant(asked.question.check):
+                context["variant"] = variants[asked.grade_id]
+            right, verdict = asked.question.grade(
+                answers, probes[asked.key], self.predictions, **context
+            )
             grade.verdicts[asked.grade_id] = verdict
             grade.points[asked.grade_id] = asked.points if right else 0.0
             notes = []
@@ -333,7 +365,7 @@ def grade_notebook(
 
 def grade_notebooks(
     grader: Grader,
-    paths: Sequence[Path],
+    paths: Sequence[Path | tuple[Path, str | None]],
     workers: int = 1,
     on_grade: Callable[[Grade], None] | None = None,
 ) -> list[Grade | ValueError]:
@@ -347,7 +379,7 @@ def grade_notebooks(
 
     Args:
         grader: The grader.
-        paths: The submissions.
+        paths: The submissions, each a path or ``(path, student id)``.
         workers: Submissions graded at a time (each in its own kernel).
         on_grade: Called with each grade as it is ready (for progress lines), or ``None``.
 
@@ -357,18 +389,19 @@ def grade_notebooks(
     finished = grader.finished
     finished.clear()
 
-    def one(item: tuple[int, Path]) -> Grade | ValueError:
-        index, path = item
+    def one(item: tuple[int, tuple[Path, str | None]]) -> Grade | ValueError:
+        index, (path, student) = item
         try:
-            result: Grade | ValueError = grader.grade(path)
+            result: Grade | ValueError = grader.grade(path, student)
         except ValueError as exc:
             result = exc
         finished[index] = result
         return result
 
+    jobs = [(Path(p), None) if not isinstance(p, tuple) else (Path(p[0]), p[1]) for p in paths]
     return map_in_threads(
         one,
-        list(enumerate(Path(p) for p in paths)),
+        list(enumerate(jobs)),
         workers,
         on_result=None if on_grade is None else lambda _, g: on_grade(g),
         on_abort=grader.stop,

@@ -45,20 +45,31 @@ class Question:
         check: The checker itself, on answer values (it prints its verdict with
             :func:`~priorlab.exercises.answers.say` and returns whether the answer is right).
         answers: How many leading arguments of the checker are the answer.
-        probes: ``argument index -> probe(rng)``: how an answer that is a function is asked.
+        probes: ``argument index -> probe(rng, variant)``: how an answer that is a function is
+            asked.
         prediction: For a prediction, whether an answer is a valid one (its form).
     """
 
     name: str
     check: Callable[..., bool]
     answers: int = 1
-    probes: Mapping[int, Callable[[np.random.Generator], Probe]] = field(default_factory=dict)
+    probes: Mapping[int, Callable[[np.random.Generator, int | None], Probe]] = field(
+        default_factory=dict
+    )
     prediction: Callable[[Any], bool] | None = None
 
-    def probe_data(self, rng: np.random.Generator) -> list[dict[str, Any] | None]:
-        """The probe of each answer (``None`` where the answer is not a function), as data."""
+    def probe_data(
+        self, rng: np.random.Generator, variant: int | None = None
+    ) -> list[dict[str, Any] | None]:
+        """The probe of each answer (``None`` where the answer is not a function), as data.
+
+        Args:
+            rng: Where the probe draws its inputs.
+            variant: The question's variant (its givens may set the inputs).
+        """
         return [
-            self.probes[i](rng).as_data() if i in self.probes else None for i in range(self.answers)
+            self.probes[i](rng, variant).as_data() if i in self.probes else None
+            for i in range(self.answers)
         ]
 
     def to_data(self, values: tuple[Any, ...], probes: list[dict[str, Any] | None]) -> list[Any]:
@@ -123,14 +134,14 @@ class Question:
 
 def graded(
     answers: int = 1,
-    probes: Mapping[int, Callable[[np.random.Generator], Probe]] | None = None,
+    probes: Mapping[int, Callable[[np.random.Generator, int | None], Probe]] | None = None,
     prediction: Callable[[Any], bool] | None = None,
 ) -> Callable[[Callable[..., bool]], Callable[..., bool]]:
     """Make ``check`` a graded question's checker (see the module docstring).
 
     Args:
         answers: How many leading arguments are the answer.
-        probes: ``argument index -> probe(rng)`` for answers that are functions.
+        probes: ``argument index -> probe(rng, variant)`` for answers that are functions.
         prediction: For a "predict, then run" question: whether an answer is a valid
             prediction (its form, not whether it is right). The check cell then records it and
             waits for the experiment (:mod:`priorlab.exercises.predictions`).
@@ -150,7 +161,7 @@ def graded(
             head, rest = args[:answers], args[answers:]
             if len(head) < answers:  # an answer given by keyword: read it from there
                 return check(*args, **kwargs)
-            probes = question.probe_data(np.random.default_rng(HINT_SEED))
+            probes = question.probe_data(np.random.default_rng(HINT_SEED), kwargs.get("variant"))
             try:
                 values = question.values(question.to_data(tuple(head), probes), probes)
             except ValueError as exc:

@@ -29,7 +29,7 @@ import numpy as np
 
 from priorlab.checks import check_integer
 
-__all__ = ["MAX_SEED", "question_variant", "variant_rng", "Checker", "bind"]
+__all__ = ["MAX_SEED", "question_variant", "variant_rng", "takes_variant", "Checker", "bind"]
 
 #: Notebook seeds lie in ``0..MAX_SEED`` (56 bits: a short number to read in a notebook).
 MAX_SEED = 2**56 - 1
@@ -62,7 +62,8 @@ def variant_rng(variant: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([0x5EED, int(variant)]))
 
 
-def _takes_variant(fn: Any) -> bool:
+def takes_variant(fn: Any) -> bool:
+    """Whether the function ``fn`` takes a ``variant`` keyword (it has variants)."""
     try:
         return "variant" in inspect.signature(fn).parameters
     except (TypeError, ValueError):
@@ -90,7 +91,7 @@ class Checker:
     def __getattr__(self, name: str) -> Any:
         value = getattr(self._module, name)
         match = _QUESTION.match(name)
-        if match and callable(value) and _takes_variant(value):
+        if match and callable(value) and takes_variant(value):
             variant = question_variant(self.seed, match.group(1))
 
             def bound(*args: Any, **kwargs: Any) -> Any:

@@ -120,7 +120,7 @@ def q2_givens() -> dict[str, Any]:
     return {"periods": (6, 2, 3), "start": 2}
 
 
-def schedule_probe(rng: np.random.Generator) -> Probe:
+def schedule_probe(rng: np.random.Generator, variant: int | None = None) -> Probe:
     """The steps question 2 asks the schedule: fifty whole cycles, and far-away steps.
 
     The far steps are two cycles after each of three bases drawn from ``rng`` near ``10**6``,
@@ -128,6 +128,7 @@ def schedule_probe(rng: np.random.Generator) -> Probe:
 
     Args:
         rng: The generator of the far bases.
+        variant: The question's variant (its periods set the cycle).
 
     Returns:
         The probe: the steps, :data:`Q2_SECONDS_PER_CALL` per call, :data:`Q2_SECONDS_IN_ALL`

@@ -42,13 +42,14 @@ SECONDS_PER_CALL = 1.0
 SECONDS_IN_ALL = 20.0
 
 
-def skill_probe(rng: np.random.Generator) -> Probe:
+def skill_probe(rng: np.random.Generator, variant: int | None = None) -> Probe:
     """The states question 5 asks the skill: every state of the 10x10 world.
 
     Its homing world has the same states, so one table serves both.
 
     Args:
         rng: Unused (every state is asked); a probe's signature.
+        variant: Unused (the states are the same for every variant).
 
     Returns:
         The probe.

@@ -39,11 +39,12 @@ _COLS, _START = 12, 36
 _UP, _RIGHT, _DOWN = 0, 1, 2
 
 
-def cliff_probe(rng: np.random.Generator) -> Probe:
+def cliff_probe(rng: np.random.Generator, variant: int | None = None) -> Probe:
     """The observations question 5 asks the skill: all 48 cells of CliffWalking.
 
     Args:
         rng: Unused (every state is asked); a probe's signature.
+        variant: Unused (the states are the same for every variant).
 
     Returns:
         The probe.
