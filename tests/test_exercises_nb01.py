@@ -1,5 +1,7 @@
 """Notebook 01: every reference solution passes its checker; wrong answers fail, nothing raises."""
 
+import contextlib
+import io
 from pathlib import Path
 
 import numpy as np
@@ -66,8 +68,25 @@ GARBAGE = [
 ]
 
 
-def _reference(k: int):
-    namespace = dict(NAMESPACE)
+#: The notebook's cells that print each question's givens (and define the names the solutions
+#: use: ``mdp_q2``, ``given``, ``given_4``).
+GIVENS_CELLS = ("q1givens", "q2givens", "eea49a65", "q4givens")
+
+
+def _namespace(check=nb01):
+    """The names the solution cells see: the imports, ``check`` and the givens cells' names."""
+    import nbformat
+
+    namespace = dict(NAMESPACE, check=check)
+    cells = {c.get("id"): c for c in nbformat.read(NOTEBOOK, as_version=4).cells}
+    with contextlib.redirect_stdout(io.StringIO()):  # the givens cells print them
+        for cid in GIVENS_CELLS:
+            exec(cells[cid].source, namespace)
+    return namespace
+
+
+def _reference(k: int, check=nb01):
+    namespace = _namespace(check)
     exec(solution_source(NOTEBOOK, f"q{k}-answer"), namespace)  # our own notebook's solution
     return namespace[ANSWERS[k]]
 
@@ -110,12 +129,24 @@ def test_strings_and_bools_get_a_type_hint(capsys):
     assert "string" in capsys.readouterr().out
 
 
+def _switch(mdp=None, tol=1e-10):
+    """The switch point of question 2 by bisection (the test's own; the checker computes none)."""
+    low, high = 0.01, 0.99
+    while high - low > tol:
+        mid = (low + high) / 2
+        if value_iteration(three_state_mdp(mid, **(mdp or {}))).policy[0] == 0:
+            low = mid
+        else:
+            high = mid
+    return (low + high) / 2
+
+
 def test_q2_tolerance_is_the_stated_one_on_both_sides(capsys):
-    """Within 0.001 of the switch point on either side passes (0.48491, the printed value, too)."""
-    truth = nb01._switch_gamma()
+    """Within 0.001 of the switch point on either side passes; just beyond it fails."""
+    truth = _switch()
+    assert abs(truth - 0.48491) < 1e-5
     for answer in (0.48491, 0.485, round(truth, 3), truth - 0.99e-3, truth + 0.99e-3):
         assert nb01.q2(answer), answer
-    assert "0.48491" in capsys.readouterr().out
     for answer in (truth - 1.01e-3, truth + 1.01e-3):
         assert not nb01.q2(answer), answer
 
@@ -124,17 +155,18 @@ def test_q2_explains_a_right_answer_on_the_wrong_side(capsys):
     """0.484 is right to 3 decimals, but resting is still optimal there: the verdict says so."""
     assert nb01.q2(0.484)
     out = capsys.readouterr().out
-    assert "exact switch is at gamma = 0.48491" in out and "just below it" in out
+    assert "resting is still (barely) optimal" in out
     assert value_iteration(three_state_mdp(0.484)).policy[0] == 0
     assert nb01.q2(0.485)
-    assert "just below" not in capsys.readouterr().out
+    assert "still (barely)" not in capsys.readouterr().out
 
 
-def test_q2_threshold_is_where_the_policy_switches():
-    """Just below the threshold home rests, just above it travels."""
-    g = nb01._switch_gamma()
-    assert value_iteration(three_state_mdp(g - 1e-4)).policy[0] == 0
-    assert value_iteration(three_state_mdp(g + 1e-4)).policy[0] == 1
+def test_q2_names_no_switch_point(capsys):
+    """No verdict prints the switch point (0.48491); no function of the checker returns it."""
+    for answer in (0.3, 0.484, 0.485, 0.7):
+        nb01.q2(answer)
+    assert "0.48491" not in capsys.readouterr().out
+    assert not any(name.endswith("switch_gamma") for name in dir(nb01))
 
 
 def test_q3_givens_are_a_transition_of_the_mdp():
@@ -218,3 +250,61 @@ def test_docstrings_do_not_give_question_2_away():
     """help(three_state_mdp) names no switch point."""
     doc = three_state_mdp.__doc__
     assert "0.48" not in doc and "0.49" not in doc
+
+
+# -- variants (issue 22): each student's own numbers -------------------------------------------
+
+SEEDS = [int(x) for x in np.random.default_rng(22).integers(0, 2**56, 60)]
+
+
+@pytest.mark.parametrize("k", sorted(ANSWERS))
+def test_each_variant_is_solved_by_the_notebooks_solution(k, capsys):
+    """For 60 students' seeds, the solution cell (run on their givens) is right for them."""
+    for seed in SEEDS:
+        check = nb01.variant(seed)
+        assert getattr(check, f"q{k}")(_reference(k, check)) is True, (k, seed)
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize("k", sorted(ANSWERS))
+def test_a_classmates_answer_is_wrong_for_nearly_everyone(k, capsys):
+    """Student A's right answer is wrong for student B in at least 9 pairs of 10."""
+    answers = {seed: _reference(k, nb01.variant(seed)) for seed in SEEDS}
+    pairs = list(zip(SEEDS, SEEDS[1:] + SEEDS[:1], strict=True))
+    wrong = sum(not getattr(nb01.variant(b), f"q{k}")(answers[a]) for a, b in pairs)
+    assert wrong >= 0.9 * len(pairs), (k, wrong)
+    capsys.readouterr()
+
+
+def test_variants_are_good_questions():
+    """Over 100 seeds, each question's draw is a good question.
+
+    q1's discount in [0.2, 0.8]; q2's switch inside [0.1, 0.9]; q3's slips apart from the truth
+    by more than the tolerance; q4 without a tie.
+    """
+    from priorlab.exercises.variants import question_variant
+
+    for seed in range(100):
+        g1 = nb01.q1_givens(question_variant(seed, "q1"))
+        assert 0.2 <= g1["gamma"] <= 0.8
+        mdp = nb01.q2_givens(question_variant(seed, "q2"))["mdp"]
+        assert 0.1 < _switch(mdp, tol=1e-4) < 0.9
+        g3 = nb01.q3_givens(question_variant(seed, "q3"))
+        q, sn, s_, a = g3["q"], g3["s_next"], g3["s"], g3["a"]
+        target = g3["r"] + g3["gamma"] * q[sn].max()
+        slips = [
+            g3["r"] + g3["gamma"] * q[sn, a],
+            g3["r"] + g3["gamma"] * q[s_].max(),
+            g3["gamma"] * q[sn].max(),
+        ]
+        assert all(abs(x - target) > 2e-3 for x in slips), (seed, g3)
+        g4 = nb01.q4_givens(question_variant(seed, "q4"))
+        assert g4["q_home"][0] != g4["q_home"][1] and g4["weights"][2][0] != g4["weights"][2][1]
+
+
+def test_the_published_question_is_the_variant_none():
+    """Without a roster (variant None) the numbers are those every public edition prints."""
+    assert nb01.q1_givens() == {"gamma": 0.5}
+    assert nb01.q2_givens()["mdp"] == {"travel_success": 0.9, "push_success": 0.8}
+    assert nb01.q3_givens()["q"].tolist() == [[4.0, 5.5], [6.0, 3.0], [8.0, 9.5]]
+    assert nb01.q4_givens()["weights"][2] == (1.0, 3.0)

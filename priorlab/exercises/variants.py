@@ -103,6 +103,17 @@ class Checker:
             return bound
         return value
 
+    def reveal(self, question: str, *context: Any) -> bool:
+        """The experiment of prediction ``question`` has run: its verdict, with my numbers.
+
+        See :func:`priorlab.exercises.questions.reveal`.
+        """
+        from priorlab.exercises.questions import reveal
+
+        return reveal(
+            self._module, question, *context, variant=question_variant(self.seed, question)
+        )
+
     def __dir__(self) -> list[str]:
         return sorted(set(dir(self._module)) | {"seed"})
 
