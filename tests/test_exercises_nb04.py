@@ -4,17 +4,25 @@ The reference solutions are read from the instructor notebook's solution cells (
 ``qK-answer``) and run in a namespace holding what the notebook defines before them.
 """
 
+import contextlib
+import io
 from functools import cache
 from pathlib import Path
 
+import nbformat
 import numpy as np
+import pandas as pd
 import pytest
 
 from priorlab.course import solution_source
 from priorlab.ecm.mixture import select_by_rule, selection_probabilities
-from priorlab.envs.gridworld import HEADINGS, GridWorld
+from priorlab.envs.gridworld import ACTIONS, HEADINGS, GridWorld
 from priorlab.exercises import nb04
+from priorlab.exercises.nb04 import givens
 from priorlab.exercises.nb04 import skill as nb04_skill
+from priorlab.exercises.variants import question_variant
+from priorlab.experiments.gridworld import GridConfig
+from priorlab.skills.gridworld import softmax
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "04-skill-mixing.ipynb"
 WORLD = GridWorld(map_name="gridworld-10x10")
@@ -23,16 +31,34 @@ WORLD = GridWorld(map_name="gridworld-10x10")
 ODD = [None, Ellipsis, "0.5", b"0.5", True, False, {"FWD": 0.3}, {0.3, 0.4}, float("nan"), [], 7]
 
 
-def solution(k: int) -> dict:
-    """Run question ``k``'s reference solution as the notebook does; return its namespace."""
+#: The notebook's cells that print the givens of questions 1-4 (and define ``g1`` ... ``g4``).
+GIVENS_CELLS = ("e3e5d6aa", "03d7dcf1", "3dc25e4f", "75b697e6")
+
+
+def _namespace(check=nb04) -> dict:
+    """The names the solution cells see: the imports, ``check``, ``world`` and ``g1`` ... ``g4``.
+
+    The givens are those the notebook's own givens cells define (run here with ``check``, a
+    student's bound checker or the module).
+    """
+    cells = {c.get("id"): c for c in nbformat.read(NOTEBOOK, as_version=4).cells}
     namespace = {
         "np": np,
-        "check": nb04,
+        "pd": pd,
+        "ACTIONS": ACTIONS,
+        "display": lambda *args: None,
+        "check": check,
         "world": WORLD,
-        "g1": nb04.q1_givens(),
-        "g2": nb04.q2_givens(),
-        "g3": nb04.q3_givens(),
     }
+    with contextlib.redirect_stdout(io.StringIO()):  # the givens cells print them
+        for cid in GIVENS_CELLS:
+            exec(cells[cid].source, namespace)  # our own notebook's code
+    return namespace
+
+
+def solution(k: int, check=nb04) -> dict:
+    """Run question ``k``'s reference solution as the notebook does; return its namespace."""
+    namespace = _namespace(check)
     exec(solution_source(NOTEBOOK, f"q{k}-answer"), namespace)  # our own notebook's code
     return namespace
 
@@ -376,3 +402,104 @@ def test_q5_slow_mixtures_fail(runs, expected, monkeypatch, capsys):
     assert nb04.q5(reference_skill()) is False
     out = verdict(capsys)
     assert out.startswith("Not yet:") and expected in out
+
+
+# --- variants (issue 22): each student's own numbers ----------------------------------------------
+
+SEEDS = [int(x) for x in np.random.default_rng(4).integers(0, 2**56, 60)]
+#: The answer variables of questions 1-4.
+ANSWERS = {1: ("p_gh",), 2: ("p_max_far",), 3: ("p_ecm_q3",), 4: ("p_sample", "p_eps_greedy")}
+
+
+def _answers(k: int, check) -> tuple:
+    ns = solution(k, check)
+    return tuple(ns[name] for name in ANSWERS[k])
+
+
+@pytest.mark.parametrize("k", sorted(ANSWERS))
+def test_each_variant_is_solved_by_the_notebooks_solution(k, capsys):
+    """For 60 students' seeds, the solution cell (run on their givens) is right for them."""
+    for seed in SEEDS:
+        check = nb04.variant(seed)
+        assert getattr(check, f"q{k}")(*_answers(k, check)) is True, (k, seed)
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize("k", sorted(ANSWERS))
+def test_a_classmates_answer_is_wrong_for_nearly_everyone(k, capsys):
+    """Student A's right answer is wrong for student B in at least 9 pairs of 10."""
+    answers = {seed: _answers(k, nb04.variant(seed)) for seed in SEEDS}
+    pairs = list(zip(SEEDS, SEEDS[1:] + SEEDS[:1], strict=True))
+    wrong = sum(not getattr(nb04.variant(b), f"q{k}")(*answers[a]) for a, b in pairs)
+    assert wrong >= 0.9 * len(pairs), (k, wrong)
+    capsys.readouterr()
+
+
+def _clear(p: np.ndarray) -> bool:
+    top = np.sort(p)
+    return top[-1] - top[-2] > givens.CLEAR_GAP
+
+
+def test_variants_are_good_questions():
+    """Over 100 seeds, each question's draw is a good question.
+
+    q1: Q = gamma^(k-1) to 4 decimals, one shortest first action, the row at T far from 0, 1,
+    1/3 and from the row at T = 1; q2: the largest probability clearly above 1/3 and apart from
+    the gamma^k slip; q3/q4: a one-hot learner, GH's lean of distinct entries in [0.25, 0.45],
+    weights not all equal, one clear greedy action of p_ECM, the plain average another row; q4's
+    epsilon not the notebook's, the naive 1 - eps split another answer.
+    """
+    for seed in range(100):
+        g1 = nb04.q1_givens(question_variant(seed, "q1"))
+        k = np.array(g1["actions_to_goal"])
+        assert sorted(k - k.min())[1] >= 1 and g1["gamma"] in givens.GAMMAS
+        assert np.allclose(g1["q"], np.round(g1["gamma"] ** (k - 1.0), 4))
+        row, flat = softmax(np.array(g1["q"]), g1["temperature"]), softmax(np.array(g1["q"]), 1)
+        assert 0.01 < row.min() and row.max() < 0.99 and np.abs(row - 1 / 3).min() > 0.01
+        assert g1["temperature"] < 1 and np.abs(row - flat).max() > 0.01
+        g2 = nb04.q2_givens(question_variant(seed, "q2"))
+        k2 = np.array(g2["actions_to_goal"], dtype=float)
+        truth = softmax(g2["gamma"] ** (k2 - 1), 1.0).max()
+        assert g2["temperature"] == 1.0 and min(k2) >= 12
+        assert 1 / 3 + 5e-4 < truth < 0.345
+        assert abs(truth - softmax(g2["gamma"] ** k2, 1.0).max()) > 2.5e-4
+        for q in (3, 4):
+            g = getattr(nb04, f"q{q}_givens")(question_variant(seed, f"q{q}"))
+            rows, w = np.array(g["p_sources"]), np.array(g["weights"])
+            assert sorted(rows[0]) == [0, 0, 1] and np.allclose(rows.sum(axis=1), 1)
+            assert len(set(rows[2])) == 3 and 0.25 <= rows[2].min() <= rows[2].max() <= 0.45
+            assert len(set(w)) > 1 and set(w) <= set(givens.WEIGHTS)
+            p = w @ rows / w.sum()
+            assert _clear(p) and np.abs(p - rows.mean(axis=0)).max() > 0.01
+        g4 = nb04.q4_givens(question_variant(seed, "q4"))
+        assert g4["epsilon"] in givens.EPSILONS and g4["epsilon"] != GridConfig().epsilon
+
+
+def test_the_published_question_is_the_variant_none():
+    """Without a roster (variant None) the numbers are those every public edition prints."""
+    assert nb04.q1_givens()["q"] == (0.729, 0.81, 0.6561)
+    assert nb04.q1_givens()["temperature"] == 0.1
+    assert nb04.q2_givens() == {"gamma": 0.9, "actions_to_goal": (20, 21, 23), "temperature": 1.0}
+    assert nb04.q3_givens()["p_sources"] == ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.30, 0.31, 0.39))
+    assert nb04.q3_givens()["weights"] == (1.0, 1.0, 2.0)
+    assert nb04.q4_givens() == {**nb04.q3_givens(), "epsilon": 0.2}
+
+
+def test_the_notebooks_epsilon_is_named_as_a_slip(capsys):
+    """Question 4 at the experiment's epsilon (0.5) instead of the one given: the hint says so."""
+    assert nb04.q4(RIGHT_SAMPLE, [1 / 6, 1 / 6, 2 / 3]) is False
+    assert "experiment's epsilon (0.5)" in verdict(capsys)
+
+
+def test_a_variants_slips_get_their_hints(capsys):
+    """A variant's T = 1 row (q1), gamma^k slip (q2) and plain average (q3) are named."""
+    for seed in SEEDS[:10]:
+        check = nb04.variant(seed)
+        g1, g2, g3 = check.q1_givens(), check.q2_givens(), check.q3_givens()
+        assert check.q1(softmax(np.array(g1["q"]), 1.0).tolist()) is False
+        assert "row at T = 1" in verdict(capsys)
+        k = np.array(g2["actions_to_goal"], dtype=float)
+        assert check.q2(float(softmax(g2["gamma"] ** k, 1.0).max())) is False
+        assert "gamma^(k - 1)" in verdict(capsys)
+        assert check.q3(np.array(g3["p_sources"]).mean(axis=0).tolist()) is False
+        assert "plain average" in verdict(capsys)

@@ -152,3 +152,90 @@ def test_a_read_only_install_caches_compiled_code_in_the_users_folder(installed,
     assert "not cached" not in result.stderr
     assert files() == before
     assert list((tmp_path / "xdg" / "priorlab" / "numba").rglob("*.nbi"))
+
+
+def test_course_works_from_the_wheel_with_source(installed, tmp_path):
+    """Outside the clone the instructor notebooks are not shipped: --source names them."""
+    _, venv = installed
+    result = _run(venv, tmp_path, "course", "solutions", "out", command="priorlab")
+    assert result.returncode == 2 and "pass --source DIR" in result.stderr, result.stderr
+    source = ROOT / "notebooks"
+    result = _run(venv, tmp_path, "course", "solutions", "out", "--source", str(source),
+                  command="priorlab")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    first = tmp_path / "out" / "01-mdp-basics.ipynb"
+    result = _run(venv, tmp_path, "course", "grade", str(first), "--source", str(source),
+                  "--sandbox", "none", command="priorlab")  # fmt: skip
+    assert result.returncode == 0 and "8 / 8 points" in result.stdout, result.stderr
+
+
+def _student_venv(tmp_path):
+    """A new venv whose only packages are the test environment's (a .pth), not priorlab."""
+    venv = tmp_path / "student-venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, capture_output=True)
+    (site,) = venv.glob("lib/python*/site-packages")
+    (site / "deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    return venv
+
+
+def _student_env(cwd):
+    """The environment of a student's session: the machine's pip settings, a cache of its own."""
+    return dict(os.environ, NUMBA_CACHE_DIR=str(cwd / "numba"), PYTHONPATH="")
+
+
+def test_the_documented_hub_line_installs_a_student_image(tmp_path):
+    """README's hub line as written, then a student's JupyterLab starts without nbgrader.
+
+    The line runs in a new venv whose dependencies are the test environment's (already
+    there, so pip fetches only its build backend, from the machine's own index).
+    """
+    import re
+    import shutil
+    import time
+
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    line = re.search(r"`(pip install -c priorlab/constraints.txt \./priorlab)`", readme).group(1)
+    shutil.copytree(ROOT, tmp_path / "priorlab", ignore=shutil.ignore_patterns(".venv*", ".git"))
+    venv = _student_venv(tmp_path)
+    env = _student_env(tmp_path)
+    result = subprocess.run(
+        [str(venv / "bin" / "python"), "-m", *line.split(), "-q"],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-2000:]
+    probe = "import priorlab, sys; print(priorlab.__file__)"
+    out = subprocess.run([str(venv / "bin" / "python"), "-c", probe], cwd=tmp_path, env=env,
+                         capture_output=True, text=True)  # fmt: skip
+    assert str(venv) in out.stdout, out
+    server = subprocess.Popen(
+        [str(venv / "bin" / "python"), "-m", "jupyterlab", "--no-browser", "--port=0",
+         f"--ServerApp.root_dir={tmp_path}", "--IdentityProvider.token=x", "--allow-root"],
+        cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )  # fmt: skip
+    log = ""
+    try:
+        deadline = time.monotonic() + 120
+        while "is running at" not in log and time.monotonic() < deadline:
+            log += server.stdout.readline()
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+    assert "is running at" in log, log[-2000:]
+    assert "nbgrader" not in log.lower(), log[-2000:]
+
+
+def test_the_colab_install_cell_installs_a_local_wheel(installed, tmp_path):
+    """The hand-out's first cell, with a wheel on disk for the requirement, installs priorlab."""
+    from priorlab.course.editions import install_cell
+
+    wheel, _ = installed
+    venv = _student_venv(tmp_path)
+    source = install_cell(f"priorlab @ {wheel.as_uri()}").source
+    result = subprocess.run([str(venv / "bin" / "python"), "-c", source], cwd=tmp_path,
+                            env=_student_env(tmp_path), capture_output=True, text=True,
+                            timeout=600)  # fmt: skip
+    assert result.returncode == 0, result.stderr[-2000:]
+    probe = "import priorlab; print(priorlab.__file__)"
+    out = subprocess.run([str(venv / "bin" / "python"), "-c", probe], cwd=tmp_path,
+                         env=_student_env(tmp_path), capture_output=True, text=True)  # fmt: skip
+    assert str(venv) in out.stdout, out

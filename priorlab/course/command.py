@@ -6,7 +6,8 @@
                                 [--force]
     priorlab course solutions OUT [--roster FILE --secret-file FILE] [--source DIR] [--force]
     priorlab course grade SUBMITTED... [--roster FILE --secret-file FILE] [--source DIR]
-                          [--csv FILE] [--feedback DIR] [--graded DIR] [--due ISO-DATETIME]
+                          [--csv FILE [--csv-format priorlab|canvas]] [--feedback DIR]
+                          [--graded DIR] [--due ISO-DATETIME]
                           [--predictions recorded|made] [--time-limit S] [--cell-time-limit S]
                           [--jobs N] [--sandbox auto|bwrap|none] [--memory-limit SIZE]
                           [--config FILE]
@@ -39,6 +40,7 @@ _CONFIG = {
     "secret_file": Path,
     "source": Path,
     "csv": Path,
+    "csv_format": str,
     "feedback": Path,
     "graded": Path,
     "due": str,
@@ -138,6 +140,13 @@ def add_parser(sub: Any, parser_class: type) -> None:
     _common(grade)
     grade.add_argument(
         "--csv", type=Path, default=None, metavar="FILE", help="the gradebook: a row per student"
+    )
+    grade.add_argument(
+        "--csv-format",
+        default=None,
+        choices=("priorlab", "canvas"),
+        help="the gradebook's form: priorlab (a column per question; default) or canvas "
+        "(Canvas's import form: its student columns from the roster, a column per notebook)",
     )
     grade.add_argument(
         "--feedback",
@@ -284,6 +293,7 @@ def _apply_config(args: argparse.Namespace) -> None:
     from priorlab.course.sandbox import DEFAULT_MEMORY_LIMIT
 
     defaults = {
+        "csv_format": "priorlab",
         "predictions": "recorded",
         "time_limit": DEFAULT_TIME_LIMIT,
         "cell_time_limit": DEFAULT_CELL_TIME_LIMIT,
@@ -339,6 +349,8 @@ def _grade(args: argparse.Namespace) -> int:
                 check_output_folder(getattr(args, option), f"--{option}")
         instructors = instructor_notebooks(args.source)
         roster, secret = _roster(args)
+        if args.csv_format == "canvas" and roster is None:
+            raise ValueError("--csv-format canvas needs --roster (Canvas's columns come from it)")
         submissions = find_submissions(args.paths, roster)
         sandbox = choose_sandbox(args.sandbox, memory)
         grader = Grader(
@@ -389,7 +401,8 @@ def _outputs(
 
     skipped = [(s, None) for s in submissions if s.problem]
     if args.csv is not None:
-        write_text(args.csv, gradebook_csv([*done, *skipped], grader.course, roster, due))
+        rows = gradebook_csv([*done, *skipped], grader.course, roster, due, args.csv_format)
+        write_text(args.csv, rows)
     for sub, grade in done:
         if isinstance(grade, ValueError) or grade.executed is None:
             continue

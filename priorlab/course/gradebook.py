@@ -28,6 +28,8 @@ from typing import Any
 from priorlab.course.variants import Roster
 
 __all__ = [
+    "CSV_FORMATS",
+    "CANVAS_COLUMNS",
     "Submission",
     "find_submissions",
     "parse_due",
@@ -35,6 +37,11 @@ __all__ = [
     "gradebook_csv",
     "feedback_page",
 ]
+
+#: The gradebook's forms: ours (a column per question), and Canvas's import form.
+CSV_FORMATS = ("priorlab", "canvas")
+#: The student columns of Canvas's gradebook CSV, in its order (its export and import form).
+CANVAS_COLUMNS = ("Student", "ID", "SIS User ID", "SIS Login ID", "Section")
 
 #: Files of nbgrader's collected folders that are not submissions.
 _NBGRADER_FILES = {"timestamp.txt", "submission_secret.txt"}
@@ -179,6 +186,7 @@ def gradebook_csv(
     course: dict[str, Any],
     roster: Roster | None,
     due: datetime | None = None,
+    form: str = "priorlab",
 ) -> str:
     """The gradebook, one row per student (see the module docstring).
 
@@ -188,10 +196,22 @@ def gradebook_csv(
         course: The instructor notebooks as read (:func:`~priorlab.course.reading.read_course`).
         roster: The roster, or ``None`` (rows for the ids found, sorted).
         due: The deadline, or ``None`` (the ``late`` column stays empty).
+        form: ``"priorlab"`` (the module docstring's columns) or ``"canvas"``: Canvas's import
+            form, the five student columns of :data:`CANVAS_COLUMNS` taken from the roster's
+            columns of those names (a roster made from Canvas's own gradebook export, with an
+            ``id`` column added), then one column per notebook, ``priorlab NN-name``, with its
+            points, after a ``Points Possible`` row.
 
     Returns:
         The CSV text.
+
+    Raises:
+        ValueError: For an unknown ``form``, or ``"canvas"`` without a roster.
     """
+    if form not in CSV_FORMATS:
+        raise ValueError(f"the gradebook's form must be one of {', '.join(CSV_FORMATS)}")
+    if form == "canvas" and roster is None:
+        raise ValueError("--csv-format canvas needs --roster (Canvas's columns come from it)")
     notebooks = sorted(course.values(), key=lambda n: n.number)
     questions = [(n, a) for n in notebooks for a in n.asked]
     ids = list(roster.ids) if roster is not None else []
@@ -218,6 +238,25 @@ def gradebook_csv(
             problems[sub.student].append(f"{sub.path.name}: {grade.error}")
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
+    if form == "canvas":
+        assert roster is not None
+        names = [f"priorlab {Path(n.name).stem}" for n in notebooks]
+        writer.writerow([*CANVAS_COLUMNS, *names])
+        writer.writerow(
+            [
+                "Points Possible",
+                *([""] * 4),
+                *(f"{sum(a.points for a in n.asked):g}" for n in notebooks),
+            ]
+        )
+        for sid in roster.ids:
+            row = roster.rows[sid]
+            grades = by_student[sid]
+            writer.writerow(
+                [*(row.get(c, "") for c in CANVAS_COLUMNS),
+                 *(f"{grades[n.number].total:g}" if n.number in grades else "" for n in notebooks)]
+            )  # fmt: skip
+        return buffer.getvalue()
     writer.writerow(
         ["id", *(f"{n.number}:{a.grade_id}" for n, a in questions), "total", "max", "late",
          *(f"{n.number}:seconds" for n in notebooks), "problems"]

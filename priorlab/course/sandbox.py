@@ -173,6 +173,7 @@ class Sandbox:
 
         paths = {Path(sys.prefix), Path(sys.base_prefix), Path(sys.exec_prefix)}
         paths |= {Path(p) for p in sysconfig.get_paths().values()}
+        paths |= {Path(p) for p in _python_path()}
         package = Path(priorlab.__file__).resolve().parent
         paths.add(package)
         import priorlab.data as data
@@ -257,6 +258,8 @@ class Sandbox:
             "OMP_NUM_THREADS": "1",
             "MKL_NUM_THREADS": "1",
         }
+        if _python_path():  # an install whose packages sit on PYTHONPATH (seen read-only)
+            env["PYTHONPATH"] = os.pathsep.join(_python_path())
         return env
 
     def prepare(self, private: Path, submission: Path) -> Path:
@@ -302,6 +305,12 @@ class Sandbox:
             except OSError:
                 pass
         shutil.rmtree(private, ignore_errors=True)
+
+
+def _python_path() -> list[str]:
+    """The grader's ``PYTHONPATH`` entries that exist (absolute)."""
+    entries = os.environ.get("PYTHONPATH", "").split(os.pathsep)
+    return [str(Path(e).resolve()) for e in entries if e and Path(e).is_dir()]
 
 
 def _cgroup_of(private: Path) -> Path | None:

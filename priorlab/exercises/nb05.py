@@ -1,52 +1,52 @@
 """Checkers for the graded questions of notebook 05 (ablations: each skill alone, Sec. 4.2.1, 6).
 
-* ``q1``: at state A (an obstacle ahead, nothing learned yet), the probability that each of the
-  four conditions drives into the obstacle under the epsilon-greedy rule;
-* ``q2``: predict, then run: which single skill, OA or GH, has the lower censored mean on 10x10;
-* ``q3``: at state B (the learner has learned to turn, nothing ahead), the greedy action of
-  ``p_ECM`` for each weight ``w_OA`` of the heat map;
-* ``q4``: at state A, the greedy action of the OA+GH mixture for each temperature of GH;
-* ``q5``: at state B under the sampling rule, the probability of leaving the learner's greedy
+* ``q1``: at a state like A (an obstacle ahead, nothing learned yet), the probability that each
+  condition drives into the obstacle under the epsilon-greedy rule;
+* ``q3``: at a state like B (nothing ahead, the learner has learned to turn), the greedy action
+  of ``p_ECM`` for each ``w_OA`` asked;
+* ``q4``: at a state like A, the greedy action of the OA+GH mixture per temperature of GH;
+* ``q5``: at a state like B under sampling, the probability of leaving the learner's greedy
   action, per condition;
-* ``q6``: predict, then run: how many of the 30 TRA runs converge under the sampling rule;
-* ``q7``: predict, then run: is the median TRA/SBA ratio over a family of random 25x25 maps
-  larger or smaller than over its 10x10 maps? Its checker and the family it runs
-  (:data:`FAMILY`) live in :mod:`priorlab.exercises.nb05_family`, re-exported here.
+* ``q2``, ``q6``, ``q7``, the predictions, and the states (:func:`state_a`, :func:`state_b`,
+  :func:`kind_a_states`, :func:`kind_b_states`: rows of the experiment's own 10x10 skills) live
+  in :mod:`priorlab.exercises.nb05_family`, re-exported here; an experiment's cell reveals a
+  prediction's verdict with ``check.reveal("qK", config)``.
 
-The givens of the by-hand questions live here (:func:`state_a`, :func:`state_b`: the rows of the
-experiment's own 10x10 skills at two states, ``tests/test_claims_nb05.py`` checks them); the
-notebook displays them and each checker recomputes the truth from its own copy with the library
-(:class:`~priorlab.ecm.mixture.Mixture`, :func:`~priorlab.ecm.mixture.selection_probabilities`,
-:func:`~priorlab.skills.gridworld.softmax`). The predictions are graded against the library's
-run of the same conditions with the notebook's ``config``, through the library's memos
-(:func:`~priorlab.experiments.ablations.run_conditions_cached`,
-:func:`~priorlab.experiments.ablations.rule_comparison_cached`), so the notebook and its checks
-run each condition once. A checker prints
-one verdict, ``Correct! ...`` or ``Not yet: ...`` with a hint, returns ``True`` or ``False``, and
-never raises, whatever it is handed.
+**Variants** (:mod:`priorlab.exercises.variants`): ``qK_givens(None)`` is the published question
+(states A and B); a variant draws another state of the same kind and its own numbers, redrawn
+until it is a good question (see each ``qK_givens``). Each checker recomputes the truth from its
+own copy of the givens with the library; none reads the notebook's ``config`` (a question is
+about the setting it states). A checker prints one verdict, ``Correct! ...`` or ``Not yet: ...``
+with a hint, returns ``True`` or ``False``, and never raises, whatever it is handed.
 """
 
 from __future__ import annotations
 
+import functools
+import sys
 from collections.abc import Callable
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from priorlab.ecm.mixture import Mixture, selection_probabilities
 from priorlab.envs.gridworld import ACTIONS
-from priorlab.exercises.answers import (
-    choice,
-    describe,
-    finite_number,
-    is_real,
-    not_yet,
-    say,
-    whole_number,
+from priorlab.exercises import questions
+from priorlab.exercises.answers import choice, describe, finite_number, is_real, not_yet, say
+from priorlab.exercises.nb05_family import (
+    COUNT_TOLERANCE,
+    FAMILY,
+    RULE_BUDGET,
+    kind_a_states,
+    kind_b_states,
+    q2,
+    q6,
+    q7,
+    state_a,
+    state_b,
 )
-from priorlab.exercises.nb05_family import FAMILY, q7
 from priorlab.exercises.questions import graded
+from priorlab.exercises.variants import bind, variant_rng
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 from priorlab.skills.gridworld import softmax
@@ -60,9 +60,18 @@ __all__ = [
     "KEY_TOLERANCE",
     "COUNT_TOLERANCE",
     "CONDITION_NAMES",
+    "CLEAR_GAP",
     "FAMILY",
+    "variant",
+    "reveal",
     "state_a",
     "state_b",
+    "kind_a_states",
+    "kind_b_states",
+    "q1_givens",
+    "q3_givens",
+    "q4_givens",
+    "q5_givens",
     "q1",
     "q2",
     "q3",
@@ -79,58 +88,210 @@ W_GH = ab.WEIGHT_GRID
 #: Temperatures of goal homing in the temperature sweep
 #: (:data:`~priorlab.experiments.ablations.TEMPERATURES`).
 TEMPERATURES = ab.TEMPERATURES
-#: Learning-step budget of the selection-rule comparison on the 10x10 world.
-RULE_BUDGET = 100_000
 #: Tolerance of the answers asked "to 3 decimals" (each entry).
 TOLERANCE = 1e-3
 #: Questions 3 and 4: how far a key may be from its weight or temperature (np.float32 keys).
 KEY_TOLERANCE = 1e-6
-#: Question 6: how far (in runs) a predicted count may be from the recomputed one.
-COUNT_TOLERANCE = 3
 #: The four conditions of section 1, in the notebook's order.
 CONDITION_NAMES = tuple(c.name for c in ab.PAPER_CONDITIONS)
+#: A variant's least lead of ``p_ECM``'s greedy action over the next (unless tied exactly).
+CLEAR_GAP = 0.005
+
+#: What a variant draws from: question 1's epsilons (two decimals), the weights of questions
+#: 3-5, the ``w_OA`` question 3 asks and the temperatures question 4 asks.
+_EPSILONS = tuple(e / 100 for e in range(10, 81) if abs(e - 100 * gw.GridConfig().epsilon) >= 5)
+_WEIGHTS = (0.5, 1.0, 1.5, 2.0, 3.0)
+_W_OA_ASKED = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0)
+_T_ASKED = (0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0)
+
+#: This notebook's checker bound to a student's own numbers: ``check = check.variant(seed)``.
+variant = bind(sys.modules[__name__])
+#: ``reveal("q2", config)``: the experiment of a prediction has run, its verdict on the prediction
+#: recorded before (:func:`priorlab.exercises.questions.reveal`).
+reveal = functools.partial(questions.reveal, sys.modules[__name__])
 
 
-def state_a() -> dict[str, Any]:
-    """Givens of state A: 10x10 cell (5, 4) facing NE, an obstacle ahead, nothing learned yet.
+def _pick(rng: np.random.Generator, states: list[dict[str, Any]]) -> dict[str, Any]:
+    return states[int(rng.integers(len(states)))]
 
-    Returns:
-        ``state`` (its index), ``cell``, ``heading``, the source rows ``p0`` (the learner's own
-        distribution: all Q-values 0, so uniform), ``OA`` and ``GH`` (at ``T = 1``) over (FWD,
-        CW, CCW), and ``q_GH``, goal homing's Q-values there (learned in the homing world, where
-        FWD reaches G in 3 steps: ``0.9 ** 2``).
-    """
-    q_gh = (0.81, 0.531441, 0.6561)
+
+def _clear(p: np.ndarray, ties: bool = False) -> bool:
+    """``p``'s greedy action leads by :data:`CLEAR_GAP` (or, if ``ties``, is tied exactly)."""
+    top = np.sort(p)[::-1]
+    return bool(top[0] - top[1] > CLEAR_GAP or (ties and top[0] == top[1]))
+
+
+def _sources(given: dict[str, Any], skills: tuple[str, ...]) -> np.ndarray:
+    return np.array([given["p0"], *(given[k] for k in skills)], dtype=float)
+
+
+def _greedy_names(keys: tuple[float, ...], p_ecm: Callable[[float], np.ndarray]) -> list[str]:
+    return [ACTIONS[int(np.argmax(p_ecm(k)))] for k in keys]
+
+
+def _listed(keys: tuple[float, ...], names: list[str]) -> str:
+    """``"0: CW, 0.5: CW, 2: FWD"``: the greedy action of each key."""
+    return ", ".join(f"{k:g}: {n}" for k, n in zip(keys, names, strict=True))
+
+
+# --- the givens ---------------------------------------------------------------------------------
+
+
+def _q1_p_ecm(g: dict[str, Any]) -> dict[str, np.ndarray]:
+    """Each condition's ``p_ECM`` at ``g``'s state."""
     return {
-        "state": 361,
-        "cell": (5, 4),
-        "heading": "NE",
-        "p0": (1 / 3, 1 / 3, 1 / 3),
-        "OA": (0.0, 0.5, 0.5),
-        "GH": tuple(float(v) for v in softmax(np.array(q_gh), 1.0)),
-        "q_GH": q_gh,
+        c.name: Mixture(c.weights).distribution(_sources(g, c.skills)) for c in ab.PAPER_CONDITIONS
     }
 
 
-def state_b() -> dict[str, Any]:
-    """Givens of state B: 10x10 cell (3, 8) facing N, nothing ahead, the shortest path turns CW.
+def _q1_truth(g: dict[str, Any], eps: float) -> dict[str, float]:
+    """P(FWD) per condition at ``g``'s state under the epsilon-greedy rule with ``eps``."""
+    return {
+        k: float(selection_probabilities(p, "epsilon_greedy", eps)[0])
+        for k, p in _q1_p_ecm(g).items()
+    }
+
+
+def _apart(a: dict[str, float], b: dict[str, float]) -> bool:
+    """Whether two answers differ by more than twice the tolerance in some condition."""
+    return any(abs(a[k] - b[k]) > 2 * TOLERANCE for k in a)
+
+
+def q1_givens(variant: int | None = None) -> dict[str, Any]:
+    """Question 1: a state like A (:func:`kind_a_states`) and the epsilon of the rule.
+
+    Args:
+        variant: The question's variant (``None``: the published question, state A at the
+            experiment's ``GridConfig().epsilon``).
 
     Returns:
-        ``state``, ``cell``, ``heading``, ``greedy`` (the learner's greedy action, ``"CW"``: it
-        has learned the shortest path, which turns here), the rows ``p0`` (one-hot on CW),
-        ``OA`` (nothing ahead: FWD) and ``GH`` (at ``T = 1``), and ``q_GH``.
+        The state's givens (as :func:`state_a`) and ``epsilon``. A variant's epsilon has two
+        decimals in ``[0.1, 0.8]``, at least 0.05 from the experiment's; every condition's
+        ``p_ECM`` has a clear greedy action or an exact tie; the truth differs from
+        ``p_ECM(FWD)`` itself and from the answer at the experiment's epsilon.
     """
-    q_gh = (0.254187, 0.313811, 0.254187)
-    return {
-        "state": 664,
-        "cell": (3, 8),
-        "heading": "N",
-        "greedy": "CW",
-        "p0": (0.0, 1.0, 0.0),
-        "OA": (1.0, 0.0, 0.0),
-        "GH": tuple(float(v) for v in softmax(np.array(q_gh), 1.0)),
-        "q_GH": q_gh,
-    }
+    if variant is None:
+        return {**state_a(), "epsilon": gw.GridConfig().epsilon}
+    rng, states = variant_rng(variant), kind_a_states()
+    while True:
+        g = {**_pick(rng, states), "epsilon": float(rng.choice(_EPSILONS))}
+        p_ecm, truth = _q1_p_ecm(g), _q1_truth(g, g["epsilon"])
+        if (
+            all(_clear(p, ties=True) for p in p_ecm.values())
+            and _apart(truth, {k: float(p[0]) for k, p in p_ecm.items()})
+            and _apart(truth, _q1_truth(g, gw.GridConfig().epsilon))
+        ):
+            return g
+
+
+def q3_givens(variant: int | None = None) -> dict[str, Any]:
+    """Question 3: a state like B (:func:`kind_b_states`), ``w_0``, ``w_GH`` and the ``w_OA`` asked.
+
+    Args:
+        variant: The question's variant (``None``: the published question, state B, ``w_0 =
+            w_GH = 1`` and the heat map's :data:`W_OA`).
+
+    Returns:
+        The state's givens (as :func:`state_b`), ``w_0``, ``w_GH`` and ``w_oa`` (the weights
+        asked, increasing). A variant's ``w_0`` is one of 0.5-2, ``w_GH`` one of 0.5-3, five
+        ``w_OA`` in ``[0, 5]``; at each, ``p_ECM``'s greedy action is clear, and the answer
+        has at least two different actions.
+    """
+    if variant is None:
+        return {**state_b(), "w_0": 1.0, "w_GH": 1.0, "w_oa": W_OA}
+    rng, states = variant_rng(variant), kind_b_states()
+    while True:
+        g = {
+            **_pick(rng, states),
+            "w_0": float(rng.choice([0.5, 1.0, 1.5, 2.0])),
+            "w_GH": float(rng.choice([0.5, 1.0, 2.0, 3.0])),
+            "w_oa": tuple(float(w) for w in np.sort(rng.choice(_W_OA_ASKED, 5, replace=False))),
+        }
+        p_ecm = _q3_mixture(g)
+        if all(_clear(p_ecm(w)) for w in g["w_oa"]):
+            if len(set(_greedy_names(g["w_oa"], p_ecm))) > 1:
+                return g
+
+
+def _q3_mixture(g: dict[str, Any]) -> Callable[[float], np.ndarray]:
+    rows = _sources(g, ("OA", "GH"))
+    return lambda w: Mixture([g["w_0"], w, g["w_GH"]]).distribution(rows)
+
+
+def q4_givens(variant: int | None = None) -> dict[str, Any]:
+    """Question 4: a state like A, the OA+GH weights and the temperatures of GH asked.
+
+    Args:
+        variant: The question's variant (``None``: the published question, state A, weights
+            ``(1, 1, 1)`` and the sweep's :data:`TEMPERATURES`).
+
+    Returns:
+        The state's givens (as :func:`state_a`), ``weights`` ``(w_0, w_OA, w_GH)`` and
+        ``temperatures`` (increasing). A variant's ``w_0`` is 1, ``w_OA`` one of 0.5-2, ``w_GH``
+        one of 0.5-4, four temperatures in ``[0.02, 2]``; at each, ``p_ECM``'s greedy action is
+        clear, and the answer has at least two different actions.
+    """
+    if variant is None:
+        return {**state_a(), "weights": (1.0, 1.0, 1.0), "temperatures": TEMPERATURES}
+    rng, states = variant_rng(variant), kind_a_states()
+    while True:
+        g = {
+            **_pick(rng, states),
+            "weights": (
+                1.0,
+                float(rng.choice([0.5, 1.0, 2.0])),
+                float(rng.choice([0.5, 1.0, 2.0, 3.0, 4.0])),
+            ),
+            "temperatures": tuple(float(t) for t in np.sort(rng.choice(_T_ASKED, 4, False))),
+        }
+        p_ecm = _q4_mixture(g)
+        if all(_clear(p_ecm(t)) for t in g["temperatures"]):
+            if len(set(_greedy_names(g["temperatures"], p_ecm))) > 1:
+                return g
+
+
+def _q4_mixture(g: dict[str, Any]) -> Callable[[float], np.ndarray]:
+    def p_ecm(t: float) -> np.ndarray:
+        rows = np.array([g["p0"], g["OA"], softmax(np.array(g["q_GH"]), t)])
+        return Mixture(g["weights"]).distribution(rows)
+
+    return p_ecm
+
+
+def q5_givens(variant: int | None = None) -> dict[str, Any]:
+    """Question 5: a state like B and each condition's weights (p_0 first, then its skills).
+
+    Args:
+        variant: The question's variant (``None``: the published question, state B and the
+            conditions' own weights).
+
+    Returns:
+        The state's givens (as :func:`state_b`) and ``weights``, ``{condition name: weights}``.
+        A variant draws ``w_0``, ``w_OA``, ``w_GH`` from 0.5-3 (each condition takes its
+        sources' weights); the four answers differ pairwise by more than twice the tolerance.
+    """
+    if variant is None:
+        return {**state_b(), "weights": {c.name: c.weights for c in ab.PAPER_CONDITIONS}}
+    rng, states = variant_rng(variant), kind_b_states()
+    while True:
+        w = dict(zip(("p0", "OA", "GH"), (float(x) for x in rng.choice(_WEIGHTS, 3)), strict=True))
+        weights = {c.name: tuple(w[k] for k in ("p0", *c.skills)) for c in ab.PAPER_CONDITIONS}
+        g = {**_pick(rng, states), "weights": weights}
+        values = sorted(_q5_truth(g).values())
+        if all(b - a > 2 * TOLERANCE for a, b in zip(values, values[1:], strict=False)):
+            return g
+
+
+def _q5_truth(g: dict[str, Any]) -> dict[str, float]:
+    """P(not the learner's greedy action) per condition under sampling, at ``g``'s state."""
+    a = ACTIONS.index(g["greedy"])
+    out = {}
+    for cond in ab.PAPER_CONDITIONS:
+        p_ecm = Mixture(g["weights"][cond.name], rule="sample").distribution(
+            _sources(g, cond.skills)
+        )
+        out[cond.name] = float(1.0 - selection_probabilities(p_ecm, "sample", 0.0)[a])
+    return out
 
 
 # --- reading answers -------------------------------------------------------------------------
@@ -211,85 +372,44 @@ def _not_greedy(actions: dict[float, str], p_ecm: Callable[[float], np.ndarray])
     return [k for k, action in actions.items() if action != ACTIONS[int(np.argmax(p_ecm(k)))]]
 
 
-# --- the truth, from the library ---------------------------------------------------------------
-
-
-def _sources(given: dict[str, Any], skills: tuple[str, ...]) -> np.ndarray:
-    return np.array([given["p0"], *(given[k] for k in skills)], dtype=float)
-
-
-def _epsilon(config: Any) -> float | None:
-    return float(config.epsilon) if isinstance(config, gw.GridConfig) else None
-
-
-def _config(config: Any) -> gw.GridConfig | None:
-    if config is None:
-        return gw.GridConfig()
-    return config if isinstance(config, gw.GridConfig) else None
-
-
-def _single_skill_means(config: gw.GridConfig) -> dict[str, float]:
-    """Censored mean convergence step of OA and GH alone on 10x10 (notebook 04's runs and seeds).
-
-    The library's memo: the notebook's own run of the same conditions serves this check.
-    """
-    spec = ab.paper_worlds(sizes=gw.PAPER_WORLDS)[0]
-    results, _ = ab.run_conditions_cached([spec], ab.PAPER_CONDITIONS[1:3], config)
-    stats = ab.convergence_stats(ab.convergence(results), np.random.default_rng(0))
-    return dict(zip(stats["condition"], stats["censored_mean"], strict=True))
-
-
-def _tra_sample_converged(config: gw.GridConfig) -> tuple[int, int]:
-    """Converged and total TRA runs on 10x10 under the sampling rule, budget RULE_BUDGET.
-
-    The sampling half of :func:`~priorlab.experiments.ablations.rule_comparison` (the agents'
-    rule changed, goal homing learned with ``config`` itself), through the library's memo
-    :func:`~priorlab.experiments.ablations.rule_comparison_cached`, which the notebook's own
-    comparison fills.
-    """
-    spec = replace(ab.paper_worlds(sizes=gw.PAPER_WORLDS)[0], budget=RULE_BUDGET)
-    conv = ab.rule_comparison_cached(spec, ab.PAPER_CONDITIONS[:1], config, rules=("sample",))
-    return int(conv["converged"].sum()), int(len(conv))
-
-
 # --- the questions ------------------------------------------------------------------------------
-
-#: The hint when the second argument is not the notebook's config.
-_NO_CONFIG = "pass the notebook's `config` (a GridConfig) as the second argument."
 
 
 @graded()
-def q1(answer: Any, config: Any = None) -> bool:
-    """Question 1: at state A, P(the executed action is FWD) per condition, epsilon-greedy rule.
+def q1(answer: Any, variant: int | None = None) -> bool:
+    """Question 1: at :func:`q1_givens`' state, P(the executed action is FWD) per condition.
+
+    Under the epsilon-greedy rule with the question's epsilon (not the notebook's ``config``).
 
     Args:
         answer: ``{condition name: probability}`` for the four conditions (to 3 decimals).
-        config: The notebook's ``GridConfig`` (its ``epsilon``); default ``GridConfig()``.
+        variant: The question's variant (:func:`q1_givens`).
 
     Returns:
         Whether every entry is within :data:`TOLERANCE`.
     """
-    config = _config(config)
-    if config is None:
-        return not_yet(_NO_CONFIG)
     values, hint = _probabilities(answer, "probabilities of FWD")
     if hint:
         return not_yet(hint)
-    given, eps = state_a(), _epsilon(config)
-    wrong = []
-    for cond in ab.PAPER_CONDITIONS:
-        p_ecm = Mixture(cond.weights).distribution(_sources(given, cond.skills))
-        truth = selection_probabilities(p_ecm, "epsilon_greedy", eps)[0]
-        if abs(values[cond.name] - truth) > TOLERANCE:
-            wrong.append((cond.name, abs(values[cond.name] - p_ecm[0]) <= TOLERANCE))
+    g = q1_givens(variant)
+    eps, truth = g["epsilon"], _q1_truth(g, g["epsilon"])
+    p_ecm = {k: float(p[0]) for k, p in _q1_p_ecm(g).items()}
+    wrong = [k for k in CONDITION_NAMES if abs(values[k] - truth[k]) > TOLERANCE]
     if not wrong:
         say(
             "Correct! Where nothing is learned yet, the condition's skills alone decide what the "
             "greedy part of the rule does at the obstacle."
         )
         return True
-    names = ", ".join(name for name, _ in wrong)
-    if any(is_p_ecm for _, is_p_ecm in wrong):
+    names = ", ".join(wrong)
+    notebook = gw.GridConfig().epsilon
+    at_notebook = _q1_truth(g, notebook)
+    if eps != notebook and all(abs(values[k] - at_notebook[k]) <= TOLERANCE for k in truth):
+        say(
+            f"Not yet ({names}): that is the rule at the experiment's epsilon (config.epsilon = "
+            f"{notebook:g}); this question's epsilon is {eps:g}, printed with its state."
+        )
+    elif any(abs(values[k] - p_ecm[k]) <= TOLERANCE for k in wrong):
         say(
             f"Not yet ({names}): that is p_ECM(FWD) itself; the rule takes the greedy action of "
             f"p_ECM with probability 1 - epsilon (ties shared) and a uniform one with epsilon = "
@@ -304,110 +424,76 @@ def q1(answer: Any, config: Any = None) -> bool:
 
 
 @graded()
-def q2(answer: Any, config: Any = None) -> bool:
-    """Question 2 (predict, then run): the single skill with the lower censored mean on 10x10.
-
-    The truth is the library's run of OA and GH alone with ``config`` (notebook 04's 30 runs,
-    budget and seeds), cached per config.
+def q3(answer: Any, variant: int | None = None) -> bool:
+    """Question 3: at :func:`q3_givens`' state, the greedy action of ``p_ECM`` for each ``w_OA``.
 
     Args:
-        answer: ``"OA"`` or ``"GH"``.
-        config: The notebook's ``GridConfig``; default ``GridConfig()``.
-
-    Returns:
-        Whether the prediction is right.
-    """
-    config = _config(config)
-    if config is None:
-        return not_yet(_NO_CONFIG)
-    text = choice(answer, ("OA", "GH"))
-    if text is None:
-        return not_yet(f'predict "OA" or "GH", not {_describe(answer)}.')
-    try:
-        means = _single_skill_means(config)
-    except Exception as err:  # a config the runner refuses: say so, never raise
-        return not_yet(f"the library could not run the two conditions with this config ({err}).")
-    best = [k for k in ("OA", "GH") if means[k] == min(means.values())]
-    if text in best:
-        say(
-            f"Correct! On 10x10 {text} alone has a censored mean of {means[text]:,.0f} learning "
-            f"steps, the other skill alone {max(means.values()):,.0f}."
-        )
-        return True
-    return not_yet(
-        f"{text} alone is not the one with the lower censored mean on 10x10. Run the experiment "
-        "below and compare the two rows; then look again at what each skill does at state A, "
-        "and at the median beside the mean."
-    )
-
-
-@graded()
-def q3(answer: Any) -> bool:
-    """Question 3: at state B, the greedy action of ``p_ECM`` for each ``w_OA`` (w_0 = w_GH = 1).
-
-    Args:
-        answer: ``{w_OA: "FWD" | "CW" | "CCW"}`` for every ``w_OA`` in :data:`W_OA`.
+        answer: ``{w_OA: "FWD" | "CW" | "CCW"}`` for every ``w_OA`` asked.
+        variant: The question's variant (:func:`q3_givens`).
 
     Returns:
         Whether every entry is right.
     """
-    actions, hint = _actions(answer, W_OA, "w_OA")
+    g = q3_givens(variant)
+    keys = g["w_oa"]
+    actions, hint = _actions(answer, keys, "w_OA")
     if hint:
         return not_yet(hint)
-    rows = _sources(state_b(), ("OA", "GH"))
-    wrong = _not_greedy(actions, lambda w: Mixture([1.0, w, 1.0]).distribution(rows))
+    p_ecm = _q3_mixture(g)
+    wrong = _not_greedy(actions, p_ecm)
     if not wrong:
         say(
-            "Correct! Below w_0 the learner's learned turn wins; above it OA's FWD does, "
-            "whatever the learner has learned; at equal weights GH breaks the tie."
+            f"Correct! p_ECM ranks first, by w_OA, {_listed(keys, _greedy_names(keys, p_ecm))}: "
+            "the weights decide which source wins where the sources disagree, whatever the "
+            "learner has learned."
         )
         return True
     return not_yet(
-        f"{len(wrong)} of the {len(W_OA)} weights are not right. Compare "
+        f"{len(wrong)} of the {len(keys)} weights are not right. Compare "
         "w_0 p_0 + w_OA p_OA + w_GH p_GH action by action (the sum of the weights divides "
         "every entry alike, so it cannot change the order)."
     )
 
 
 @graded()
-def q4(answer: Any) -> bool:
-    """Question 4: at state A, the greedy action of OA+GH's ``p_ECM`` for each temperature of GH.
+def q4(answer: Any, variant: int | None = None) -> bool:
+    """Question 4: at :func:`q4_givens`' state, OA+GH's greedy action per temperature of GH.
 
     Args:
-        answer: ``{T: "FWD" | "CW" | "CCW"}`` for every ``T`` in :data:`TEMPERATURES`.
+        answer: ``{T: "FWD" | "CW" | "CCW"}`` for every temperature asked.
+        variant: The question's variant (:func:`q4_givens`).
 
     Returns:
         Whether every entry is right.
     """
-    actions, hint = _actions(answer, TEMPERATURES, "temperature")
+    g = q4_givens(variant)
+    keys = g["temperatures"]
+    actions, hint = _actions(answer, keys, "temperature")
     if hint:
         return not_yet(hint)
-    given = state_a()
-
-    def p_ecm(t: float) -> np.ndarray:
-        p_gh = softmax(np.array(given["q_GH"]), t)
-        return Mixture([1.0, 1.0, 1.0]).distribution(np.array([given["p0"], given["OA"], p_gh]))
-
+    p_ecm = _q4_mixture(g)
     wrong = _not_greedy(actions, p_ecm)
     if not wrong:
         say(
-            "Correct! A sharp GH becomes as strong as a one-hot skill: at a low enough "
-            "temperature it outvotes OA's split advice."
+            f"Correct! OA+GH ranks first, by T, {_listed(keys, _greedy_names(keys, p_ecm))}: a "
+            "sharp GH votes like a one-hot skill, so its temperature decides whether it "
+            "outvotes OA."
         )
         return True
     return not_yet(
-        f"{len(wrong)} of the {len(TEMPERATURES)} temperatures are not right. "
+        f"{len(wrong)} of the {len(keys)} temperatures are not right. "
         "Recompute p_GH = softmax(Q_GH / T) at each temperature "
         "(priorlab.skills.gridworld.softmax) before mixing it with p_0 and OA."
     )
 
 
 @graded()
-def q5(answer: Any) -> bool:
-    """Question 5: at state B under the sampling rule, P(not the learner's greedy action).
+def q5(answer: Any, variant: int | None = None) -> bool:
+    """Question 5: at :func:`q5_givens`' state under sampling, P(not the learner's greedy action).
 
     Args:
         answer: ``{condition name: probability}`` for the four conditions (to 3 decimals).
+        variant: The question's variant (:func:`q5_givens`).
 
     Returns:
         Whether every entry is within :data:`TOLERANCE`.
@@ -415,14 +501,9 @@ def q5(answer: Any) -> bool:
     values, hint = _probabilities(answer, "probabilities")
     if hint:
         return not_yet(hint)
-    given = state_b()
-    g = ACTIONS.index(given["greedy"])
-    wrong = []
-    for cond in ab.PAPER_CONDITIONS:
-        p_ecm = Mixture(cond.weights, rule="sample").distribution(_sources(given, cond.skills))
-        truth = 1.0 - selection_probabilities(p_ecm, "sample", 0.0)[g]
-        if abs(values[cond.name] - truth) > TOLERANCE:
-            wrong.append(cond.name)
+    g = q5_givens(variant)
+    truth = _q5_truth(g)
+    wrong = [k for k in CONDITION_NAMES if abs(values[k] - truth[k]) > TOLERANCE]
     if not wrong:
         say(
             "Correct! Under sampling, an agent leaves its learned action only where a skill "
@@ -431,42 +512,6 @@ def q5(answer: Any) -> bool:
         return True
     say(
         f"Not yet ({', '.join(wrong)}): sampling executes a ~ p_ECM, so the answer is "
-        f"1 - p_ECM({given['greedy']}) under each condition's weights."
+        f"1 - p_ECM({g['greedy']}) under each condition's weights, as printed."
     )
     return False
-
-
-@graded()
-def q6(answer: Any, config: Any = None) -> bool:
-    """Question 6 (predict, then run): TRA runs that converge on 10x10 under the sampling rule.
-
-    The truth is the library's rule comparison with ``config`` (budget :data:`RULE_BUDGET`);
-    a prediction within :data:`COUNT_TOLERANCE` runs counts.
-
-    Args:
-        answer: A whole number of runs.
-        config: The notebook's ``GridConfig``; default ``GridConfig()``.
-
-    Returns:
-        Whether the prediction is close enough.
-    """
-    config = _config(config)
-    if config is None:
-        return not_yet(_NO_CONFIG)
-    value = whole_number(answer)
-    if value is None:
-        return not_yet(f"predict a whole number of runs, not {_describe(answer)}.")
-    try:
-        truth, runs = _tra_sample_converged(config)
-    except Exception as err:  # a config the runner refuses: say so, never raise
-        return not_yet(f"the library could not run the comparison with this config ({err}).")
-    if not 0 <= value <= runs:
-        return not_yet(f"a number of runs lies between 0 and {runs}.")
-    if abs(value - truth) <= COUNT_TOLERANCE:
-        say(f"Correct! {truth} of the {runs} TRA runs converge under sampling.")
-        return True
-    direction = "fewer" if value > truth else "more"
-    return not_yet(
-        f"{direction} than that (by more than {COUNT_TOLERANCE} runs). Think of question 5: how "
-        "often does the TRA leave its greedy action under sampling?"
-    )

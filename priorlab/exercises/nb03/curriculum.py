@@ -1,13 +1,23 @@
 """Question 3 of notebook 03: a curriculum of the student's and a prediction (Sec. 4.1, 6).
 
 :func:`q3` takes a decomposition of the 4,000 games and a prediction of how it compares with
-tabula rasa. The checker runs the notebook's own experiment (:func:`priorlab.experiments.tag.
-compare_curriculum`: the 10 reported seeds, 2,500 evaluation games) and grades the prediction
-against the 95% t interval over seeds of the paired difference: ``"better"`` (above zero),
-``"worse"`` (below zero) or ``"unclear"`` (it includes zero). Degenerate curricula (a throwaway
-increment, a restart of the same game, no easier sub-task) are refused with the reason. A near
+tabula rasa. It is a "predict, then run" question (:mod:`priorlab.exercises.predictions`): the
+check cell records the answer and says nothing of right or wrong; the cell after it runs the
+curriculum (:func:`q3_run`) and reveals the verdict (``check.reveal("q3")``). The verdict runs
+the notebook's own experiment (:func:`priorlab.experiments.tag.compare_curriculum`: the 10
+reported seeds, 2,500 evaluation games) and grades the prediction against the 95% t interval
+over seeds of the paired difference: ``"better"`` (above zero), ``"worse"`` (below zero) or
+``"unclear"`` (it includes zero). Degenerate curricula (a throwaway increment, a restart of the
+same game, no easier sub-task) are refused with the reason, before and after the run. A near
 copy of the paper's own curriculum and a curriculum that plays a game setting twice are refused
-too. :func:`q3_run` shows the measurement after the prediction is graded.
+too.
+
+**No answer one call away** (issue 22): the outcome of a measurement is private to the checker;
+a measurement the student asks for (:func:`q3_run`, :func:`q3_measure`) counts as the experiment
+having run in the kernel, so a prediction recorded after it is reported as such.
+
+The question is the same for every student (its truth is a measurement of the student's own
+design); ``variant`` is accepted so that a bound checker's record, run and reveal share one key.
 """
 
 from __future__ import annotations
@@ -17,6 +27,7 @@ from typing import Any
 import pandas as pd
 
 from priorlab.exercises.answers import describe, not_yet, say
+from priorlab.exercises.predictions import BOOK
 from priorlab.exercises.questions import graded
 from priorlab.experiments.tag import (
     EVALUATION_BASE_SEED,
@@ -133,19 +144,12 @@ def _curriculum_rows(curriculum: Any) -> pd.DataFrame:
     return compare_curriculum(tuple(curriculum), seeds=CHECK_SEEDS, seed=EVALUATION_BASE_SEED)
 
 
-def measure_curriculum(curriculum: tuple[Increment, ...]) -> dict[str, Any]:
+def _measure(curriculum: tuple[Increment, ...]) -> dict[str, Any]:
     """The checker's measurement: :func:`summarise` of ``curriculum`` against tabula rasa.
 
     The notebook's experiment with ``curriculum`` in place of the paper's
     (:func:`~priorlab.experiments.tag.compare_curriculum` with its defaults: the
     :data:`CHECK_SEEDS` reported seeds of base seed 100, 2,500 evaluation games each; cached).
-
-    Args:
-        curriculum: The increments, the last one the target task.
-
-    Returns:
-        The experiment's summary of the run (its ``"difference"`` holds the paired difference
-        and its 95% t interval over seeds, which :func:`outcome` reads).
 
     Raises:
         ValueError: If the experiment refuses the curriculum.
@@ -153,15 +157,11 @@ def measure_curriculum(curriculum: tuple[Increment, ...]) -> dict[str, Any]:
     return summarise(_curriculum_rows(curriculum))
 
 
-def outcome(summary: dict[str, Any]) -> str:
+def _outcome(summary: dict[str, Any]) -> str:
     """``"better"``, ``"worse"`` or ``"unclear"``: where the paired difference's interval lies.
 
-    Args:
-        summary: :func:`summarise` of a curriculum against tabula rasa.
-
-    Returns:
-        ``"better"`` if the 95% t interval over seeds of (curriculum - tabula rasa) lies above
-        zero, ``"worse"`` if below, ``"unclear"`` if it includes zero.
+    ``"better"`` if the 95% t interval over seeds of (curriculum - tabula rasa) lies above zero,
+    ``"worse"`` if below, ``"unclear"`` if it includes zero.
     """
     low, high = summary["difference"]["ci95_seeds"]
     if low > 0.0:
@@ -171,27 +171,60 @@ def outcome(summary: dict[str, Any]) -> str:
     return "unclear"
 
 
+def _ran(variant: int | None) -> None:
+    """Question 3's experiment has run in this kernel: later predictions come after it."""
+    BOOK.mark_ran((__name__, "q3", variant))
+
+
+def q3_measure(curriculum: tuple[Increment, ...], variant: int | None = None) -> dict[str, Any]:
+    """Run question 3's experiment with ``curriculum``: its summary against tabula rasa.
+
+    This *is* the experiment the prediction is about: in this kernel, a prediction of question
+    3 recorded after it is reported as made after the run.
+
+    Args:
+        curriculum: The increments, the last one the target task.
+        variant: The question's variant (passed by a bound checker; the same question for all).
+
+    Returns:
+        :func:`~priorlab.experiments.tag.summarise` of the run (its ``"difference"`` holds the
+        paired difference and its 95% t interval over seeds).
+
+    Raises:
+        ValueError: If the experiment refuses the curriculum.
+    """
+    _ran(variant)
+    return _measure(tuple(curriculum))
+
+
 def _measurement_line(s: dict[str, Any]) -> str:
     inc, tr, d = s["incremental"]["p_score"], s["tabula_rasa"]["p_score"], s["difference"]
     low, high = d["ci95_seeds"]
     return (
         f"Your curriculum: P(score) = {inc:.3f}; tabula rasa: {tr:.3f} (means over "
         f"{d['seeds']} seeds; yours better in {d['better_seeds']}). Paired difference "
-        f"{d['mean']:+.3f}, 95% t interval over seeds [{low:+.3f}, {high:+.3f}]: {outcome(s)}."
+        f"{d['mean']:+.3f}, 95% t interval over seeds [{low:+.3f}, {high:+.3f}]: {_outcome(s)}."
     )
 
 
-@graded()
-def q3(answer: Any) -> bool:
+def _is_prediction(answer: Any) -> bool:
+    """Whether ``answer`` is a prediction of question 3 by its form (a curriculum that runs)."""
+    return _problem(answer) is None
+
+
+@graded(prediction=_is_prediction)
+def q3(answer: Any, variant: int | None = None) -> bool:
     """Question 3: a decomposition of the 4,000 games and a prediction of its outcome.
 
     The curriculum is checked for shape and for being a real decomposition (see the module
-    docstring), then run with :func:`measure_curriculum`; the prediction is right when it names
-    :func:`outcome` of that run. A wrong prediction gets a hint that does not name the outcome.
+    docstring), then run; the prediction is right when it names the outcome of that run. A
+    wrong prediction gets a hint that does not name the outcome. In the notebook the check cell
+    only records the answer; its verdict comes with the run (``check.reveal("q3")``).
 
     Args:
         answer: ``{"curriculum": (Increment, ...), "prediction": "better" | "worse" |
             "unclear"}``.
+        variant: The question's variant (the same question for every variant).
 
     Returns:
         Whether the prediction matches the measured outcome.
@@ -200,32 +233,37 @@ def q3(answer: Any) -> bool:
     if problem is not None:
         return not_yet(f"{problem}.")
     try:
-        s = measure_curriculum(tuple(answer["curriculum"]))
+        s = _measure(tuple(answer["curriculum"]))
     except ValueError as exc:
         return not_yet(f"{exc}.")
     prediction = answer["prediction"].strip().lower()
-    if prediction == outcome(s):
-        say(_measurement_line(s))
-        say(f'Correct! You predicted "{prediction}", and so it is.')
+    if prediction == _outcome(s):
+        low, high = s["difference"]["ci95_seeds"]
+        say(
+            f'Correct! You predicted "{prediction}", and so it is: the paired difference '
+            f"{s['difference']['mean']:+.3f}, 95% t interval over seeds [{low:+.3f}, {high:+.3f}]."
+        )
         return True
     return not_yet(
         f'"{prediction}" is not what the measurement on the 10 reported seeds shows. '
-        "Think again before you run it: which sub-skill does each increment teach; does the "
-        "prior handed to the last increment lead the Runners round the Defender or into it; "
-        "and is the effect you expect large next to the spread over seeds (Section 6)?"
+        "Think again: which sub-skill does each increment teach; does the prior handed to the "
+        "last increment lead the Runners round the Defender or into it; and is the effect you "
+        "expect large next to the spread over seeds (Section 6)?"
     )
 
 
-def q3_run(answer: Any) -> Any:
+def q3_run(answer: Any, variant: int | None = None) -> Any:
     """After the prediction: run question 3's curriculum and show what was measured.
 
     Prints the measurement (P(score) of the curriculum and of tabula rasa, the paired
     difference's 95% t interval over the 10 reported seeds and its outcome) and draws the
-    seeds (:func:`~priorlab.experiments.tag.figure_curriculum`). The run is the checker's,
-    cached: after :func:`q3` it costs nothing.
+    seeds (:func:`~priorlab.experiments.tag.figure_curriculum`). It is the experiment: a
+    prediction recorded after it is reported as such. The notebook's cell then reveals the
+    verdict on the prediction recorded before it (``check.reveal("q3")``).
 
     Args:
         answer: Question 3's answer (only its curriculum is run).
+        variant: The question's variant (the same question for every variant).
 
     Returns:
         The matplotlib Figure, or ``None`` when there is nothing to run (then it says why).
@@ -240,6 +278,7 @@ def q3_run(answer: Any) -> Any:
     except ValueError as exc:
         say(f"Nothing to run: {exc}.")
         return None
+    _ran(variant)
     say(_measurement_line(summarise(rows)))
     title = " / ".join(
         f"{_SETUP_NAMES[(i.n_runners, i.defender)].split(' (')[0]} {i.games:,}" for i in cur

@@ -6,6 +6,11 @@
   (givens: :func:`q2_givens`), compared with :class:`~priorlab.ecm.Multiplexor` over many
   steps. The student's function is refused if it asks the library's multiplexor, and each call
   runs under a time limit (:func:`_call_with_limit`); whatever it raises is reported.
+
+**Variants** (:mod:`priorlab.exercises.variants`): ``variant=None`` is the published question;
+an integer draws the question's own multiplexor (and question 1's steps), redrawn until the
+usual slips (another source first, turns one step too long or short, the periods read in the
+cycle's order) give other answers.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ from priorlab.ecm.multiplexor import Multiplexor, active_source
 from priorlab.exercises.answers import describe, not_yet, say
 from priorlab.exercises.data import Probe, Tabulated, TooSlow
 from priorlab.exercises.questions import graded
+from priorlab.exercises.variants import variant_rng
 
 #: Seconds a single call of the student's schedule may take in question 2 (the checked steps go
 #: up to 2**40: a schedule that steps through ``t`` one at a time would never finish).
@@ -46,29 +52,88 @@ def _describe(exc: BaseException) -> str:
 # Question 1: the active source at given steps.
 
 
-def q1_givens() -> dict[str, Any]:
+def q1_givens(variant: int | None = None) -> dict[str, Any]:
     """The multiplexor of question 1 and the learning steps asked about.
 
+    Args:
+        variant: The question's variant (``None``: the published question).
+
     Returns:
-        ``{"periods": (4, 3, 5), "start": 1, "steps": (2, 3, 8, 12, 59, 1000)}``: source 0 (the
-        learner) holds control for 4 steps, prior A (source 1) for 3, prior B (source 2) for 5,
-        and prior A is in control at step 0.
+        ``{"periods": ..., "start": ..., "steps": ...}``. Published: ``periods = (4, 3, 5)``,
+        ``start = 1``, ``steps = (2, 3, 8, 12, 59, 1000)``: source 0 (the learner) holds
+        control for 4 steps, prior A (source 1) for 3, prior B (source 2) for 5, and prior A
+        is in control at step 0. A variant draws periods in ``2..7``, a start and six steps
+        (two in the first cycle, two in the next four, one in ``[40, 200)``, one in
+        ``[500, 5000)``) until every source is in control at one of them at least and every
+        slip (:func:`_slips`) gets at least two of them wrong.
     """
-    return {"periods": (4, 3, 5), "start": 1, "steps": (2, 3, 8, 12, 59, 1000)}
+    if variant is None:
+        return {"periods": (4, 3, 5), "start": 1, "steps": (2, 3, 8, 12, 59, 1000)}
+    rng = variant_rng(variant)
+    while True:
+        periods = tuple(int(p) for p in rng.integers(2, 8, size=3))
+        start, cycle = int(rng.integers(0, 3)), sum(periods)
+        steps = {
+            *(int(t) for t in rng.integers(0, cycle, size=2)),
+            *(int(t) for t in rng.integers(cycle, 5 * cycle, size=2)),
+            int(rng.integers(40, 200)),
+            int(rng.integers(500, 5000)),
+        }
+        if len(steps) == 6 and _q1_good(periods, start, tuple(sorted(steps))):
+            return {"periods": periods, "start": start, "steps": tuple(sorted(steps))}
+
+
+def _active(periods: tuple[int, ...], start: int, steps: tuple[int, ...]) -> list[int]:
+    """The sources :class:`~priorlab.ecm.Multiplexor` hands control to at ``steps``."""
+    mux = Multiplexor(periods=periods, start=start)
+    return [mux.active(t) for t in steps]
+
+
+def _slips(periods: tuple[int, ...], start: int) -> list[tuple[tuple[int, ...], int]]:
+    """The multiplexors of the usual slips: ``(periods, start)`` of each.
+
+    Another source first; every turn one step too long, or too short; the periods read in the
+    order of the turns (the first turn lasting ``periods[0]``, whoever holds it).
+    """
+    n = len(periods)
+    turns = [(start + k) % n for k in range(n)]
+    in_turn_order = [0] * n
+    for k, j in enumerate(turns):
+        in_turn_order[j] = periods[k]
+    slips = [(periods, s) for s in range(n) if s != start]
+    slips.append((tuple(p + 1 for p in periods), start))
+    if min(periods) > 1:
+        slips.append((tuple(p - 1 for p in periods), start))
+    if tuple(in_turn_order) != tuple(periods):
+        slips.append((tuple(in_turn_order), start))
+    return slips
+
+
+def _q1_good(periods: tuple[int, ...], start: int, steps: tuple[int, ...]) -> bool:
+    """Every source answers at least one step; every slip gets at least two steps wrong."""
+    truth = _active(periods, start, steps)
+    if len(set(truth)) < len(periods):
+        return False
+    for slip_periods, slip_start in _slips(periods, start):
+        slipped = _active(slip_periods, slip_start, steps)
+        if sum(a != b for a, b in zip(truth, slipped, strict=True)) < 2:
+            return False
+    return True
 
 
 @graded()
-def q1(active_at: Any) -> bool:
+def q1(active_at: Any, variant: int | None = None) -> bool:
     """Question 1: the source in control at each step of :func:`q1_givens` (a list of ints).
 
     Args:
         active_at: One source index per step, in the order of ``q1_givens()["steps"]``: a list
             or tuple of ints, or a 1-D NumPy array of integers.
+        variant: The question's variant (:func:`q1_givens`).
 
     Returns:
         Whether every index is the one :class:`~priorlab.ecm.Multiplexor` gives.
     """
-    g = q1_givens()
+    g = q1_givens(variant)
     steps = g["steps"]
     mux = Multiplexor(periods=g["periods"], start=g["start"])
     truth = [mux.active(t) for t in steps]
@@ -110,14 +175,26 @@ def q1(active_at: Any) -> bool:
 # Question 2: a schedule written by the student.
 
 
-def q2_givens() -> dict[str, Any]:
+def q2_givens(variant: int | None = None) -> dict[str, Any]:
     """The multiplexor whose schedule question 2 asks for.
 
+    Args:
+        variant: The question's variant (``None``: the published question).
+
     Returns:
-        ``{"periods": (6, 2, 3), "start": 2}``: the learner (source 0) 6 steps, prior A
-        (source 1) 2 steps, prior B (source 2) 3 steps; prior B is in control at step 0.
+        ``{"periods": ..., "start": ...}``. Published: ``periods = (6, 2, 3)``, ``start = 2``:
+        the learner (source 0) 6 steps, prior A (source 1) 2 steps, prior B (source 2) 3 steps;
+        prior B is in control at step 0. A variant draws three different periods in ``1..8``
+        (so that periods given to the wrong sources give another schedule), a cycle of at
+        least 6 steps, and a start.
     """
-    return {"periods": (6, 2, 3), "start": 2}
+    if variant is None:
+        return {"periods": (6, 2, 3), "start": 2}
+    rng = variant_rng(variant)
+    while True:
+        periods = tuple(int(p) for p in rng.choice(np.arange(1, 9), size=3, replace=False))
+        if sum(periods) >= 6:
+            return {"periods": periods, "start": int(rng.integers(0, 3))}
 
 
 def schedule_probe(rng: np.random.Generator, variant: int | None = None) -> Probe:
@@ -134,7 +211,7 @@ def schedule_probe(rng: np.random.Generator, variant: int | None = None) -> Prob
         The probe: the steps, :data:`Q2_SECONDS_PER_CALL` per call, :data:`Q2_SECONDS_IN_ALL`
         in all, and :func:`uses_library` to report whether the function asks the library.
     """
-    g = q2_givens()
+    g = q2_givens(variant)
     cycle = sum(g["periods"])
     near = list(range(50 * cycle + 7))
     bases = [int(b + rng.integers(0, b // 4)) for b in (10**6, 10**9, 2**40)]
@@ -237,7 +314,7 @@ def uses_library(fn: Any) -> bool:
 
 
 @graded(probes={0: schedule_probe})
-def q2(schedule: Any) -> bool:
+def q2(schedule: Any, variant: int | None = None) -> bool:
     """Question 2: a function ``schedule(step) -> source index`` for :func:`q2_givens`.
 
     The function is asked the steps of :func:`schedule_probe` (fifty whole cycles and steps
@@ -250,11 +327,12 @@ def q2(schedule: Any) -> bool:
     Args:
         schedule: The student's function of one int (it arrives as a
             :class:`~priorlab.exercises.data.Tabulated` of its answers).
+        variant: The question's variant (:func:`q2_givens`).
 
     Returns:
         Whether it agrees with the multiplexor on every step checked.
     """
-    g = q2_givens()
+    g = q2_givens(variant)
     mux = Multiplexor(periods=g["periods"], start=g["start"])
     if not isinstance(schedule, Tabulated):
         return not_yet(

@@ -5,13 +5,14 @@
 * :func:`q2`: the same row far from G at ``T = 1``, its largest probability (why GH is nearly
   flat);
 * :func:`q3`: ``p_ECM = w^T p / sum w`` from given source rows and weights (Sec. 4.2.1);
-* :func:`q4`: each action's probability under the paper's two selection rules on that
+* :func:`q4`: each action's probability under the paper's two selection rules on a state's
   ``p_ECM``.
 
-The givens live here (:func:`q1_givens`, ...); every checker recomputes the truth from its own
-copy with the library (:class:`~priorlab.skills.gridworld.GoalHoming`,
-:class:`~priorlab.ecm.mixture.Mixture`, :func:`~priorlab.ecm.mixture.selection_probabilities`),
-and so does every hint that names a slip (the row at ``T = 1``, the plain average).
+Each checker takes the question's ``variant`` (its givens, :mod:`priorlab.exercises.nb04.givens`:
+``None`` is the published question) and recomputes the truth from its own copy of them with the
+library (:class:`~priorlab.skills.gridworld.GoalHoming`, :class:`~priorlab.ecm.mixture.Mixture`,
+:func:`~priorlab.ecm.mixture.selection_probabilities`), and so does every hint that names a slip
+(the row at ``T = 1``, the plain average, the notebook's epsilon).
 """
 
 from __future__ import annotations
@@ -23,7 +24,9 @@ import numpy as np
 from priorlab.ecm.mixture import Mixture, selection_probabilities
 from priorlab.envs.gridworld import ACTIONS
 from priorlab.exercises.answers import never_raises, not_yet, say
+from priorlab.exercises.nb04.givens import q1_givens, q2_givens, q3_givens, q4_givens
 from priorlab.exercises.questions import graded
+from priorlab.experiments.gridworld import GridConfig
 from priorlab.skills.gridworld import GoalHoming
 
 #: Tolerance of the answers asked "to 3 decimals" (each entry).
@@ -32,54 +35,8 @@ TOLERANCE = 1e-3
 TOLERANCE_Q2 = 1e-4
 
 
-# --- the givens ------------------------------------------------------------------------------
-
-
-def q1_givens() -> dict[str, Any]:
-    """Question 1: the GH Q-values of one state and a temperature.
-
-    With ``alpha = 1`` and exact values, ``Q(s, a) = gamma ** (k_a - 1)`` where ``k_a`` is the
-    number of actions to G when ``a`` is taken first: here 4 (FWD), 3 (CW) and 5 (CCW).
-
-    Returns:
-        ``q`` (the Q-values of FWD, CW, CCW) and ``temperature``.
-    """
-    return {"q": (0.729, 0.81, 0.6561), "temperature": 0.1}
-
-
-def q2_givens() -> dict[str, Any]:
-    """Question 2: a state far from G, given as actions to G after each first action.
-
-    Returns:
-        ``gamma``, ``actions_to_goal`` (after FWD, CW, CCW first) and ``temperature``.
-    """
-    return {"gamma": 0.9, "actions_to_goal": (20, 21, 23), "temperature": 1.0}
-
-
-def q3_givens() -> dict[str, Any]:
-    """Question 3: the three sources' rows ``p_j(.|s)`` over (FWD, CW, CCW) and the weights.
-
-    Returns:
-        ``sources`` (their names), ``p_sources`` (one row per source) and ``weights``.
-    """
-    return {
-        "sources": ("p_0 (learner)", "OA", "GH"),
-        "p_sources": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.30, 0.31, 0.39)),
-        "weights": (1.0, 1.0, 2.0),
-    }
-
-
-def q4_givens() -> dict[str, Any]:
-    """Question 4: the epsilon of the epsilon-greedy rule (applied to question 3's ``p_ECM``).
-
-    Returns:
-        ``epsilon``.
-    """
-    return {"epsilon": 0.2}
-
-
-def _q2_q_values() -> np.ndarray:
-    g = q2_givens()
+def _q2_q_values(variant: int | None = None) -> np.ndarray:
+    g = q2_givens(variant)
     return g["gamma"] ** (np.array(g["actions_to_goal"], dtype=float) - 1.0)
 
 
@@ -88,8 +45,8 @@ def _boltzmann(q: Any, temperature: float) -> np.ndarray:
     return GoalHoming(np.array([q], dtype=float), temperature=temperature).probabilities(0)
 
 
-def _p_ecm() -> np.ndarray:
-    g = q3_givens()
+def _p_ecm(g: dict[str, Any]) -> np.ndarray:
+    """``p_ECM`` of the givens ``g`` (question 3's or 4's), by the library's mixture."""
     return Mixture(g["weights"], rule="sample").distribution(np.array(g["p_sources"]))
 
 
@@ -173,11 +130,12 @@ _FAILED = "checking failed with {kind}: {error}"
 
 @graded()
 @never_raises(_FAILED)
-def q1(answer: Any) -> bool:
+def q1(answer: Any, variant: int | None = None) -> bool:
     """Question 1: GH's Boltzmann row ``p(.|s)`` for :func:`q1_givens`, to 3 decimals.
 
     Args:
         answer: GH's probabilities of FWD, CW and CCW at the temperature given.
+        variant: The question's variant (:func:`q1_givens`).
 
     Returns:
         Whether every entry is within :data:`TOLERANCE` of the library's row.
@@ -185,14 +143,15 @@ def q1(answer: Any) -> bool:
     p, hint = _vector(answer)
     if p is None:
         return not_yet(f"{hint}.")
-    g = q1_givens()
+    g = q1_givens(variant)
     truth = _boltzmann(g["q"], g["temperature"])
     if np.all(np.abs(p - truth) <= TOLERANCE):
-        gap = g["q"][1] - g["q"][0]
+        top = np.sort(np.array(g["q"]))
+        gap = top[-1] - top[-2]
         say(
-            f"Correct! p = {_fmt(truth)}: at T = {g['temperature']} the gap of {gap:.3f} "
-            f"between CW and FWD is {gap / g['temperature']:.2f} in the exponent, a clear "
-            "preference."
+            f"Correct! p = {_fmt(truth)}: at T = {g['temperature']:g} the gap of {gap:.4f} "
+            f"between the two best actions is {gap / g['temperature']:.2f} in the exponent, a "
+            "clear preference."
         )
         return True
     if abs(p.sum() - 1.0) > 2 * TOLERANCE:
@@ -200,17 +159,20 @@ def q1(answer: Any) -> bool:
             f"your entries sum to {p.sum():.3f}; divide each exp(Q/T) by the sum of all three."
         )
     if np.all(np.abs(p - _boltzmann(g["q"], 1.0)) <= TOLERANCE):
-        return not_yet(f"that is the row at T = 1; divide the Q-values by T = {g['temperature']}.")
+        return not_yet(
+            f"that is the row at T = 1; divide the Q-values by T = {g['temperature']:g}."
+        )
     return not_yet("compute exp(Q(s,a)/T) for each action, then divide by their sum.")
 
 
 @graded()
 @never_raises(_FAILED)
-def q2(answer: Any) -> bool:
+def q2(answer: Any, variant: int | None = None) -> bool:
     """Question 2: the largest GH probability at ``T = 1`` far from G (:func:`q2_givens`).
 
     Args:
         answer: One number, to 4 decimals.
+        variant: The question's variant (:func:`q2_givens`).
 
     Returns:
         Whether it is within :data:`TOLERANCE_Q2` of the truth.
@@ -218,13 +180,14 @@ def q2(answer: Any) -> bool:
     value, hint = _number(answer)
     if value is None:
         return not_yet(f"{hint}.")
-    g = q2_givens()
-    q = _q2_q_values()
+    g = q2_givens(variant)
+    q = _q2_q_values(variant)
     truth = float(_boltzmann(q, g["temperature"]).max())
     if abs(value - truth) <= TOLERANCE_Q2:
+        gaps = np.diff(np.sort(q))[::-1]
         say(
             f"Correct! {truth:.4f}, barely above 1/3: the Q-values differ by "
-            f"{q[0] - q[1]:.4f} and {q[1] - q[2]:.4f}, so exp(Q) hardly tells them apart. "
+            f"{gaps[0]:.4f} and {gaps[1]:.4f}, so exp(Q) hardly tells them apart. "
             "Each extra action multiplies a value by gamma, so the gaps shrink like "
             "gamma^(k-1) (1 - gamma) the farther the state is from G."
         )
@@ -244,7 +207,7 @@ def q2(answer: Any) -> bool:
 
 @graded()
 @never_raises(_FAILED)
-def q3(answer: Any) -> bool:
+def q3(answer: Any, variant: int | None = None) -> bool:
     """Question 3: ``p_ECM(.|s)`` for :func:`q3_givens`, to 3 decimals.
 
     The slips the hints name are the library's mixture too: ``w^T p`` undivided is ``p_ECM``
@@ -252,6 +215,7 @@ def q3(answer: Any) -> bool:
 
     Args:
         answer: The mixture's probabilities of FWD, CW and CCW.
+        variant: The question's variant (:func:`q3_givens`).
 
     Returns:
         Whether every entry is within :data:`TOLERANCE` of :class:`~priorlab.ecm.Mixture`'s.
@@ -259,13 +223,14 @@ def q3(answer: Any) -> bool:
     p, hint = _vector(answer)
     if p is None:
         return not_yet(f"{hint}.")
-    truth = _p_ecm()
-    g = q3_givens()
+    g = q3_givens(variant)
+    truth = _p_ecm(g)
     w, rows = np.array(g["weights"]), np.array(g["p_sources"])
     if np.all(np.abs(p - truth) <= TOLERANCE):
+        best = ACTIONS[int(np.argmax(truth))]
         say(
-            f"Correct! p_ECM = {_fmt(truth)}. The learner (CCW) and OA (CW) cancel out; GH's "
-            "weak lean, weighted 2, decides which action is greedy."
+            f"Correct! p_ECM = {_fmt(truth)}: {best} is its greedy action. Each source counts "
+            "in proportion to its weight, so a weak lean can decide where strong sources cancel."
         )
         return True
     if np.all(np.abs(p - truth * w.sum()) <= TOLERANCE):
@@ -277,12 +242,13 @@ def q3(answer: Any) -> bool:
 
 @graded(answers=2)
 @never_raises(_FAILED)
-def q4(p_sample: Any, p_eps_greedy: Any) -> bool:
-    """Question 4: each action's probability under both selection rules, on question 3's p_ECM.
+def q4(p_sample: Any, p_eps_greedy: Any, variant: int | None = None) -> bool:
+    """Question 4: each action's probability under both selection rules, for :func:`q4_givens`.
 
     Args:
         p_sample: Three probabilities when the action is sampled from ``p_ECM``.
-        p_eps_greedy: Three probabilities under the epsilon-greedy rule (:func:`q4_givens`).
+        p_eps_greedy: Three probabilities under the epsilon-greedy rule.
+        variant: The question's variant (:func:`q4_givens`).
 
     Returns:
         Whether both are within :data:`TOLERANCE` of the truth, entry by entry.
@@ -293,8 +259,8 @@ def q4(p_sample: Any, p_eps_greedy: Any) -> bool:
         which = "p_sample" if a is None else "p_eps_greedy"
         say(f"Not yet ({which}): {hint_a or hint_b}.")
         return False
-    p = _p_ecm()
-    eps = q4_givens()["epsilon"]
+    g = q4_givens(variant)
+    p, eps = _p_ecm(g), g["epsilon"]
     sample = selection_probabilities(p, "sample", eps)
     greedy = selection_probabilities(p, "epsilon_greedy", eps)
     ok_a = bool(np.all(np.abs(a - sample) <= TOLERANCE))
@@ -312,10 +278,18 @@ def q4(p_sample: Any, p_eps_greedy: Any) -> bool:
         say(f"Not yet (p_sample): {hint}")
         return False
     naive = np.where(p == p.max(), 1.0 - eps, eps / (p.size - 1))  # the slip: 1 - eps greedy
+    notebook_eps = GridConfig().epsilon
     if np.all(np.abs(b - naive) <= TOLERANCE):
         hint = (
             "the paper's greedy share is (N - eps (N - 1)) / N, not 1 - eps: the random pick "
             "may also land on the greedy action."
+        )
+    elif notebook_eps != eps and np.all(
+        np.abs(b - selection_probabilities(p, "epsilon_greedy", notebook_eps)) <= TOLERANCE
+    ):
+        hint = (
+            f"that is the rule at the experiment's epsilon ({notebook_eps:g}); this question's "
+            f"is {eps:g}."
         )
     elif abs(b.sum() - 1.0) > 2 * TOLERANCE:
         hint = f"your entries sum to {b.sum():.3f}, not 1."

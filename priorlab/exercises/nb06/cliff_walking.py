@@ -1,11 +1,20 @@
 """Questions 5 and 6 of notebook 06: a plain-function skill on Gymnasium's CliffWalking.
 
 * :func:`q5`: a plain-function CliffWalking skill that takes the 13-step path along the cliff
-  (run in Gymnasium's own environment);
+  (run in Gymnasium's own environment); the same for everyone;
 * :func:`q6`: predict, then run: which skill, mixed 1:1 with fixed weights, gives the better
-  first 10 CliffWalking episodes: the safe 17-step path or the 13-step edge path (recomputed
-  with :func:`~priorlab.experiments.ablations.cliff_walking_comparison` and the checker's own
-  copies of the two skills, :func:`_safe_path` and :func:`_edge_path`).
+  first 10 CliffWalking episodes: the safe 17-step path or the 13-step edge path. The check cell
+  records the prediction; the run's cell reveals the verdict (``check.reveal("q6",
+  cliff_seeds)``), recomputed with
+  :func:`~priorlab.experiments.ablations.cliff_walking_comparison` in the stated setting (4 runs
+  per agent), with the notebook's safe path and the edge path derived inside the computation
+  (:func:`_early_returns`).
+
+**No answer one call away** (issue 22): no function here returns a skill that answers question
+5. The edge path q6 needs is CliffWalking's optimal policy, computed with
+:meth:`~priorlab.mdp.FiniteMDP.from_gymnasium` and :func:`~priorlab.mdp.value_iteration`, its
+ties broken toward DOWN (so that it keeps to the cliff's edge), and it never leaves
+:func:`_early_returns`, which returns mean returns.
 
 :func:`edge_path_note` prints a note where the student's ``edge_path`` is not yet the edge path,
 so that the notebook's runs labelled "edge" are not mistaken for the reference's.
@@ -31,9 +40,12 @@ from priorlab.exercises.answers import (
 from priorlab.exercises.data import Probe
 from priorlab.exercises.questions import graded
 from priorlab.experiments import ablations as ab
+from priorlab.mdp import FiniteMDP, greedy_policy, value_iteration
 
 #: The two CliffWalking skills of question 6.
 CLIFF_SKILLS = ("safe", "edge")
+#: The runs per agent of question 6's stated setting (the notebook's ``cliff_seeds``).
+CLIFF_SEEDS = 4
 #: CliffWalking: columns per row, and the start state (the agent is never below its row).
 _COLS, _START = 12, 36
 _UP, _RIGHT, _DOWN = 0, 1, 2
@@ -60,24 +72,22 @@ def _safe_path(obs: int) -> int:
     return _UP if row > 0 else _RIGHT
 
 
-def _edge_path(obs: int) -> int:
-    """The 13-step skill: up one row, right along the cliff edge, down into G."""
-    row, col = divmod(int(obs), _COLS)
-    if col == _COLS - 1 or row < 2:
-        return _DOWN
-    return _UP if row == 3 else _RIGHT
-
-
-@lru_cache(maxsize=8)
+@lru_cache(maxsize=2)
 def _early_returns(seeds: int, episodes: int = 10) -> dict[str, float]:
     """Mean return of the fixed 1:1 agent over the first ``episodes`` episodes, per skill.
 
     The fixed agent of :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with
     its defaults (seed ``k`` uses ``default_rng(k)``), run for ``episodes`` episodes only: its
-    first episodes are exactly those of the notebook's longer runs with the same seeds.
+    first episodes are exactly those of the notebook's longer runs with the same seeds. The
+    skills: the notebook's safe path, and the edge path, CliffWalking's optimal policy with
+    its ties broken toward DOWN (in rows 0-1 down and right are equally short; down keeps to
+    the edge): up from the start, right along the cliff, down into G.
     """
+    model = FiniteMDP.from_gymnasium(gymnasium.make("CliffWalking-v1"), 1.0)
+    greedy = greedy_policy(value_iteration(model).q)
+    edge = np.where(greedy.ties[:, _DOWN], _DOWN, greedy.actions)
     out = {}
-    for name, fn in (("safe", _safe_path), ("edge", _edge_path)):
+    for name, fn in (("safe", _safe_path), ("edge", lambda obs: int(edge[int(obs)]))):
         frame = ab.cliff_walking_comparison(
             fn, episodes=episodes, seeds=seeds, agents=("fixed 1:1",)
         )
@@ -161,19 +171,28 @@ def edge_path_note(skill: Any) -> bool:
     return ok
 
 
-@graded()
+def _is_cliff_skill(answer: Any) -> bool:
+    """Whether ``answer`` is a prediction of question 6 by its form: ``"safe"`` or ``"edge"``."""
+    return choice(answer, CLIFF_SKILLS) is not None
+
+
+@graded(prediction=_is_cliff_skill)
 @never_raises()
-def q6(answer: Any, seeds: Any = 4) -> bool:
+def q6(answer: Any, seeds: Any = None, variant: int | None = None) -> bool:
     """Question 6 (predict, then run): the skill that gives the fixed mixture the better start.
 
     Graded against the mean return of the first 10 learning episodes of the fixed 1:1 agent of
-    :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with each skill, recomputed
-    with the notebook's seeds and the checker's own copies of the safe and the 13-step edge path
-    (not the student's ``edge_path``, which may not be right yet).
+    :func:`~priorlab.experiments.ablations.cliff_walking_comparison` with each skill, in the
+    stated setting (:data:`CLIFF_SEEDS` runs) and with the checker's own safe and edge paths
+    (not the student's ``edge_path``, which may not be right yet; see :func:`_early_returns`).
 
     Args:
         answer: ``"safe"`` or ``"edge"``.
-        seeds: Runs per skill: the notebook's (default 4), a whole number 1-20.
+        seeds: The notebook's ``cliff_seeds`` (only for a note when it is not the stated
+            :data:`CLIFF_SEEDS`: the question is about the stated setting); ``None``: not
+            passed.
+        variant: The question's variant (the prediction is the same for every variant; the
+            keyword keeps a bound checker's record and reveal of it in step).
 
     Returns:
         Whether the prediction is right.
@@ -181,19 +200,19 @@ def q6(answer: Any, seeds: Any = 4) -> bool:
     text = choice(answer, CLIFF_SKILLS)
     if text is None:
         return not_yet(f"answer 'safe' or 'edge', not {describe(answer)}.")
-    n = whole_number(seeds)
-    if n is None or not 1 <= n <= 20:
-        return not_yet(
-            "pass the notebook's number of CliffWalking runs (a whole number 1-20) as the "
-            f"second argument, not {describe(seeds)}."
+    if seeds is not None and (isinstance(seeds, bool) or whole_number(seeds) != CLIFF_SEEDS):
+        say(
+            f"Note: your cliff_seeds ({describe(seeds)}) is not the notebook's stated "
+            f"{CLIFF_SEEDS}; question 6 is about {CLIFF_SEEDS} runs per agent, so it is "
+            "checked with those."
         )
-    means = _early_returns(n)
+    means = _early_returns(CLIFF_SEEDS)
     best = max(CLIFF_SKILLS, key=lambda k: means[k])
     shown = ", ".join(f"{k} {means[k]:.1f}" for k in CLIFF_SKILLS)
     return verdict(
         text == best,
-        f"Recomputed with the reference safe and edge paths (fixed 1:1, {n} seeds), mean return "
-        f"of the first 10 episodes: {shown}.",
+        f"Recomputed with the reference safe and edge paths (fixed 1:1, {CLIFF_SEEDS} seeds), "
+        f"mean return of the first 10 episodes: {shown}.",
         "compare the fixed 1:1 rows of the two skills in the first 10 episodes. Think of what "
         "half the choices coming from a learner that knows nothing does on each path.",
     )
