@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from priorlab.envs.tag import TagConfig
-from priorlab.exercises import nb03
+from priorlab.exercises.nb03 import curriculum as nb03_curriculum
 from priorlab.experiments import tag
 from priorlab.experiments.tag import Increment, TagExperimentConfig, paper_curriculum
 
@@ -154,10 +154,10 @@ def test_restarting_alone_costs_a_lot(main_run):
 
 def test_the_solution_skip_and_the_paper_differ_by_noise(main_run):
     """Question 3's solution: skipping the solo games scores about 0.62 against 0.56."""
-    s = nb03.measure_curriculum((Increment(1, True, 2000), Increment(2, True, 2000)))
+    s = nb03_curriculum._measure((Increment(1, True, 2000), Increment(2, True, 2000)))
     assert round(s["incremental"]["p_score"], 2) == 0.62
     assert round(main_run["incremental"]["p_score"], 2) == 0.56
-    assert nb03.outcome(s) == "better" == nb03.outcome(main_run)
+    assert nb03_curriculum._outcome(s) == "better" == nb03_curriculum._outcome(main_run)
 
 
 SENSITIVITY_TABLE = {  # (Defender speed, alpha): (tabula rasa, incremental, diff, low, high)
@@ -191,9 +191,9 @@ def test_sensitivity_table():
 
 def test_the_other_skip_is_far_worse():
     """Question 3's solution: 100 solo games then 3,900 two-Runner games score about 0.07."""
-    s = nb03.measure_curriculum((Increment(1, False, 100), Increment(2, True, 3900)))
+    s = nb03_curriculum._measure((Increment(1, False, 100), Increment(2, True, 3900)))
     assert round(s["incremental"]["p_score"], 2) == 0.07
-    assert nb03.outcome(s) == "worse"
+    assert nb03_curriculum._outcome(s) == "worse"
 
 
 def test_period_one_collapses():

@@ -13,7 +13,7 @@ import pytest
 
 from priorlab.envs.gridworld import ORIENTATIONS
 from priorlab.exercises import nb06 as check
-from priorlab.exercises.nb06 import bad_advice, cliff_walking
+from priorlab.exercises.nb06 import adaptive_step, cliff_walking
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 
@@ -25,6 +25,18 @@ GOOD_RIVALS = {
     "10x10": ("REUSE", "ROLLIN", "PRODUCT", "QINIT", "SHAPE-POT"),
     "25x25": ("REUSE", "PRODUCT", "QINIT", "SHAPE-POT"),
 }
+
+
+def _edge_path(obs: int) -> int:
+    """The 13-step CliffWalking edge path, CliffWalking's optimal policy with ties toward DOWN.
+
+    Written here, not in the package (question 5's answer): DOWN in rows 0-1 and the last
+    column, RIGHT along row 2, UP from the start.
+    """
+    row, col = divmod(int(obs), 12)
+    if row == 3:
+        return 0
+    return 1 if row == 2 and col < 11 else 2
 
 
 def _conditions(names):
@@ -251,7 +263,7 @@ def test_the_adaptive_ecm_ends_up_ignoring_the_wall_seeking_skill(runs):
 def test_the_givens_of_state_a_are_the_experiments_own(runs):
     """State A's cell, heading, GH and WALL rows are the 10x10 experiment's."""
     _, _, setups = runs
-    givens, setup = check.adaptive_step_givens(), setups["10x10"]
+    givens, setup = check.q2_givens(), setups["10x10"]
     x, y, o = setup.world.decode(givens["state"])
     assert (x, y) == givens["cell"] and ORIENTATIONS[o] == givens["heading"]
     np.testing.assert_allclose(setup.tables["GH"][givens["state"]], givens["p"][1], atol=1e-12)
@@ -264,10 +276,10 @@ def test_epsilon_greedy_strike_probability_at_state_a():
     """With epsilon = 0.5 the greedy action flips FWD -> CCW: p(FWD) 0.667 -> 0.167."""
     from priorlab.ecm.mixture import Mixture, selection_probabilities
 
-    givens = check.adaptive_step_givens()
+    givens = check.q2_givens()
     p = np.array(givens["p"])
     fixed = Mixture(givens["fixed_weights"]).distribution(p)
-    adaptive = bad_advice._adaptive_after_step(givens).distribution(p)
+    adaptive = adaptive_step._adaptive_after_step(givens).distribution(p)
     assert CONFIG.rule == "epsilon_greedy" and CONFIG.epsilon == 0.5
     assert int(np.argmax(fixed)) == 0 and int(np.argmax(adaptive)) == 2  # FWD, then CCW
     before = selection_probabilities(fixed, CONFIG.rule, CONFIG.epsilon)[0]
@@ -370,7 +382,7 @@ def test_the_shaped_optimum_is_the_shortest_path_where_it_should_be(runs):
 def cliff():
     """The notebook's runs: ``{(skill, agent): (mean first 10, mean last 40, worst last 40)}``."""
     out = {}
-    for skill, fn in (("safe", cliff_walking._safe_path), ("edge", cliff_walking._edge_path)):
+    for skill, fn in (("safe", cliff_walking._safe_path), ("edge", _edge_path)):
         frame = ab.cliff_walking_comparison(fn, episodes=100, seeds=4)
         for agent, g in frame.groupby("agent"):
             late = g.loc[g["episode"] >= 60, "return"]
@@ -392,6 +404,13 @@ def test_the_adaptive_ecm_removes_the_late_cost_and_the_early_gain(cliff):
         adaptive, alone = cliff[skill, "adaptive"], cliff[skill, "learner alone"]
         assert adaptive[1] == -13.0
         assert adaptive[0] <= alone[0]
+
+
+def test_the_edge_path_written_here_is_the_package_s_reference():
+    """Question 5 takes this edge path; the package's hidden one (inside _early_returns) agrees."""
+    assert check.q5(_edge_path)
+    fixed = ab.cliff_walking_comparison(_edge_path, episodes=10, seeds=2, agents=("fixed 1:1",))
+    assert float(fixed["return"].mean()) == cliff_walking._early_returns(2)["edge"]
 
 
 def test_the_edge_skill_starts_worse_and_ends_better_without_late_falls(cliff):
@@ -484,17 +503,13 @@ def test_censored_medians_are_exact_above_half_and_bounds_below():
 
 def test_cliff_walking_agents_run_alone_as_in_company():
     """An agent's rows do not depend on which other agents run; an unknown agent is refused."""
-    full = ab.cliff_walking_comparison(cliff_walking._edge_path, episodes=5, seeds=2)
-    alone = ab.cliff_walking_comparison(
-        cliff_walking._edge_path, episodes=5, seeds=2, agents=("fixed 1:1",)
-    )
+    full = ab.cliff_walking_comparison(_edge_path, episodes=5, seeds=2)
+    alone = ab.cliff_walking_comparison(_edge_path, episodes=5, seeds=2, agents=("fixed 1:1",))
     pd.testing.assert_frame_equal(
         full[full["agent"] == "fixed 1:1"].reset_index(drop=True), alone.reset_index(drop=True)
     )
     with pytest.raises(ValueError, match="agents"):
-        ab.cliff_walking_comparison(
-            cliff_walking._edge_path, episodes=5, seeds=1, agents=("greedy",)
-        )
+        ab.cliff_walking_comparison(_edge_path, episodes=5, seeds=1, agents=("greedy",))
 
 
 def test_cliff_walking_learner_settings_are_the_ones_the_text_states():

@@ -12,9 +12,12 @@ import nbformat
 import pytest
 
 from priorlab import course
+from priorlab.course.variants import read_roster
 from priorlab.notebooks import notebook_paths
 
 NOTEBOOKS = notebook_paths()
+#: The instructor's secret of the two-student roster's variants.
+SECRET = b"priorlab-test-secret-0123456789"
 
 
 #: A student's first experiment: another epsilon in the notebooks that build a ``GridConfig``.
@@ -48,13 +51,24 @@ def graded(tmp_path_factory):
         edition: course.write_edition(edition, base / edition, NOTEBOOKS)
         for edition in course.EDITIONS
     }
-    flat = [p for edition in course.EDITIONS for p in paths[edition]]
-    flat += [_experimenting_student(base, name) for name in CHANGED_CONFIG]
-    grader = course.Grader(NOTEBOOKS, course.choose_sandbox("auto"))
+    flat = [(p, None) for edition in course.EDITIONS for p in paths[edition]]
+    flat += [(_experimenting_student(base, name), None) for name in CHANGED_CONFIG]
+    # A two-student roster: each one's solutions under their own id, and alice's under bob's.
+    roster_file = base / "roster.csv"
+    roster_file.write_text("id\nalice\nbob\n")
+    roster = read_roster(roster_file)
+    written = course.write_edition(
+        "solutions", base / "variants", NOTEBOOKS, roster=roster, secret=SECRET
+    )
+    for path in written:
+        flat.append((path, path.parent.name))
+    flat += [(p, "bob") for p in written if p.parent.name == "alice"]
+    grader = course.Grader(NOTEBOOKS, course.choose_sandbox("auto"), secret=SECRET)
     grades = course.grade_notebooks(grader, flat, workers=2)
-    out: dict[str, dict] = {edition: {} for edition in (*course.EDITIONS, "experimenting")}
-    for path, grade in zip(flat, grades, strict=True):
-        out[path.parent.name][path.name] = grade
+    out: dict[str, dict] = {}
+    for (path, student), grade in zip(flat, grades, strict=True):
+        key = path.parent.name if student is None else f"{path.parent.name} as {student}"
+        out.setdefault(key, {})[path.name] = grade
     return out
 
 
@@ -116,3 +130,18 @@ def test_a_student_who_changes_the_config_meets_no_error(graded, name):
     """With another epsilon, Run All still goes through without an error."""
     grade = graded["experimenting"][name]
     assert grade.error == "" and grade.failed_cells == [], (grade.error, grade.failed_cells)
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
+def test_each_students_own_solutions_earn_full_marks(graded, notebook):
+    """With a roster, alice's and bob's solutions editions (their own numbers) earn every point."""
+    for student in ("alice", "bob"):
+        grade = graded[f"{student} as {student}"][notebook.name]
+        assert grade.total == grade.max_total > 0, (student, grade.lines())
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
+def test_one_students_solutions_under_anothers_id_earn_at_most_half(graded, notebook):
+    """alice's solutions handed in as bob's: at most half the notebook's points."""
+    grade = graded["alice as bob"][notebook.name]
+    assert grade.total <= grade.max_total / 2, grade.lines()

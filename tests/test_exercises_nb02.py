@@ -373,9 +373,7 @@ def test_fraction_agrees_compares_without_printing_numbers(capsys):
 def test_the_expected_run_at_a_variants_givens_gives_its_fraction():
     """The notebook's comparison run (DP at question 3's givens) leaves c ** n of v(7)."""
     g = nb02.q3_givens(question_variant(7, "q3"))
-    run = dv.run_baird(
-        np.random.default_rng(0), 1.0, g["alpha"], g["gamma"], n_steps=g["updates"]
-    )
+    run = dv.run_baird(np.random.default_rng(0), 1.0, g["alpha"], g["gamma"], n_steps=g["updates"])
     dp = run[run.method == "semi-gradient DP"].pivot(index="step", columns="component", values="w")
     v7 = dp.to_numpy() @ baird_counterexample().features[6]
     c = 1 - g["alpha"] * (1 - g["gamma"]) * 5

@@ -1,5 +1,7 @@
 """Notebook 03: each reference solution passes its checker; wrong answers fail; nothing raises."""
 
+import contextlib
+import io
 from functools import partial
 from pathlib import Path
 
@@ -11,16 +13,45 @@ from priorlab.ecm import Multiplexor
 from priorlab.ecm.multiplexor import active_source
 from priorlab.exercises import nb03
 from priorlab.exercises.nb03 import curriculum as nb03_curriculum
+from priorlab.exercises.nb03 import schedule as nb03_schedule
+from priorlab.exercises.predictions import BOOK
+from priorlab.exercises.sending import to_data
+from priorlab.exercises.variants import question_variant
 from priorlab.experiments.tag import Increment, paper_curriculum
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "03-multiplexor-curriculum.ipynb"
 
 
-def reference(grade_id: str) -> dict:
+def reference(grade_id: str, check=nb03) -> dict:
     """The names the instructor notebook's solution cell ``grade_id`` defines."""
-    namespace = {"check": nb03, "Increment": Increment}
+    namespace = {"check": check, "Increment": Increment, "np": np}
     exec(solution_source(NOTEBOOK, grade_id), namespace)  # our own notebook, not user input
     return namespace
+
+
+@pytest.fixture(autouse=True)
+def fresh_book():
+    """Every test starts with no prediction recorded and no experiment run."""
+    BOOK.recorded.clear()
+    BOOK.ran.clear()
+    yield
+    BOOK.recorded.clear()
+    BOOK.ran.clear()
+
+
+def judge(answer) -> bool:
+    """Question 3's checker itself, as the grader and the reveal call it (no recording)."""
+    return nb03.q3.question.check(answer)
+
+
+def outcome(summary: dict) -> str:
+    """The checker's private reading of a measurement (the tests' only way to it)."""
+    return nb03_curriculum._outcome(summary)
+
+
+def measure(curriculum) -> dict:
+    """The checker's private measurement (it does not mark the experiment as run)."""
+    return nb03_curriculum._measure(tuple(curriculum))
 
 
 def verdict(capsys) -> str:
@@ -298,26 +329,94 @@ def test_q2_keyboard_interrupt_still_stops_the_check():
 
 
 def test_q3_reference_passes(capsys):
-    """The instructor's curriculum and prediction are accepted by the 10-seed measurement."""
+    """The instructor's curriculum and prediction: recorded, then right by the 10-seed run."""
     answer = reference("q3-answer")["answer"]
-    assert nb03.q3(answer) is True
+    assert nb03.q3(answer) is False
+    assert verdict(capsys).startswith("Prediction recorded")
+    assert nb03.q3_run(answer) is not None
+    assert nb03.reveal("q3") is True
     assert "Correct!" in verdict(capsys)
+    right, text = nb03.q3.question.grade([to_data(answer)], [None])  # the grader's way
+    assert right and text.startswith("Correct!")
+
+
+def test_q3_before_the_run_says_nothing_of_right_or_wrong(capsys):
+    """Every prediction is recorded and none judged; the run's reveal judges the last one."""
+    import matplotlib.pyplot as plt
+
+    answer = reference("q3-answer")["answer"]
+    truth = outcome(measure(answer["curriculum"]))
+    for prediction in (*nb03.PREDICTIONS, " Better "):
+        assert nb03.q3(dict(answer, prediction=prediction)) is False
+        out = verdict(capsys)
+        assert out.startswith("Prediction recorded")
+        assert "Correct" not in out and "Not yet" not in out and "P(score)" not in out
+    plt.close(nb03.q3_run(answer))
+    assert nb03.reveal("q3") is (truth == "better")  # " Better " was recorded last
+    assert verdict(capsys).splitlines()[-1].startswith("Correct!" if truth == "better" else "No")
+
+
+def test_q3_a_prediction_after_the_run_is_judged_as_recorded(capsys):
+    """A prediction changed after the run is judged on the one recorded before it."""
+    import matplotlib.pyplot as plt
+
+    answer = reference("q3-answer")["answer"]
+    nb03.q3(dict(answer, prediction="worse"))
+    plt.close(nb03.q3_run(answer))
+    assert nb03.reveal("q3") is False
+    verdict(capsys)
+    assert nb03.q3(answer) is False
+    out = verdict(capsys)
+    assert "as recorded before the experiment" in out and "'worse'" in out
+
+
+def test_q3_measuring_counts_as_the_experiment(capsys):
+    """After check.q3_measure, a prediction is reported as made after the run."""
+    answer = reference("q3-answer")["answer"]
+    summary = nb03.q3_measure(answer["curriculum"])
+    assert "difference" in summary and "outcome" not in summary
+    assert nb03.q3(answer) is True
+    assert "comes after its result" in verdict(capsys)
+    assert not hasattr(nb03, "outcome") and not hasattr(nb03, "measure_curriculum")
+
+
+def test_q3_with_a_students_seed_records_runs_and_reveals(capsys):
+    """Through a bound checker the record, the run and the reveal use the same key."""
+    import matplotlib.pyplot as plt
+
+    check = nb03.variant(314159)
+    answer = reference("q3-answer", check)["answer"]
+    assert check.q3(answer) is False
+    assert "Prediction recorded" in verdict(capsys)
+    plt.close(check.q3_run(answer))
+    assert check.reveal("q3") is True
+    assert "Correct!" in verdict(capsys)
+    assert check.q3(answer) is True  # after the run: judged on the recorded prediction
+
+
+def test_q3_a_measurement_through_a_bound_checker_counts_too(capsys):
+    """check.q3_measure on a student's checker marks that student's experiment as run."""
+    check = nb03.variant(314159)
+    answer = reference("q3-answer", check)["answer"]
+    check.q3_measure(answer["curriculum"])
+    assert check.q3(answer) is True
+    assert "comes after its result" in verdict(capsys)
 
 
 def test_q3_wrong_predictions_of_the_reference_curriculum_fail(capsys):
     """The reference curriculum with either other prediction is refused (the run is cached)."""
     answer = reference("q3-answer")["answer"]
     for prediction in set(nb03.PREDICTIONS) - {answer["prediction"]}:
-        assert nb03.q3(dict(answer, prediction=prediction)) is False
+        assert judge(dict(answer, prediction=prediction)) is False
         assert "is not what the measurement" in verdict(capsys)
 
 
 def test_q3_a_wrong_prediction_is_not_told_the_outcome(capsys):
     """A wrong prediction of the reference curriculum gets no measured number or category."""
     answer = reference("q3-answer")["answer"]
-    truth = nb03.outcome(nb03.measure_curriculum(answer["curriculum"]))
+    truth = outcome(measure(answer["curriculum"]))
     for prediction in set(nb03.PREDICTIONS) - {truth}:
-        assert nb03.q3(dict(answer, prediction=prediction)) is False
+        assert judge(dict(answer, prediction=prediction)) is False
         out = verdict(capsys)
         assert truth not in out and "P(score)" not in out and "interval over seeds [" not in out
 
@@ -333,11 +432,13 @@ def test_q3_run_shows_the_measurement_after_the_prediction(capsys):
     fig = nb03.q3_run(answer)
     assert fig is not None
     plt.close(fig)
-    truth = nb03.outcome(nb03.measure_curriculum(answer["curriculum"]))
+    truth = outcome(measure(answer["curriculum"]))
     assert verdict(capsys).strip().endswith(f": {truth}.")
+    BOOK.ran.clear()
     for stub in (None, {"curriculum": None, "prediction": "better"}, "better"):
         assert nb03.q3_run(stub) is None
         assert verdict(capsys).startswith("Nothing to run yet")
+    assert not BOOK.ran  # nothing ran: a prediction may still be recorded
 
 
 def _summary(low: float, high: float) -> dict:
@@ -359,12 +460,10 @@ def _summary(low: float, high: float) -> dict:
 )
 def test_q3_grades_the_prediction_against_the_measurement(monkeypatch, capsys, interval, right):
     """Each of the three outcomes accepts its own prediction and only that one."""
-    monkeypatch.setattr(
-        nb03_curriculum, "measure_curriculum", lambda curriculum: _summary(*interval)
-    )
+    monkeypatch.setattr(nb03_curriculum, "_measure", lambda curriculum: _summary(*interval))
     curriculum = (Increment(1, True, 2000), Increment(2, True, 2000))
     for prediction in nb03.PREDICTIONS:
-        ok = nb03.q3({"curriculum": curriculum, "prediction": prediction})
+        ok = judge({"curriculum": curriculum, "prediction": prediction})
         assert ok is (prediction == right)
         out = verdict(capsys)
         assert ("Correct!" in out) is ok
@@ -414,11 +513,17 @@ def test_q3_grades_the_prediction_against_the_measurement(monkeypatch, capsys, i
     ],
 )
 def test_q3_degenerate_curricula_are_refused_with_the_reason(curriculum, reason, capsys):
-    """A throwaway increment, a restart, no sub-task: refused for any prediction, with why."""
+    """A throwaway increment, a restart, no sub-task: refused for any prediction, with why.
+
+    Before the run too: a malformed answer is told its form, and nothing is recorded.
+    """
     for prediction in nb03.PREDICTIONS:
         assert nb03.q3({"curriculum": curriculum, "prediction": prediction}) is False
         out = verdict(capsys)
         assert out.startswith("Not yet") and reason in out
+        assert judge({"curriculum": curriculum, "prediction": prediction}) is False
+        assert reason in verdict(capsys)
+    assert not BOOK.recorded
 
 
 @pytest.mark.parametrize(
@@ -445,6 +550,9 @@ def test_q3_malformed_answers_fail_without_raising(answer, capsys):
     """Wrong shapes, keys and prediction types get a hint, never an exception."""
     assert nb03.q3(answer) is False
     assert "Not yet" in verdict(capsys)
+    assert judge(answer) is False
+    assert "Not yet" in verdict(capsys)
+    assert not BOOK.recorded
 
 
 @pytest.mark.parametrize(
@@ -458,8 +566,109 @@ def test_q3_malformed_answers_fail_without_raising(answer, capsys):
 )
 def test_q3_curricula_just_beyond_the_rules_are_graded(monkeypatch, capsys, curriculum):
     """Past 10% of the paper's games, or with other settings, a curriculum is graded."""
-    monkeypatch.setattr(
-        nb03_curriculum, "measure_curriculum", lambda curriculum: _summary(0.02, 0.2)
-    )
-    assert nb03.q3({"curriculum": curriculum, "prediction": "better"}) is True
+    monkeypatch.setattr(nb03_curriculum, "_measure", lambda curriculum: _summary(0.02, 0.2))
+    assert judge({"curriculum": curriculum, "prediction": "better"}) is True
     assert "Correct!" in verdict(capsys)
+    assert nb03.q3({"curriculum": curriculum, "prediction": "better"}) is False
+    assert verdict(capsys).startswith("Prediction recorded")
+
+
+# --- variants (issue 22): each student's own numbers -------------------------------------------
+
+SEEDS = [int(x) for x in np.random.default_rng(2203).integers(0, 2**56, 60)]
+ANSWERS = {1: "active_at", 2: "schedule"}
+
+
+@pytest.mark.parametrize("k", sorted(ANSWERS))
+def test_each_variant_is_solved_by_the_notebooks_solution(k, capsys):
+    """For 60 students' seeds, the solution cell (run on their givens) is right for them."""
+    for seed in SEEDS:
+        check = nb03.variant(seed)
+        answer = reference(f"q{k}-answer", check)[ANSWERS[k]]
+        assert getattr(check, f"q{k}")(answer) is True, (k, seed)
+    verdict(capsys)
+
+
+@pytest.mark.parametrize("k", sorted(ANSWERS))
+def test_a_classmates_answer_is_wrong_for_nearly_everyone(k, capsys):
+    """Student A's right answer is wrong for student B in at least 9 pairs of 10."""
+    answers = {seed: reference(f"q{k}-answer", nb03.variant(seed))[ANSWERS[k]] for seed in SEEDS}
+    pairs = list(zip(SEEDS, SEEDS[1:] + SEEDS[:1], strict=True))
+    wrong = sum(not getattr(nb03.variant(b), f"q{k}")(answers[a]) for a, b in pairs)
+    assert wrong >= 0.9 * len(pairs), (k, wrong)
+    verdict(capsys)
+
+
+def test_the_questions_that_vary_are_worth_half_the_points():
+    """Questions 1 and 2 vary (1 + 2 of the 6 points); question 3 is the same for everyone."""
+    import json
+
+    cells = json.loads(NOTEBOOK.read_text())["cells"]
+    points = {
+        c["metadata"]["nbgrader"]["grade_id"]: c["metadata"]["nbgrader"]["points"]
+        for c in cells
+        if c["metadata"].get("nbgrader", {}).get("grade")
+    }
+    assert points == {"q1": 1, "q2": 2, "q3": 3}
+    assert points["q1"] + points["q2"] >= sum(points.values()) / 2
+
+
+def test_variants_are_good_questions():
+    """Over 100 seeds, each question's draw is a good question.
+
+    q1: periods in 2..7, six distinct steps, every source in control at one of them, every
+    slip (another start, turns one step longer or shorter, periods in turn order) wrong at two
+    steps at least; q2: three different periods in 1..8, a cycle of 6 steps at least, so that
+    another start and the periods given to other sources are other schedules.
+    """
+    for seed in range(100):
+        g1 = nb03.q1_givens(question_variant(seed, "q1"))
+        periods, start, steps = g1["periods"], g1["start"], g1["steps"]
+        assert all(2 <= p <= 7 for p in periods) and start in (0, 1, 2)
+        assert len(set(steps)) == 6 and list(steps) == sorted(steps)
+        truth = nb03_schedule._active(periods, start, steps)
+        assert set(truth) == {0, 1, 2}
+        late = nb03_schedule._active(tuple(p + 1 for p in periods), start, steps)
+        assert sum(a != b for a, b in zip(truth, late, strict=True)) >= 2
+        for other in {0, 1, 2} - {start}:
+            slip = nb03_schedule._active(periods, other, steps)
+            assert sum(a != b for a, b in zip(truth, slip, strict=True)) >= 2
+        g2 = nb03.q2_givens(question_variant(seed, "q2"))
+        assert len(set(g2["periods"])) == 3 and all(1 <= p <= 8 for p in g2["periods"])
+        assert sum(g2["periods"]) >= 6 and g2["start"] in (0, 1, 2)
+        right = _arithmetic(g2["periods"], g2["start"])
+        for other in {0, 1, 2} - {g2["start"]}:
+            assert any(_arithmetic(g2["periods"], other)(t) != right(t) for t in range(30))
+        swapped = (g2["periods"][1], g2["periods"][0], g2["periods"][2])
+        assert any(_arithmetic(swapped, g2["start"])(t) != right(t) for t in range(30))
+
+
+def test_the_schedule_probe_takes_its_cycle_from_the_variant():
+    """The probe asks fifty whole cycles of the student's own multiplexor, then far steps."""
+    for seed in (1, 2, 3):
+        v = question_variant(seed, "q2")
+        cycle = sum(nb03.q2_givens(v)["periods"])
+        probe = nb03_schedule.schedule_probe(np.random.default_rng(0), v)
+        near = [t for t in probe.inputs if t < 10**6]
+        assert near == list(range(50 * cycle + 7))
+        assert len(probe.inputs) == len(near) + 3 * 2 * cycle
+
+
+def test_a_variants_schedule_is_checked_on_its_own_multiplexor(capsys):
+    """The published schedule is wrong for a student whose multiplexor differs, and vice versa."""
+    check = nb03.variant(99)
+    g = check.q2_givens()
+    assert g != nb03.q2_givens()
+    assert check.q2(_arithmetic(g["periods"], g["start"])) is True
+    assert check.q2(_right) is False
+    assert nb03.q2(_arithmetic(g["periods"], g["start"])) is False
+    out = verdict(capsys)
+    assert f"Multiplexor(periods={g['periods']}" in out
+
+
+def test_the_published_question_is_the_variant_none():
+    """Without a roster (variant None) the numbers are those every public edition prints."""
+    assert nb03.q1_givens() == {"periods": (4, 3, 5), "start": 1, "steps": (2, 3, 8, 12, 59, 1000)}
+    assert nb03.q2_givens() == {"periods": (6, 2, 3), "start": 2}
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert reference("q1-answer")["active_at"] == [1, 2, 0, 1, 0, 2]

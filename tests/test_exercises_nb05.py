@@ -567,7 +567,9 @@ def test_variants_are_good_questions():
     for seed in range(100):
         g1 = check.q1_givens(question_variant(seed, "q1"))
         assert kind_a[g1["state"]] == {k: v for k, v in g1.items() if k != "epsilon"}
-        assert round(g1["epsilon"], 2) == g1["epsilon"] and abs(g1["epsilon"] - 0.5) >= 0.05
+        assert (
+            round(g1["epsilon"], 2) == g1["epsilon"] and abs(round(100 * g1["epsilon"]) - 50) >= 5
+        )
         for c in ab.PAPER_CONDITIONS:
             p = Mixture(c.weights).distribution(np.array([g1["p0"], *(g1[s] for s in c.skills)]))
             assert _lead(p) > check.CLEAR_GAP or np.sort(p)[-1] == np.sort(p)[-2]
