@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import nbformat
 import pytest
 
 from priorlab import course
@@ -55,10 +56,35 @@ def test_a_course_is_laid_out_once_unless_forced(tmp_path):
     write_course(tmp_path / "c", NOTEBOOKS, force=True)
 
 
+#: The text of a cell tagged solution-only that the test adds to notebook 01.
+ANSWERING = "The answer to question 1 is in this cell (solution-only)."
+
+
+def _with_a_solution_only_cell(folder):
+    """The two notebooks, 01 with a cell tagged ``solution-only`` appended."""
+    folder.mkdir()
+    out = []
+    for nb in NOTEBOOKS:
+        node = nbformat.read(nb, as_version=4)
+        if nb == NOTEBOOKS[0]:
+            cell = nbformat.v4.new_markdown_cell(ANSWERING)
+            cell.metadata["tags"] = [course.SOLUTION_ONLY]
+            node.cells.append(cell)
+        nbformat.write(node, folder / nb.name)
+        out.append(folder / nb.name)
+    return out
+
+
 def test_nbgraders_own_pipeline_grades_right_and_untouched(tmp_path):
-    """generate_assignment, autograde, export: alice full marks, bob 0; validate agrees."""
+    """generate_assignment, autograde, export: alice full marks, bob 0; validate agrees.
+
+    The release leaves out the cell tagged solution-only, as the student edition does.
+    """
     root = tmp_path / "course"
-    write_course(root, NOTEBOOKS)
+    instructors = _with_a_solution_only_cell(tmp_path / "instructor")
+    write_course(root, instructors)
+    assert ANSWERING in (root / "source" / NOTEBOOKS[0].stem / NOTEBOOKS[0].name).read_text()
+    assert ANSWERING not in nbformat.writes(course.student_edition(instructors[0]))
     solutions = course.write_edition("solutions", tmp_path / "answers", NOTEBOOKS)
     for nb in NOTEBOOKS:
         result = _nbgrader(root, "generate_assignment", nb.stem, "--force")
@@ -66,6 +92,7 @@ def test_nbgraders_own_pipeline_grades_right_and_untouched(tmp_path):
         release = root / "release" / nb.stem / nb.name
         text = release.read_text()
         assert "NotImplementedError" not in text and "# YOUR CODE HERE" in text
+        assert ANSWERING not in text
         for student, source in (("alice", solutions[NOTEBOOKS.index(nb)]), ("bob", release)):
             folder = root / "submitted" / student / nb.stem
             folder.mkdir(parents=True)

@@ -4,11 +4,11 @@ Every module's imports are read with ``ast``, those inside functions included (a
 hidden in a function is still an arrow a reader must follow). The order, bottom to top:
 
 0. ``checks``, ``sampling``, ``io``, ``paper``, ``stats``, ``jit``, ``stopping``, ``threads``,
-   ``mdp`` (and the package helper ``_lazy``): arrays, files, numbers, signals and threads,
-   knowing nothing of agents;
+   ``mdp``, ``prose`` (and the package helper ``_lazy``): arrays, files, numbers, sentences,
+   signals and threads, knowing nothing of agents;
 1. ``envs``; 2. ``learners``; 3. ``skills``; 4. ``ecm``; 5. ``agent``; 6. ``experiments``;
-7. the faces: ``cli``, ``report``, ``widgets``, ``plotting``, ``exercises``, ``course``,
-   ``notebooks``, ``__main__`` and the package ``priorlab`` itself (its ``__init__``).
+7. the faces: ``cli``, ``report``, ``widgets``, ``plotting``, ``exercises``, ``narration``,
+   ``course``, ``notebooks``, ``__main__`` and the package ``priorlab`` itself (its ``__init__``).
 
 A module may import its own layer or any layer below; the import graph has no cycle.
 """
@@ -23,14 +23,37 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "priorlab"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_lazy", "checks", "sampling", "io", "paper", "stats", "jit", "stopping", "threads", "mdp"),
+    (
+        "_lazy",
+        "checks",
+        "sampling",
+        "io",
+        "paper",
+        "stats",
+        "jit",
+        "stopping",
+        "threads",
+        "mdp",
+        "prose",
+    ),
     ("envs",),
     ("learners",),
     ("skills",),
     ("ecm",),
     ("agent",),
     ("experiments",),
-    ("cli", "report", "widgets", "plotting", "exercises", "course", "notebooks", "__main__", ""),
+    (
+        "cli",
+        "report",
+        "widgets",
+        "plotting",
+        "exercises",
+        "narration",
+        "course",
+        "notebooks",
+        "__main__",
+        "",
+    ),
 )
 
 #: The largest a module may grow (lines), so that each stays one readable room.

@@ -29,6 +29,11 @@ STUB = "# YOUR CODE HERE"
 EDITIONS = ("student", "solutions")
 """The editions :func:`write_edition` makes."""
 
+SOLUTION_ONLY = "solution-only"
+"""The cell tag of text that answers a question (a conclusion that answers a prediction, a
+heading that names an answer): kept in the instructor and solutions editions, left out of the
+student edition (:func:`drop_solution_only`)."""
+
 
 def _source(cell: Any) -> str:
     source = cell.get("source", "")
@@ -158,6 +163,23 @@ def _edition(notebook: Any, edition: str, preprocessors: Sequence[Any]) -> Any:
     return nb
 
 
+def drop_solution_only(notebook: Any) -> Any:
+    """Remove the cells tagged :data:`SOLUTION_ONLY` from ``notebook``, in place.
+
+    Args:
+        notebook: A notebook node.
+
+    Returns:
+        The same node.
+    """
+    notebook.cells = [
+        cell
+        for cell in notebook.cells
+        if SOLUTION_ONLY not in cell.get("metadata", {}).get("tags", [])
+    ]
+    return notebook
+
+
 def student_edition(notebook: Any) -> Any:
     """The student edition of an instructor notebook (see the module docstring).
 
@@ -184,7 +206,7 @@ def student_edition(notebook: Any) -> Any:
         LockCells(),
         ComputeChecksums(),
     )
-    return _edition(notebook, "student", steps)
+    return drop_solution_only(_edition(notebook, "student", steps))
 
 
 def solutions_edition(notebook: Any) -> Any:

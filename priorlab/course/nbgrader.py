@@ -6,7 +6,9 @@ them is its layout and a configuration that fits these notebooks (:data:`CONFIG`
 * ``DIR/source/NN-name/NN-name.ipynb``: one assignment per notebook, named after the file;
 * ``DIR/nbgrader_config.py``: the cell timeout these notebooks need, the ``# YOUR CODE HERE``
   stub (nbgrader's own ``raise NotImplementedError()`` would stop Run All at the first
-  exercise of the release), and the course's name.
+  exercise of the release), the course's name, and a first preprocessor that leaves the
+  cells tagged ``solution-only`` out of the release
+  (:class:`~priorlab.course.solution_only.DropSolutionOnly`).
 
 Then nbgrader's own ``generate_assignment``, ``autograde``, ``generate_feedback`` and ``export``
 work as they come. Under nbgrader the student's kernel decides (its hidden tests), so variants,
@@ -43,6 +45,14 @@ c.Execute.timeout = {CELL_TIMEOUT}
 # cell prints its hint (nbgrader's own stub raises NotImplementedError and stops Run All).
 c.ClearSolutions.code_stub = {{"python": {STUB!r}}}
 c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
+# Text that answers a question (cells tagged "solution-only") stays out of the release.
+from nbgrader.converters import GenerateAssignment  # noqa: E402
+from priorlab.course.solution_only import DropSolutionOnly  # noqa: E402
+
+c.GenerateAssignment.preprocessors = [
+    DropSolutionOnly,
+    *GenerateAssignment.class_traits()["preprocessors"].default_value,
+]
 '''
 
 
