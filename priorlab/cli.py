@@ -130,6 +130,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="tag --sensitivity only: seeds per point of the grid (default: the experiment's "
         "SENSITIVITY_SEEDS, 4)",
     )
+    rep.add_argument(
+        "--supplement",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="tag only: also run the longer runs the report cites beside the default run (20 "
+        "seeds, the tuning seeds, three other curricula; several times the default run) and "
+        "write them, with the command and date, to FILE (the shipped one: "
+        "data/tag-supplement.json)",
+    )
     nb = sub.add_parser(
         "run-notebooks",
         help="re-execute notebooks in place so their stored outputs match the current code",
@@ -140,6 +150,14 @@ def build_parser() -> argparse.ArgumentParser:
     nb.add_argument(
         "--timeout", type=int, default=600, metavar="S", help="per-cell timeout (default: 600)"
     )
+    warm = sub.add_parser(
+        "warm-up",
+        help="compile every kernel once into numba's cache, so that the first notebook run "
+        "does not wait (run it after installing; the hub image build and the Colab cell do)",
+        description="Run every experiment once at a tiny size, which compiles its kernels "
+        "into numba's cache (NUMBA_CACHE_DIR, or ~/.cache/priorlab/numba).",
+    )
+    warm.set_defaults(subparser=warm)
     from priorlab.course.command import add_parser as add_course_parser
 
     add_course_parser(sub, _Parser)
@@ -183,7 +201,16 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         parser.error("--sensitivity applies to the tag experiment only")
     if args.sensitivity_seeds is not None and not args.sensitivity:
         parser.error("--sensitivity-seeds applies to tag --sensitivity only")
-    paths = {"--out": args.out, "--map": args.map_file, "--homing-map": args.homing_map_file}
+    if args.supplement is not None and "tag" not in names:
+        parser.error("--supplement applies to the tag experiment only")
+    if args.supplement is not None and args.supplement.suffix != ".json":
+        parser.error(f"--supplement {args.supplement}: give a .json file")
+    paths = {
+        "--out": args.out,
+        "--map": args.map_file,
+        "--homing-map": args.homing_map_file,
+        "--supplement": args.supplement,
+    }
     relative = leave_a_deleted_folder(paths)
     if relative:
         parser.error(f"the current folder no longer exists; cd elsewhere or give {relative}")
@@ -249,6 +276,12 @@ def _run(
             )
             progress(f"tag sensitivity: done, written to {args.out / 'tag_sensitivity'}")
             print(tag.sensitivity_table(rows).round(3).to_string(index=False))
+        if name == "tag" and args.supplement is not None:
+            from priorlab.experiments.tag.supplement import write_supplement
+
+            progress("tag supplement: starting")
+            write_supplement(args.supplement, progress)
+            progress(f"tag supplement: written to {args.supplement}")
     report = write_report(args.out)
     progress(f"report written to {report}")
     current_stop().check()
@@ -285,6 +318,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return _run_notebooks(args)
             if args.command == "course":
                 return _course(args)
+            if args.command == "warm-up":
+                from priorlab.warmup import warm_up
+
+                seconds = warm_up(lambda line: print(line, file=sys.stderr, flush=True))
+                print(f"priorlab: warm-up done in {seconds:.1f} s", file=sys.stderr)
+                return 0
             parser.print_help()
             return 2
     except BaseException as exc:

@@ -8,7 +8,8 @@ hidden in a function is still an arrow a reader must follow). The order, bottom 
    signals and threads, knowing nothing of agents;
 1. ``envs``; 2. ``learners``; 3. ``skills``; 4. ``ecm``; 5. ``agent``; 6. ``experiments``;
 7. the faces: ``cli``, ``report``, ``widgets``, ``plotting``, ``exercises``, ``narration``,
-   ``course``, ``notebooks``, ``__main__`` and the package ``priorlab`` itself (its ``__init__``).
+   ``course``, ``notebooks``, ``warmup``, ``__main__`` and the package ``priorlab`` itself (its
+   ``__init__``).
 
 A module may import its own layer or any layer below; the import graph has no cycle.
 """
@@ -51,6 +52,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
         "narration",
         "course",
         "notebooks",
+        "warmup",
         "__main__",
         "",
     ),

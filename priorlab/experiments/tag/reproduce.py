@@ -24,6 +24,7 @@ from priorlab.experiments.tag.analysis import (
     summarise,
 )
 from priorlab.experiments.tag.experiment import run_experiment
+from priorlab.experiments.tag.supplement import read_supplement, supplement_paragraphs
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
     METHOD_LABELS,
@@ -128,6 +129,20 @@ def _overlap(a: list[float] | None, b: list[float] | None) -> bool | None:
     return not (a[0] > b[1] or b[0] > a[1])
 
 
+def _direction(ratio: float, paper_ratio: float) -> str:
+    """Whether our run keeps the paper's direction, and how its size compares."""
+    if ratio <= 1:
+        return (
+            f"The direction of the paper's result does not hold here (ratio {ratio:.2f}, "
+            f"paper {paper_ratio:.2f})."
+        )
+    size = "smaller than" if ratio < paper_ratio else "at least"
+    return (
+        f"The direction of the paper's result holds; its size ({ratio:.2f}x) is {size} the "
+        f"paper's ({paper_ratio:.2f}x), and less certain than a single run suggests."
+    )
+
+
 def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     """Markdown for ``report.md``: our Figs. 9 and 10 numbers beside the paper's (Sec. 4.1.3)."""
     tag = paper["tag"] if "tag" in paper else paper
@@ -195,12 +210,7 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         f"{_half(inc.get('p_score_ci95_seeds')):.3f}) is the one that says whether the result "
         "would hold again; the two methods' intervals over seeds "
         + {True: "overlap", False: "do not overlap", None: "need at least 2 seeds"}[seeds_overlap]
-        + " here. Seeds matter: on the 10 seeds of base 0, which include the 4 tuning seeds, "
-        "the same comparison was borderline (tabula rasa 0.328, incremental 0.518, better in "
-        "8 of 10, sign test p = 0.055, paired difference +0.19 +- 0.19). 20 seeds of base 100 "
-        "(`--runs 20`, twice the time; the default stays 10 to keep `priorlab reproduce tag` "
-        "short) gave 0.333 vs 0.505 (ratio 1.52), better in 18 of 20, paired difference "
-        "+0.17 [+0.10, +0.24]: the size of the effect is uncertain to within a factor of two.",
+        + " here.",
         "",
         f"Learning took {inc['learning_sim_days']:.2f} vs {tr['learning_sim_days']:.2f} "
         f"simulated days (paper: {paper_days['incremental']['value']} vs "
@@ -211,34 +221,25 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         "**How we chose what the paper leaves open, honestly.** The paper stresses that its "
         "decisions were made before results; ours were not all. The game's speeds started "
         "from the game alone (hand-written Runners: one running straight at the goal never "
-        "scores against the Defender, a simple dodger nearly always does), but were then "
-        "revised after learning runs: at a Defender speed of 0.8 m/s neither method's Runners "
-        "scored in more than 1% of evaluation games, so we lowered it to 0.6 m/s, and we "
-        "raised the Runners' speed from 0.5 to 1 m/s because at 0.5 m/s 100 solo games were "
-        "too few to learn to go for the goal. The shared step size alpha is the best of 0.05, "
-        "0.1, 0.2, 0.4 *for tabula rasa*; the multiplexor period, which only the incremental "
-        "method has, is the best of 1, 5, 10, 25, 100 *for it* -- a tuning that favours the "
-        "incremental method. All of this tuning used 4 seeds from base seed "
-        f"{TUNING_BASE_SEED}; the numbers above are from other seeds (base "
-        f"{summary.get('base_seed', EVALUATION_BASE_SEED)}). The sensitivity grid (other "
-        "Defender speeds and step sizes; `priorlab reproduce tag --sensitivity`) shows the "
-        "advantage is a property of the game and the learners: at a slower Defender tabula "
-        "rasa learns the game by itself and the curriculum adds little or nothing; with alpha "
-        "0.4 the incremental Runners do worse.",
+        "scores against the Defender, a simple dodger nearly always does; "
+        "`priorlab.experiments.tag.scripted`), but were then revised after learning runs that "
+        "are not kept: the Defender's speed was lowered from 0.8 to 0.6 m/s, because at 0.8 "
+        "neither method's Runners learned to score, and the Runners' speed raised from 0.5 to "
+        "1 m/s, because at 0.5 the solo games were too few to learn to go for the goal. The "
+        "shared step size alpha was chosen among 0.05, 0.1, 0.2 and 0.4 *for tabula rasa*; "
+        "the multiplexor period, which only the incremental method has, among 1, 5, 10, 25 "
+        "and 100 *for it* -- a tuning that favours the incremental method. All of this tuning "
+        f"used 4 seeds from base seed {TUNING_BASE_SEED}; the numbers above are from other "
+        f"seeds (base {summary.get('base_seed', EVALUATION_BASE_SEED)}). How the advantage "
+        "depends on the Defender's speed and the step size is what the sensitivity grid "
+        "measures (`priorlab reproduce tag --sensitivity` prints its table).",
         "",
-        "**Where ours differ and why.** The direction of the paper's result holds; its size "
-        "is smaller and far less certain than a single run suggests. Absolute P(score) and "
-        "days depend on the game, which the paper does not give. The paper reports one run. "
-        "A design confound: each increment starts a fresh learner, so the curriculum also "
-        "differs from tabula rasa in restarting learning; restarting alone costs a lot (two "
-        "increments of 2,000 games, both two Runners vs the Defender: P(score) 0.107 against "
-        "0.313 for tabula rasa; 10 seeds of base 100, 500 evaluation games each). And which "
-        "increments are used matters for *performance*, not only for learning time: skipping "
-        "the one-Runner-vs-Defender increment drops P(score) to 0.069, while skipping the solo "
-        "increment raises it to 0.619 (same runs). The paper's Sec. 6 expects this "
-        "sensitivity but says 'the primary difference in results is in the learning time, "
-        "not in the performance of the system itself'; in our game it is the performance.",
+        "**Where ours differ and why.** "
+        + _direction(ratio, paper_ratio)
+        + " Absolute P(score) and days depend on the game, which the paper does not give. "
+        "The paper reports one run.",
         "",
+        *(p + "\n" for p in supplement_paragraphs(summary, read_supplement())),
         "![Fig. 9](tag/figure_9.png) ![Fig. 10](tag/figure_10.png)",
         "",
     ]
