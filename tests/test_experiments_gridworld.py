@@ -386,3 +386,19 @@ def test_goal_homing_failure_says_what_happened_for_python_and_the_cli():
     assert "within 10 learning steps" in message and "too large" in message
     assert "GridConfig(gh_max_steps=20)" in message and "command line" in message
     assert "MAX_MAP_CELLS = 25,000" in message and "raise gh_max_steps" not in message
+
+
+def test_the_heavy_tail_sentence_follows_the_runs():
+    """Slowest run >= 10x the median: "heavy-tailed", with both numbers; otherwise "not"."""
+    from priorlab.experiments.gridworld.reproduce import _why_we_differ
+
+    def summary(slowest, median):
+        tra = {"convergence_steps_max": slowest, "convergence_steps_median": median}
+        return {"10x10": {"TRA": tra}}
+
+    heavy = _why_we_differ(summary(931_000.0, 8_250.0), ["10x10"])
+    assert "heavy-tailed (at 10x10 its slowest converged run took 931,000 steps" in heavy
+    assert "median 8,250" in heavy and "not heavy-tailed" not in heavy
+    light = _why_we_differ(summary(9_000.0, 8_250.0), ["10x10"])
+    assert "not heavy-tailed" in light
+    assert "cannot be compared" in _why_we_differ(summary(None, None), ["10x10"])

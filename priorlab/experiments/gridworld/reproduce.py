@@ -172,16 +172,47 @@ def _differences(summary: dict[str, Any], sizes: list[str], facts: dict[str, Any
                 text += f" and the ratio of medians {entry['ratio_median']:.1f}"
             parts.append(text)
         out.append(f"- {key}: " + "; ".join(parts) + ".")
-    out += [
-        "",
-        "Why we differ: from q0 = 0, with a reward only at G, both agents soon find a path a few "
-        "steps too long; alternatives tried once keep stale low values that the greedy policy "
-        "never revisits (the exploration trap studied by Koenig & Simmons, 1993, cited by the "
-        "paper). The tabula rasa agent's convergence times are therefore heavy-tailed -- a few "
-        "runs take millions of steps while the median takes thousands -- and they dominate every "
-        "mean. And at the paper's temperature 1 the goal-homing skill's probabilities differ by "
-        "a few hundredths, so under epsilon-greedy selection on p_ECM it mostly breaks ties of "
-        "obstacle avoidance, whose 0/1 preferences decide. The choices behind these numbers are "
-        "listed in notebooks/04-skill-mixing.ipynb and in GridConfig.",
-    ]
+    out += ["", _why_we_differ(summary, sizes)]
     return out
+
+
+def _why_we_differ(summary: dict[str, Any], sizes: list[str]) -> str:
+    """The explanation of the gap to the paper, its one measured claim filled from the runs.
+
+    The claim is the tabula rasa agent's heavy tail: its slowest converged run against its
+    median, per world; where the slowest is not at least ten times the median, the sentence
+    says so instead.
+    """
+    tails = []
+    for key in sizes:
+        tra = summary[key]["TRA"]
+        slowest, median = tra.get("convergence_steps_max"), tra.get("convergence_steps_median")
+        if slowest and median:
+            tails.append((key, slowest, median))
+    heavy = bool(tails) and all(slowest >= 10 * median for _, slowest, median in tails)
+    numbers = "; ".join(
+        f"at {key} its slowest converged run took {slowest:,.0f} steps, its median {median:,.0f}"
+        for key, slowest, median in tails
+    )
+    if heavy:
+        tail = (
+            "The tabula rasa agent's convergence times are therefore heavy-tailed "
+            f"({numbers}), and the slow runs dominate every mean."
+        )
+    elif tails:
+        tail = (
+            "In this run the tabula rasa agent's convergence times are not heavy-tailed "
+            f"({numbers})."
+        )
+    else:
+        tail = "No tabula rasa run converged, so its convergence times cannot be compared."
+    return (
+        "Why we differ: from q0 = 0, with a reward only at G, both agents soon find a path a "
+        "few steps too long; alternatives tried once keep stale low values that the greedy "
+        "policy never revisits (the exploration trap studied by Koenig & Simmons, 1993, cited "
+        f"by the paper). {tail} And at the paper's temperature 1 the goal-homing skill's "
+        "probabilities differ by a few hundredths, so under epsilon-greedy selection on p_ECM "
+        "it mostly breaks ties of obstacle avoidance, whose 0/1 preferences decide. The "
+        "choices behind these numbers are listed in notebooks/04-skill-mixing.ipynb and in "
+        "GridConfig."
+    )
