@@ -158,6 +158,12 @@ def build_parser() -> argparse.ArgumentParser:
         "into numba's cache (NUMBA_CACHE_DIR, or ~/.cache/priorlab/numba).",
     )
     warm.set_defaults(subparser=warm)
+    warm.add_argument(
+        "names",
+        nargs="*",
+        metavar="EXPERIMENT",
+        help="which kernels: any of mdp, divergence, gridworld, ablations, tag (default: all)",
+    )
     from priorlab.course.command import add_parser as add_course_parser
 
     add_course_parser(sub, _Parser)
@@ -321,7 +327,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             if args.command == "warm-up":
                 from priorlab.warmup import warm_up
 
-                seconds = warm_up(lambda line: print(line, file=sys.stderr, flush=True))
+                try:
+                    seconds = warm_up(
+                        args.names, lambda line: print(line, file=sys.stderr, flush=True)
+                    )
+                except ValueError as exc:
+                    args.subparser.error(str(exc))
                 print(f"priorlab: warm-up done in {seconds:.1f} s", file=sys.stderr)
                 return 0
             parser.print_help()

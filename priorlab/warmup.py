@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["WARM_UPS", "warm_up"]
+__all__ = ["NOTEBOOK_WARM_UPS", "WARM_UPS", "warm_up"]
 
 
 def _mdp() -> None:
@@ -69,17 +69,40 @@ WARM_UPS: tuple[tuple[str, Callable[[], None]], ...] = (
 )
 
 
-def warm_up(progress: Callable[[str], None] = print) -> float:
-    """Compile every kernel the notebooks use, into numba's cache.
+#: The warm-ups each notebook needs (by its number): what its Colab install cell runs.
+NOTEBOOK_WARM_UPS: dict[str, tuple[str, ...]] = {
+    "01": ("mdp",),
+    "02": ("divergence",),
+    "03": ("tag",),
+    "04": ("gridworld",),
+    "05": ("gridworld", "ablations"),
+    "06": ("gridworld", "ablations"),
+}
+
+
+def warm_up(
+    names: tuple[str, ...] | list[str] = (), progress: Callable[[str], None] = print
+) -> float:
+    """Compile the kernels of the experiments ``names`` (default: all) into numba's cache.
 
     Args:
+        names: Names of :data:`WARM_UPS` (``()``: every one).
         progress: Called with one line per experiment.
 
     Returns:
         The seconds it took.
+
+    Raises:
+        ValueError: If a name is not one of :data:`WARM_UPS`.
     """
+    known = dict(WARM_UPS)
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ValueError(f"unknown warm-up {unknown[0]!r}; choose from {', '.join(known)}")
     start = time.perf_counter()
     for name, run in WARM_UPS:
+        if names and name not in names:
+            continue
         begin = time.perf_counter()
         run()
         progress(f"warm-up: {name} compiled in {time.perf_counter() - begin:.1f} s")

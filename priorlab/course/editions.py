@@ -251,14 +251,17 @@ def check_requirement(install: str) -> str:
     return text
 
 
-def install_cell(install: str) -> Any:
+def install_cell(install: str, warm_up: Sequence[str] = ()) -> Any:
     """The first cell of a hand-out for sessions without a shared install (Colab).
 
     It runs pip in the kernel's own Python with the requirement as one argument: no shell and
-    no IPython ``%`` line (which would expand ``$`` and ``{}``) ever reads it.
+    no IPython ``%`` line (which would expand ``$`` and ``{}``) ever reads it. With
+    ``warm_up``, it then runs ``priorlab warm-up`` for those experiments, so that the
+    notebook's own cells do not wait for numba's compilation (:mod:`priorlab.warmup`).
 
     Args:
         install: One requirement (:func:`check_requirement`).
+        warm_up: Names of :data:`priorlab.warmup.WARM_UPS` to compile after installing.
 
     Returns:
         The cell, marked so that the grader leaves it out.
@@ -266,11 +269,18 @@ def install_cell(install: str) -> Any:
     import nbformat
 
     requirement = check_requirement(install)
-    cell = nbformat.v4.new_code_cell(
+    source = (
         "# Installs priorlab into this session (Colab): run once.\n"
         "import subprocess, sys\n"
         f'subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", {requirement!r}])'
     )
+    if warm_up:
+        names = ", ".join(repr(str(n)) for n in warm_up)
+        source += (
+            "\n# Compiles this notebook's kernels now, so that its cells do not wait for them.\n"
+            f'subprocess.check_call([sys.executable, "-m", "priorlab", "warm-up", {names}])'
+        )
+    cell = nbformat.v4.new_code_cell(source)
     cell.metadata["priorlab"] = {"install": True}  # the grader leaves it out
     return cell
 
@@ -386,6 +396,9 @@ def write_edition(
                 if cell.cell_type == "code":
                     cell.outputs, cell.execution_count = [], None
         if install is not None:
-            nb.cells.insert(0, install_cell(install))
+            from priorlab.warmup import NOTEBOOK_WARM_UPS
+
+            warm = NOTEBOOK_WARM_UPS.get(path.name[:2], ())
+            nb.cells.insert(0, install_cell(install, warm))
         written.append(write_text(target, nbformat.writes(nb) + "\n"))
     return written
