@@ -13,9 +13,7 @@ from priorlab.warmup import NOTEBOOK_WARM_UPS, WARM_UPS, warm_up
 
 
 def test_a_warm_up_fills_an_empty_cache(tmp_path):
-    """In a fresh process with an empty NUMBA_CACHE_DIR, the divergence warm-up writes its
-    compiled kernels there.
-    """
+    """A fresh process, an empty NUMBA_CACHE_DIR: the divergence warm-up writes its kernels."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
     result = subprocess.run(
         [sys.executable, "-m", "priorlab", "warm-up", "divergence"],
