@@ -15,6 +15,7 @@ which an exception raised half-way corrupts).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import signal
 import sys
 from collections.abc import Sequence
@@ -140,6 +141,14 @@ def build_parser() -> argparse.ArgumentParser:
         "write them, with the command and date, to FILE (the shipped one: "
         "data/tag-supplement.json)",
     )
+    rep.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="WHERE",
+        help="run the independent runs as tasks of a Dask cluster (pip install "
+        "'priorlab[cluster]'): local (one worker process per core), local:N, or a running "
+        "scheduler's address, tcp://host:8786; the same numbers as without it",
+    )
     nb = sub.add_parser(
         "run-notebooks",
         help="re-execute notebooks in place so their stored outputs match the current code",
@@ -225,26 +234,32 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         if problem:
             parser.error(f"{flag} {paths[flag]}: {problem}")
     folders = names + (["tag_sensitivity"] if args.sensitivity else [])
-    try:
-        options = ReproduceOptions(
-            seed=args.seed,
-            runs=args.runs,
-            map_file=args.map_file,
-            homing_map_file=args.homing_map_file,
-            maps=args.maps,
-            sensitivity_seeds=args.sensitivity_seeds,
-        )
-        check_outputs(args.out, folders)
-    except ValueError as exc:
-        parser.error(str(exc))
-    try:
-        with folder_lock(args.out):
-            remove_stale_temporaries(args.out, [*EXPERIMENTS, "tag_sensitivity"])
-            _run(args, names, options, parser)
-    except ValueError as exc:  # the folder held by another run, or bad input found late
-        parser.error(str(exc))
-    except OSError as exc:  # a disk that fills up, a folder made read-only meanwhile
-        parser.error(cannot_write(args.out, exc))
+    with contextlib.ExitStack() as cluster:
+        try:
+            options = ReproduceOptions(
+                seed=args.seed,
+                runs=args.runs,
+                map_file=args.map_file,
+                homing_map_file=args.homing_map_file,
+                maps=args.maps,
+                sensitivity_seeds=args.sensitivity_seeds,
+                scheduler=args.scheduler,
+            )
+            if args.scheduler is not None:  # reached before anything is written
+                from priorlab.cluster import using_scheduler
+
+                cluster.enter_context(using_scheduler(args.scheduler, StderrProgress()))
+            check_outputs(args.out, folders)
+        except ValueError as exc:
+            parser.error(str(exc))
+        try:
+            with folder_lock(args.out):
+                remove_stale_temporaries(args.out, [*EXPERIMENTS, "tag_sensitivity"])
+                _run(args, names, options, parser)
+        except ValueError as exc:  # the folder held by another run, or bad input found late
+            parser.error(str(exc))
+        except OSError as exc:  # a disk that fills up, a folder made read-only meanwhile
+            parser.error(cannot_write(args.out, exc))
     return 0
 
 

@@ -21,6 +21,7 @@ from priorlab.checks import check_integer, check_path, is_integer
 __all__ = [
     "MAX_RUNS",
     "MAX_MAPS",
+    "MAX_MAPS_CLUSTER",
     "check_seed",
     "check_count",
     "ReproduceOptions",
@@ -37,6 +38,10 @@ __all__ = [
 MAX_RUNS = 1000
 #: The most random maps per size ``priorlab reproduce mapfamily --maps`` accepts.
 MAX_MAPS = 500
+#: The same with ``--scheduler`` (a Dask cluster): a task per map, so time is no longer the
+#: limit on a large cluster, but the command holds every run's row (30 per map and size) in
+#: memory: 10,000 maps per size are about 600,000 rows, some hundreds of MB.
+MAX_MAPS_CLUSTER = 10_000
 
 
 def check_seed(seed: Any, name: str = "seed") -> int:
@@ -99,6 +104,9 @@ class ReproduceOptions:
             means the study's default (30).
         sensitivity_seeds: Seeds per point of the tag sensitivity grid (``tag --sensitivity``
             only), 1 to :data:`MAX_RUNS`; ``None`` means the experiment's default (4).
+        scheduler: Where the runs go: ``None`` (this process's threads), ``"local"``,
+            ``"local:N"`` or a Dask scheduler's address (:mod:`priorlab.cluster`); with one,
+            ``maps`` may go up to :data:`MAX_MAPS_CLUSTER`.
 
     Raises:
         ValueError: If ``seed``, ``runs``, ``maps`` or ``sensitivity_seeds`` is not an integer
@@ -111,9 +119,15 @@ class ReproduceOptions:
     homing_map_file: Path | None = None
     maps: int | None = None
     sensitivity_seeds: int | None = None
+    scheduler: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))
+        if self.scheduler is not None:
+            from priorlab.cluster import parse_scheduler
+
+            parse_scheduler(self.scheduler)
+        maps_cap = MAX_MAPS if self.scheduler is None else MAX_MAPS_CLUSTER
         limits = (
             (
                 "runs",
@@ -122,9 +136,12 @@ class ReproduceOptions:
             ),
             (
                 "maps",
-                MAX_MAPS,
+                maps_cap,
                 "each map is set up and run by three agents; {cap} maps per size "
-                "take about ten minutes",
+                "take about ten minutes"
+                if self.scheduler is None
+                else "the command holds every run's row in memory; {cap} maps per size are "
+                "about 600,000 rows",
             ),
             (
                 "sensitivity_seeds",

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from priorlab.cluster import map_units
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
 from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
@@ -35,7 +36,6 @@ from priorlab.experiments.gridworld.loop import (
 from priorlab.learners.tabular import QLearner
 from priorlab.sampling import check_rng
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
-from priorlab.threads import map_in_threads
 
 from . import kernel as akernel
 from .learner_options import _learner_arrays
@@ -417,7 +417,7 @@ def _runs_of_world(
     """
     workers = config.workers or min(os.cpu_count() or 2, 8)
     jobs = [(cond, r) for cond in conditions for r in range(spec.runs)]
-    return map_in_threads(partial(_one_run, setup, config, spec, seeds), jobs, workers)
+    return map_units(partial(_one_run, setup, config, spec, seeds), jobs, workers)
 
 
 def run_conditions(

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from priorlab.cluster import active_client, map_units
 from priorlab.envs.gridworld import MAX_MAP_CELLS, GridWorld, homing_map_text
 from priorlab.experiments.common import quiet, world_seeds
 from priorlab.experiments.gridworld import kernel
@@ -28,7 +29,6 @@ from priorlab.experiments.gridworld.loop import Setup, optimal_values, run_fast,
 from priorlab.experiments.gridworld.sweep import AGENTS, AgentSpec, GridConfig, WorldSpec
 from priorlab.skills.base import Skill, check_distribution, check_skill_states
 from priorlab.skills.gridworld import GoalHoming, ObstacleAvoidance
-from priorlab.threads import map_in_threads
 
 
 def learn_homing_q(
@@ -263,8 +263,8 @@ def run_experiment(
                 run = runner(setup, agent, config, rng, spec.budget)
                 return results_frame(spec.key, agent.name, r, run, setup.optimal, spec.budget)
 
-            if fast and workers > 1:
-                frames.extend(map_in_threads(one, range(spec.runs), workers))
+            if fast and (workers > 1 or active_client() is not None):
+                frames.extend(map_units(one, range(spec.runs), workers, progress=progress))
             else:
                 frames.extend(one(r) for r in range(spec.runs))
     return pd.concat(frames, ignore_index=True), setups

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from priorlab.cluster import active_client, map_units
 from priorlab.envs.gridworld import random_map
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import check_seed, quiet
@@ -207,6 +208,8 @@ def run_family(
     family = FamilyConfig() if family is None else family
     config = gw.GridConfig() if config is None else config
     seed = check_seed(seed)
+    if active_client() is not None:
+        return _run_family_on_cluster(family, config, seed, progress)
     workers = config.workers or min(os.cpu_count() or 2, 8)
     rows: list[dict[str, Any]] = []
     maps: list[dict[str, Any]] = []
@@ -240,6 +243,49 @@ def run_family(
                 rows.extend(job.result() for job in jobs)
                 if (i + 1) % 5 == 0 or i + 1 == family.maps:
                     progress(f"{size}: {i + 1} of {family.maps} maps done")
+    return pd.DataFrame(rows), pd.DataFrame(maps)
+
+
+def one_map(
+    size: str, index: int, family: FamilyConfig, config: gw.GridConfig, seed: int
+) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """One map of the study, whole: drawn, prepared, every agent's every run (one task).
+
+    The unit a cluster runs (:func:`run_family` inside :func:`priorlab.cluster.using_scheduler`):
+    its rows are those :func:`run_family` computes in threads, in the same order.
+
+    Returns:
+        The map's row and its run rows (agents in order, then runs).
+    """
+    row, setups, run_seeds = prepare_map(size, index, family, config, seed)
+    rows = [
+        run_rows(size, index, agent, r, setups[agent], config, np.random.default_rng(run_seeds[r]))
+        for agent in AGENT_NAMES
+        for r in range(family.runs)
+    ]
+    return row, rows
+
+
+def _run_family_on_cluster(
+    family: FamilyConfig, config: gw.GridConfig, seed: int, progress: Any
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`run_family` with one task per map on the active Dask cluster."""
+    rows: list[dict[str, Any]] = []
+    maps: list[dict[str, Any]] = []
+    for size in family.sizes:
+        progress(
+            f"{size}: {family.maps} maps x {len(AGENT_NAMES)} agents x {family.runs} "
+            f"runs, up to {BUDGETS[size]:,} steps each, one task per map"
+        )
+        done = map_units(
+            lambda i, size=size: one_map(size, i, family, config, seed),
+            range(family.maps),
+            1,
+            progress=progress,
+        )
+        for row, map_rows in done:
+            maps.append(row)
+            rows.extend(map_rows)
     return pd.DataFrame(rows), pd.DataFrame(maps)
 
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from priorlab.experiments.common import MAX_MAPS, check_seed
+from priorlab.experiments.common import MAX_MAPS, MAX_MAPS_CLUSTER, check_seed
 
 __all__ = [
     "SIZES",
@@ -76,7 +76,7 @@ class FamilyConfig:
     n_boot: int = 2000
 
     def __post_init__(self) -> None:
-        for name, high in (("maps", MAX_MAPS), ("runs", 1000), ("n_boot", 100_000)):
+        for name, high in (("maps", MAX_MAPS_CLUSTER), ("runs", 1000), ("n_boot", 100_000)):
             value = check_seed(getattr(self, name), name)
             if not 1 <= value <= high:
                 raise ValueError(f"{name} must lie in 1..{high}; got {value}")

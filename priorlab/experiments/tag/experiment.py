@@ -20,6 +20,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
+from priorlab.cluster import map_units
 from priorlab.ecm.multiplexor import Multiplexor
 from priorlab.envs.tag import (
     BINS_PER_OBJECT,
@@ -44,7 +45,6 @@ from priorlab.experiments.tag.sweep import (
 from priorlab.learners.linear_q import LinearQ, active_bins
 from priorlab.sampling import categorical, check_rng
 from priorlab.stats import wilson_interval
-from priorlab.threads import map_in_threads
 
 __all__ = [
     "N_FEATURES",
@@ -387,7 +387,7 @@ def run_experiment(
     seqs = np.random.SeedSequence(seed).spawn(config.seeds)
     _warm_up()
     rows: list[dict] = []
-    for seed_rows in map_in_threads(
+    for seed_rows in map_units(
         lambda job: _run_seed(config, *job),
         enumerate(seqs),
         int(workers),
@@ -452,7 +452,7 @@ def run_method(
     increments = config.methods()[method]
     seqs = np.random.SeedSequence(seed).spawn(config.seeds)
     _warm_up()
-    rows = map_in_threads(
+    rows = map_units(
         lambda job: _method_row(config, method, increments, job[0], *job[1].spawn(2)),
         enumerate(seqs),
         int(workers),
