@@ -133,3 +133,31 @@ def test_without_a_cluster_map_units_is_the_threads():
     """No scheduler: the results of map_in_threads, in order."""
     assert cluster.active_client() is None
     assert cluster.map_units(lambda x: x * x, range(5), 2) == [0, 1, 4, 9, 16]
+
+
+def test_ctrl_c_cancels_the_tasks_and_leaves_no_temporary(tmp_path):
+    """SIGINT while the cluster runs tasks: exit 130, one line, no temporary, no worker left."""
+    import psutil
+
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "priorlab", "reproduce", "gridworld", "--runs", "6",
+               "--scheduler", "local:2", "--out", str(out)]  # fmt: skip
+    proc = subprocess.Popen(command, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    lines = []
+    for line in proc.stderr:
+        lines.append(line)
+        if "runs, up to" in line:  # the first world's tasks are on the cluster
+            break
+    children = psutil.Process(proc.pid).children(recursive=True)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    text = "".join(lines) + err
+    assert proc.returncode == 130, text
+    assert "Traceback" not in text, text
+    last = text.strip().splitlines()[-1]
+    assert last == "priorlab: interrupted by SIGINT; files already written are complete", text
+    for path in out.rglob("*"):
+        assert not path.name.endswith(".tmp"), path
+    _, alive = psutil.wait_procs(children, timeout=30)
+    assert not alive, f"worker processes left running: {alive}"
