@@ -123,7 +123,7 @@ def using_scheduler(text: str, progress: Callable[[str], None] | None = None) ->
                 n_workers=n,
                 threads_per_worker=1,
                 processes=True,
-                dashboard_address=None,
+                dashboard_address=":0",  # a free port: no clash with another cluster
             )
             client = distributed.Client(cluster, timeout=CONNECT_TIMEOUT * 6)
         else:
