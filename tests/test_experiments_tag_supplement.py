@@ -21,6 +21,7 @@ REPRODUCE = sys.modules[report_section.__module__]
 
 @pytest.fixture(scope="module")
 def shipped():
+    """The supplement shipped in ``priorlab.data``."""
     content = sup.read_supplement()
     assert content is not None, "data/tag-supplement.json is missing"
     return content
