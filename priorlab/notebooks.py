@@ -165,7 +165,7 @@ def shown_prose(nb: Any) -> list[tuple[int, str, list[Any]]]:
 
 
 #: A number as prose writes it: ``1,433``, ``0.505``, ``-13``, ``43x``, ``95%``.
-_NUMBER = re.compile(r"(?<![\w.$])[-−]?\d[\d,]*(?:\.\d+)?")
+_NUMBER = re.compile(r"(?<![\w.$])[-−]?(?:\d{1,3}(?:,\d{3})+|\d+)(?:\.\d+)?")
 #: What is not a run's number: math, code, links' targets, section and figure references,
 #: grid sizes, notebook numbers, list and heading numbers.
 _NOT_A_RESULT = re.compile(

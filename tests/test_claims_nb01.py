@@ -1,7 +1,9 @@
 """Notebook 01's claims about its numbers, checked with the same library calls and configs.
 
-The notebook prints these numbers and its text states them; it asserts nothing itself, so that
-a student who changes a seed or a parameter meets no AssertionError.
+The notebook prints these numbers, and its computed prose (:mod:`priorlab.narration.nb01`) states
+them for the run it made; at the stored settings (seed 0, the defaults) they are the ones below.
+It asserts nothing itself, so that a student who changes a seed or a parameter meets no
+AssertionError (tests/test_prose_nb01.py runs it with other settings).
 """
 
 import numpy as np
@@ -92,7 +94,7 @@ def curves():
 
 
 def test_both_controllers_close_the_gap(curves):
-    """'from 31.3 to at most 0.53; worst run a factor of about 60 off-policy, 130 on-policy'."""
+    """Seed 0's "What we see": from 31.3 to at most 0.53; worst runs shrink 59x and 129x."""
     config = QLearningConfig()
     start = curves[curves.step == 0]["max_abs_error"]
     assert start.round(1).unique().tolist() == [31.3]
@@ -106,7 +108,7 @@ def test_both_controllers_close_the_gap(curves):
 
 
 def test_greedy_policy_is_optimal_early_and_at_the_end(curves):
-    """'pi* within the first 600 steps in every run'; optimal at the end in all 8 runs."""
+    """Seed 0's "What we see": pi* after at most 600 steps in every run; optimal at the end in 8."""
     first = curves[curves.greedy_is_optimal].groupby(["controller", "run"])["step"].min()
     assert len(first) == 8 and first.max() <= 600
     last = curves[curves.step == QLearningConfig().steps]

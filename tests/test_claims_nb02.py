@@ -1,7 +1,9 @@
 """Notebook 02's claims about its numbers, checked with the same library calls and configs.
 
-The notebook prints these numbers and its text states them; it asserts nothing itself, so that
-a student who changes a seed or a parameter meets no AssertionError.
+The notebook prints these numbers, and its computed prose (:mod:`priorlab.narration.nb02`) states
+them for the run it made; at the stored settings (seed 0, S&B's set-up) they are the ones below.
+It asserts nothing itself, so that a student who changes a seed or a parameter meets no
+AssertionError (tests/test_prose_nb02.py runs it with other settings).
 """
 
 import numpy as np

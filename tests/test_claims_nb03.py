@@ -246,3 +246,16 @@ def test_widget_reruns_on_run(monkeypatch, capsys):
     assert tag.EXPLORATION_BASE_SEED not in (tag.TUNING_BASE_SEED, tag.EVALUATION_BASE_SEED)
     out = capsys.readouterr().out
     assert out.count("learned once in") == 1 and out.count("learned, evaluated and drawn in") == 1
+
+
+def test_compare_curriculum_takes_the_notebooks_game_and_learners():
+    """The notebook's settings cell reaches its runs: another game and alpha, as run_experiment."""
+    game, learning = TagConfig(defender_speed=0.7), tag.LearningConfig(alpha=0.1)
+    config = TagExperimentConfig(game=game, learning=learning, seeds=2, eval_games=100)
+    expected = tag.run_experiment(config, seed=tag.EVALUATION_BASE_SEED + 7)
+    rows = tag.compare_curriculum(
+        paper_curriculum(), seeds=2, eval_games=100, seed=107, game=game, learning=learning
+    )
+    pd.testing.assert_frame_equal(_sorted(rows), _sorted(expected))
+    with pytest.raises(ValueError, match="TagConfig"):
+        tag.compare_curriculum(paper_curriculum(), seeds=1, game="fast")

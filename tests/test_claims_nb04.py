@@ -313,3 +313,17 @@ def test_question_5_discussion():
     assert round(one_hot["TRA"] / mine, 1) == 2.4
     assert oa_mean < softer < mine and round(softer, -2) == 2_500
     assert oa_mean < lower < mine
+
+
+def test_variants_table_takes_the_notebooks_config(experiment):
+    """Sec. 6: the table runs with the notebook's config (issue 23: it ignored it)."""
+    _, setups, _ = experiment
+    variants = {"no skill (TRA)": dict(use_oa=False, use_gh=False)}
+    config = gw.GridConfig(epsilon=0.3)
+    default = gw.variants_table(setups["10x10"], variants, runs=10, budget=100_000)
+    ours = gw.variants_table(setups["10x10"], variants, runs=10, budget=100_000, config=config)
+    direct = gw.run_variant(setups["10x10"], (1.0, 1.0, 1.0), 1.0, False, False, config=config)
+    assert default.loc["no skill (TRA)", "censored mean"] == 15_825  # GridConfig()
+    assert ours.loc["no skill (TRA)", "censored mean"] != 15_825
+    conv = gw.convergence_table(direct)
+    assert ours.loc["no skill (TRA)", "converged"] == conv["converged"].sum()

@@ -521,3 +521,19 @@ def test_cliff_walking_learner_settings_are_the_ones_the_text_states():
     }
     assert defaults["alpha"] == 0.5 and defaults["gamma"] == 0.95
     assert defaults["epsilon"] == 0.0 and defaults["max_episode_steps"] == 200
+
+
+def test_cliff_walking_runs_from_another_base_seed():
+    """seed 0 gives the default rows; seed 7 starts at run 7; a run is the same in any company."""
+    plain = ab.cliff_walking_comparison(_edge_path, episodes=4, seeds=2)
+    pd.testing.assert_frame_equal(ab.cliff_walking_comparison(_edge_path, 4, 2, seed=0), plain)
+    other = ab.cliff_walking_comparison(_edge_path, 4, 2, seed=7)
+    assert sorted(set(other["seed"])) == [7, 8]
+    one = ab.cliff_walking_comparison(_edge_path, 4, 1, agents=("fixed 1:1",), seed=1)
+    pd.testing.assert_frame_equal(
+        one.reset_index(drop=True),
+        plain[(plain["agent"] == "fixed 1:1") & (plain["seed"] == 1)].reset_index(drop=True),
+    )
+    for bad in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="seed"):
+            ab.cliff_walking_comparison(_edge_path, 4, 1, seed=bad)

@@ -72,6 +72,7 @@ def _namespace(checker=check) -> dict:
         "ACTIONS": ACTIONS,
         "replace": replace,
         "config": CONFIG,
+        "seed": 0,
         "worlds": WORLDS,
         "world10": GridWorld.from_text(WORLDS[0].map_text),
         "A": check.state_a(),
@@ -482,7 +483,9 @@ def test_each_prediction_is_revealed_by_its_experiment_cell():
     cells = nbformat.read(NOTEBOOK, as_version=4).cells
     ids = [c.get("id") for c in cells]
     for k, grade_id in ((2, "grade02a"), (6, "grade06a"), (7, "grade07a")):
-        reveals = [i for i, c in enumerate(cells) if f'check.reveal("q{k}", config)' in c.source]
+        reveals = [
+            i for i, c in enumerate(cells) if f'check.reveal("q{k}", config, seed)' in c.source
+        ]
         assert len(reveals) == 1 and reveals[0] > ids.index(grade_id), k
         assert "_cached(" in cells[reveals[0]].source  # the experiment itself
 
@@ -515,6 +518,22 @@ def test_a_changed_config_changes_no_verdict(config, answers, capsys):
     for k in PREDICTIONS:  # the stated config: no note
         assert grade(k, answers[k], CONFIG) is True
         assert "not the stated" not in capsys.readouterr().out
+
+
+def test_a_changed_seed_is_named_and_changes_no_verdict(answers, capsys):
+    """A student's seed changes no prediction's verdict, and the verdict says whose numbers."""
+    for k in PREDICTIONS:
+        BOOK.recorded.clear()
+        BOOK.ran.clear()
+        getattr(check, f"q{k}")(answers[k], CONFIG, 7)
+        assert check.reveal(f"q{k}", CONFIG, 7) is True
+        out = capsys.readouterr().out
+        assert out.count("`seed` is not the stated base seed 0") == 1
+        assert "GridConfig() and base seed 0" in out and "not your run's" in out
+    for k in PREDICTIONS:  # the stated seed: no note
+        getattr(check, f"q{k}")(answers[k], CONFIG, 0)
+        check.reveal(f"q{k}", CONFIG, 0)
+    assert "is not the stated" not in capsys.readouterr().out
 
 
 def test_no_by_hand_question_takes_the_config():

@@ -43,7 +43,7 @@ ANSWERS = {
 }
 #: The notebook's cells that define the names the solutions use: the import cell, the givens of
 #: questions 2, 3 and 4, and the CliffWalking actions and safe path.
-GIVENS_CELLS = ("c2ba3ace", "604f6a31", "q3givens", "q4givens", "497357ab")
+GIVENS_CELLS = ("c2ba3ace", "settings6", "worlds06", "604f6a31", "q3givens", "q4givens", "497357ab")
 
 
 def _edge(obs):
@@ -587,3 +587,29 @@ def test_the_givens_cells_print_the_students_own_numbers(setups):
     assert namespace["givens"] == nb06.variant(SEEDS[0]).q2_givens()
     assert namespace["givens"] != nb06.q2_givens()
     assert isinstance(pd.DataFrame(namespace["givens"]["p"]), pd.DataFrame)
+
+
+def test_another_seed_gets_a_note_and_the_stated_settings_verdict(capsys):
+    """With the notebook's seed changed, q1, q4 and q6 note it and print the stated setting's."""
+    for call in (
+        lambda: _raw(1)("AVOID", CONFIG, ab.paper_worlds(), 7),
+        lambda: nb06.q4(44, 0.6702, CONFIG, ab.paper_worlds(), 7),
+        lambda: _raw(6)("safe", 4, 7),
+    ):
+        assert call() is True
+        lines = capsys.readouterr().out.splitlines()
+        assert lines[0].startswith("Note: your seed") and "not your run's" in lines[0], lines
+        assert lines[1].startswith("Correct!") and "stated setting" in lines[1], lines
+    for seed in (0, np.int64(0)):
+        assert _raw(1)("AVOID", CONFIG, ab.paper_worlds(), seed) is True
+        assert capsys.readouterr().out.startswith("Correct! In the stated setting")
+
+
+def test_q4_setup_is_the_stated_settings_world(setups):
+    """q4_setup is the notebook's own setup with the stated settings; a wrong world is refused."""
+    for key, setup in setups.items():
+        ours = nb06.q4_setup(key)
+        assert ours.optimal == setup.optimal
+        np.testing.assert_array_equal(ours.tables["GH"], setup.tables["GH"])
+    with pytest.raises(ValueError, match="world"):
+        nb06.q4_setup("5x5")

@@ -196,12 +196,20 @@ def _describe(value: Any) -> str:
     return "None (replace the None in the answer cell)" if value is None else describe(value)
 
 
-def _note(config: Any) -> None:
-    """One line when the notebook's ``config`` is not the stated one (the verdict is not on it)."""
+def _note(config: Any, seed: Any = None) -> None:
+    """One line when the notebook's ``config`` or ``seed`` is not the stated one.
+
+    The verdict, and every number it prints, are of the stated setting, not of the student's run.
+    """
+    changed = []
     if config is not None and config != gw.GridConfig():
+        changed.append("`config` is not the stated GridConfig()")
+    if seed is not None and seed != FAMILY_SEED:
+        changed.append(f"`seed` is not the stated base seed {FAMILY_SEED}")
+    if changed:
         say(
-            "(Your `config` is not the stated GridConfig(); this question is about the stated "
-            "setting, and so is its verdict.)"
+            f"(Your {' and your '.join(changed)}; this question is about the stated setting, and "
+            "so is its verdict: its numbers are the stated setting's, not your run's.)"
         )
 
 
@@ -249,7 +257,7 @@ def _family_medians() -> dict[str, float]:
 
 
 @graded(prediction=_is_skill)
-def q2(answer: Any, config: Any = None, variant: int | None = None) -> bool:
+def q2(answer: Any, config: Any = None, seed: Any = None, variant: int | None = None) -> bool:
     """Question 2 (predict, then run): the single skill with the lower censored mean on 10x10.
 
     The truth is the library's run of OA and GH alone in the stated setting (notebook 04's 30
@@ -258,6 +266,7 @@ def q2(answer: Any, config: Any = None, variant: int | None = None) -> bool:
     Args:
         answer: ``"OA"`` or ``"GH"``.
         config: The notebook's ``config`` (only to say when it is not the stated one).
+        seed: The notebook's ``seed`` (likewise).
         variant: The question's variant (the same question for everyone).
 
     Returns:
@@ -266,7 +275,7 @@ def q2(answer: Any, config: Any = None, variant: int | None = None) -> bool:
     text = choice(answer, ("OA", "GH"))
     if text is None:
         return not_yet(f'predict "OA" or "GH", not {_describe(answer)}.')
-    _note(config)
+    _note(config, seed)
     means = _single_skill_means()
     best = [k for k in ("OA", "GH") if means[k] == min(means.values())]
     if text in best:
@@ -283,7 +292,7 @@ def q2(answer: Any, config: Any = None, variant: int | None = None) -> bool:
 
 
 @graded(prediction=_is_count)
-def q6(answer: Any, config: Any = None, variant: int | None = None) -> bool:
+def q6(answer: Any, config: Any = None, seed: Any = None, variant: int | None = None) -> bool:
     """Question 6 (predict, then run): TRA runs that converge on 10x10 under the sampling rule.
 
     The truth is the library's rule comparison in the stated setting (budget
@@ -292,6 +301,7 @@ def q6(answer: Any, config: Any = None, variant: int | None = None) -> bool:
     Args:
         answer: A whole number of runs.
         config: The notebook's ``config`` (only to say when it is not the stated one).
+        seed: The notebook's ``seed`` (likewise).
         variant: The question's variant (the same question for everyone).
 
     Returns:
@@ -302,7 +312,7 @@ def q6(answer: Any, config: Any = None, variant: int | None = None) -> bool:
         return not_yet(f"predict a whole number of runs, not {_describe(answer)}.")
     if not 0 <= value <= runs:
         return not_yet(f"a number of runs lies between 0 and {runs}.")
-    _note(config)
+    _note(config, seed)
     truth, runs = _tra_sample_converged()
     if abs(value - truth) <= COUNT_TOLERANCE:
         say(f"Correct! In {STATED}, {truth} of the {runs} TRA runs converge under sampling.")
@@ -315,7 +325,7 @@ def q6(answer: Any, config: Any = None, variant: int | None = None) -> bool:
 
 
 @graded(prediction=_is_size)
-def q7(answer: Any, config: Any = None, variant: int | None = None) -> bool:
+def q7(answer: Any, config: Any = None, seed: Any = None, variant: int | None = None) -> bool:
     """Question 7 (predict, then run): the family's 25x25 median ratio against its 10x10 one.
 
     The truth is ``"larger"`` if the median ratio over the 25x25 maps of the stated family
@@ -325,6 +335,7 @@ def q7(answer: Any, config: Any = None, variant: int | None = None) -> bool:
     Args:
         answer: ``"larger"`` or ``"smaller"`` (case and surrounding spaces ignored).
         config: The notebook's ``config`` (only to say when it is not the stated one).
+        seed: The notebook's ``seed`` (likewise).
         variant: The question's variant (the same question for everyone).
 
     Returns:
@@ -333,7 +344,7 @@ def q7(answer: Any, config: Any = None, variant: int | None = None) -> bool:
     text = choice(answer, _SIZES)
     if text is None:
         return not_yet(f'predict "larger" or "smaller", not {_describe(answer)}.')
-    _note(config)
+    _note(config, seed)
     medians = _family_medians()
     small, large = medians["10x10"], medians["25x25"]
     truth = "larger" if large > small else "smaller"

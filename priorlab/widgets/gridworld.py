@@ -15,6 +15,7 @@ from typing import Any
 import pandas as pd
 
 from priorlab.experiments.gridworld import (
+    GridConfig,
     Setup,
     figure_variant_curves,
     run_variant,
@@ -24,7 +25,13 @@ from priorlab.experiments.gridworld import (
 __all__ = ["skill_mixing_widget"]
 
 
-def skill_mixing_widget(setup: Setup, runs: int = 10, budget: int = 100_000, seed: int = 0) -> Any:
+def skill_mixing_widget(
+    setup: Setup,
+    runs: int = 10,
+    budget: int = 100_000,
+    seed: int = 0,
+    config: GridConfig | None = None,
+) -> Any:
     """Sliders for the three ECM weights and the GH temperature, a toggle per skill.
 
     Every change reruns the SBA variant (:func:`run_variant`), called ``SBA*``, and redraws its
@@ -36,6 +43,7 @@ def skill_mixing_widget(setup: Setup, runs: int = 10, budget: int = 100_000, see
         runs: Runs of each agent per move.
         budget: Learning steps per run.
         seed: Base seed of the runs (the same for every agent and every move).
+        config: The notebook's grid-world settings, for every run (default ``GridConfig()``).
 
     Returns:
         The ipywidgets box to display.
@@ -46,10 +54,10 @@ def skill_mixing_widget(setup: Setup, runs: int = 10, budget: int = 100_000, see
 
     base = pd.concat(
         [
-            run_variant(setup, (1.0, 1.0, 1.0), 1.0, False, False, runs, budget, seed).assign(
-                agent="TRA"
-            ),
-            run_variant(setup, (1.0, 1.0, 1.0), 1.0, True, True, runs, budget, seed).assign(
+            run_variant(
+                setup, (1.0, 1.0, 1.0), 1.0, False, False, runs, budget, seed, config
+            ).assign(agent="TRA"),
+            run_variant(setup, (1.0, 1.0, 1.0), 1.0, True, True, runs, budget, seed, config).assign(
                 agent="SBA"
             ),
         ],
@@ -74,7 +82,7 @@ def skill_mixing_widget(setup: Setup, runs: int = 10, budget: int = 100_000, see
     def show(w0, w_oa, w_gh, temperature, use_oa, use_gh):
         try:
             variant = run_variant(
-                setup, (w0, w_oa, w_gh), temperature, use_oa, use_gh, runs, budget, seed
+                setup, (w0, w_oa, w_gh), temperature, use_oa, use_gh, runs, budget, seed, config
             )
         except ValueError as exc:
             print(f"cannot run this mixture: {exc}")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pandas as pd
 
 from priorlab.experiments.mdp import QLearningConfig, figure_convergence, run_controllers
@@ -10,7 +12,12 @@ __all__ = ["show_q_learning"]
 
 
 def show_q_learning(
-    gamma: float, alpha: float, alpha_decay: float, steps: int = 5_000, seed: int = 0
+    gamma: float,
+    alpha: float,
+    alpha_decay: float,
+    steps: int = 5_000,
+    seed: int = 0,
+    config: QLearningConfig | None = None,
 ) -> pd.DataFrame:
     """Re-learn one run per controller and draw it: the body of notebook 01's widget.
 
@@ -20,6 +27,8 @@ def show_q_learning(
         alpha_decay: Step-size decay exponent (0 = the paper's constant step).
         steps: Learning steps per run.
         seed: Seed of the run.
+        config: The notebook's settings, whose other fields (epsilon, episode length, q0)
+            the run keeps; the sliders set the four above (default ``QLearningConfig()``).
 
     Returns:
         The curves (also drawn with :func:`~priorlab.experiments.mdp.figure_convergence` and
@@ -27,8 +36,13 @@ def show_q_learning(
     """
     import matplotlib.pyplot as plt
 
-    config = QLearningConfig(
-        gamma=gamma, alpha=alpha, alpha_decay=alpha_decay, steps=steps, every=100
+    config = replace(
+        config or QLearningConfig(),
+        gamma=gamma,
+        alpha=alpha,
+        alpha_decay=alpha_decay,
+        steps=steps,
+        every=100,
     )
     curves = run_controllers(config, runs=1, seed=seed)
     final = curves[curves["step"] == steps].set_index("controller")["max_abs_error"]

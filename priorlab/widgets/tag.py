@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 
+from priorlab.envs.tag import TagConfig
 from priorlab.experiments import tag
 from priorlab.paper import paper_facts
 
@@ -22,7 +23,13 @@ __all__ = ["WIDGET_PERIODS", "curriculum_widget"]
 WIDGET_PERIODS = (1, 2, 5, 10, 25, 50, 100, 250, 1000)
 
 
-def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = None):
+def curriculum_widget(
+    seeds: int = 4,
+    eval_games: int = 300,
+    seed: int | None = None,
+    game: TagConfig | None = None,
+    learning: tag.LearningConfig | None = None,
+):
     """The curriculum explorer: games per increment and the multiplexor period, then "Run".
 
     Two sliders set the games of one Runner alone and of one Runner vs the Defender; the target
@@ -43,6 +50,9 @@ def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = 
         seed: Base seed of the runs (default: the reported seeds'). Notebook 03 passes
             :data:`~priorlab.experiments.tag.EXPLORATION_BASE_SEED`, so that trying curricula
             out is not done on the reported seeds.
+        game: The notebook's game (default ``TagConfig()``), passed to every run.
+        learning: The notebook's learning settings (default ``LearningConfig()``); the
+            period slider starts at its period and overrides it.
 
     Returns:
         The ipywidgets box to display.
@@ -69,9 +79,10 @@ def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = 
         continuous_update=False,
         style=style,
     )
+    start_period = (learning or tag.LearningConfig()).period
     period = widgets.SelectionSlider(
-        options=WIDGET_PERIODS,
-        value=tag.LearningConfig().period,
+        options=sorted({*WIDGET_PERIODS, start_period}),
+        value=start_period,
         description="period (steps)",
         continuous_update=False,
         style=style,
@@ -96,7 +107,9 @@ def curriculum_widget(seeds: int = 4, eval_games: int = 300, seed: int | None = 
                 return
             start = time.perf_counter()
             curriculum = tag.custom_curriculum(solo.value, vs_defender.value, games)
-            rows = tag.compare_curriculum(curriculum, period.value, seeds, eval_games, base)
+            rows = tag.compare_curriculum(
+                curriculum, period.value, seeds, eval_games, base, game=game, learning=learning
+            )
             title = (
                 f"alone {solo.value:,} / 1 vs D {vs_defender.value:,} / 2 vs D {games:,} games, "
                 f"period {period.value}: first {seeds} {which}, {eval_games} games each"

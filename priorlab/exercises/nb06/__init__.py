@@ -19,13 +19,15 @@ numbers, :mod:`priorlab.exercises.variants`; the others are the same for everyon
 
 **Predictions** (questions 1 and 6, :mod:`priorlab.exercises.predictions`): the check cell, run
 before the experiment, records the prediction and says nothing of right or wrong; the
-experiment's cell ends with ``check.reveal("q1", config, worlds)`` (``check.reveal("q6",
-cliff_seeds)``), which prints the verdict on the prediction as recorded.
+experiment's cell ends with ``check.reveal("q1", config, worlds, seed)`` (``check.reveal("q6",
+cliff_seeds, seed)``), which prints the verdict on the prediction as recorded.
 
 **The stated setting** (issue 23): questions 1, 4 and 6 are about the setting the notebook
-states (``gw.GridConfig()``, ``ab.paper_worlds()``, 4 CliffWalking runs per agent), and are
-checked there whatever the notebook's ``config``, ``worlds`` or ``cliff_seeds`` have become; a
-check cell that passes changed ones prints a note saying so.
+states (``gw.GridConfig()``, ``ab.paper_worlds()``, seed 0, 4 CliffWalking runs per agent), and
+are checked there whatever the notebook's ``config``, ``worlds``, ``seed`` or ``cliff_seeds``
+have become; a check cell that passes changed ones prints a note saying so, and the numbers a
+check prints name the setting they are of. Question 4 is asked on :func:`q4_setup`, the stated
+setting's world.
 
 The checkers live in four files: ``bad_advice.py`` (question 1), ``adaptive_step.py``
 (questions 2 and 3), ``shaping.py`` (question 4) and ``cliff_walking.py`` (questions 5 and 6,
@@ -45,7 +47,7 @@ from priorlab.exercises import questions
 from priorlab.exercises.nb06.adaptive_step import TOLERANCE, q2, q2_givens, q3, q3_givens
 from priorlab.exercises.nb06.bad_advice import BAD_SKILLS, q1
 from priorlab.exercises.nb06.cliff_walking import CLIFF_SEEDS, CLIFF_SKILLS, edge_path_note, q5, q6
-from priorlab.exercises.nb06.shaping import q4, q4_givens
+from priorlab.exercises.nb06.shaping import q4, q4_givens, q4_setup
 from priorlab.exercises.variants import bind
 
 __all__ = [
@@ -59,6 +61,7 @@ __all__ = [
     "q3_givens",
     "q3",
     "q4_givens",
+    "q4_setup",
     "q4",
     "CLIFF_SEEDS",
     "CLIFF_SKILLS",
@@ -75,6 +78,6 @@ def reveal(name: str, *context: Any, variant: int | None = None) -> bool:
     """The experiment of prediction ``name`` has run: its verdict on the recorded prediction.
 
     See :func:`priorlab.exercises.questions.reveal`; the notebook's experiment cells call
-    ``check.reveal("q1", config, worlds)`` and ``check.reveal("q6", cliff_seeds)``.
+    ``check.reveal("q1", config, worlds, seed)`` and ``check.reveal("q6", cliff_seeds, seed)``.
     """
     return questions.reveal(sys.modules[__name__], name, *context, variant=variant)

@@ -12,6 +12,7 @@ when the notebook's ``config`` or ``worlds`` differ from it (questions 1 and 4).
 
 from __future__ import annotations
 
+import numbers
 from typing import Any
 
 import numpy as np
@@ -21,14 +22,16 @@ from priorlab.exercises.questions import graded
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 
-__all__ = ["BAD_SKILLS", "note_setting", "q1"]
+__all__ = ["BAD_SKILLS", "STATED", "note_setting", "q1"]
 
 #: The bad-advice conditions of question 1.
 BAD_SKILLS = ("WALL", "AVOID", "GH-WRONG")
+#: The notebook's stated setting, in the words its checks print.
+STATED = "gw.GridConfig(), ab.paper_worlds(), seed 0"
 
 
-def _stated(config: Any, worlds: Any) -> list[str]:
-    """Which of the notebook's ``config`` and ``worlds`` differ from the stated setting."""
+def _stated(config: Any, worlds: Any, seed: Any = None) -> list[str]:
+    """Which of the notebook's ``config``, ``worlds`` and ``seed`` differ from the stated ones."""
     differs = []
     if config is not None and not (isinstance(config, gw.GridConfig) and config == gw.GridConfig()):
         differs.append("config")
@@ -39,11 +42,15 @@ def _stated(config: Any, worlds: Any) -> list[str]:
             differs.append("worlds")
         elif specs != stated:
             differs.append("worlds")
+    if seed is not None and (
+        isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or int(seed) != 0
+    ):
+        differs.append("seed")
     return differs
 
 
-def note_setting(config: Any, worlds: Any, question: int) -> bool:
-    """Print one note if ``config`` or ``worlds`` differ from the notebook's stated setting.
+def note_setting(config: Any, worlds: Any, question: int, seed: Any = None) -> bool:
+    """Print one note if ``config``, ``worlds`` or ``seed`` differ from the stated setting.
 
     A question about the stated setting is checked on it whatever the student changed (the
     grader, which passes neither, checks it there too); the note says so. Never raises.
@@ -52,20 +59,21 @@ def note_setting(config: Any, worlds: Any, question: int) -> bool:
         config: The notebook's ``config`` (anything; ``None``: not passed).
         worlds: The notebook's ``worlds`` (anything; ``None``: not passed).
         question: The question's number, for the note.
+        seed: The notebook's ``seed`` (anything; ``None``: not passed; the stated one is 0).
 
     Returns:
         Whether a note was printed.
     """
     try:
-        differs = _stated(config, worlds)
+        differs = _stated(config, worlds, seed)
     except Exception:  # noqa: BLE001 -- a note never raises, whatever it is handed
-        differs = ["config or worlds"]
+        differs = ["config, worlds or seed"]
     if differs:
         say(
             f"Note: your {' and '.join(differs)} {'differs' if len(differs) == 1 else 'differ'} "
             "from the notebook's stated setting "
-            f"(gw.GridConfig(), ab.paper_worlds()); question {question} is about that setting, "
-            "so it is checked there."
+            f"({STATED}); question {question} is about that setting, so it is checked there, "
+            "and the numbers this check prints are that setting's, not your run's."
         )
     return bool(differs)
 
@@ -94,7 +102,13 @@ def _is_bad_skill(answer: Any) -> bool:
 
 @graded(prediction=_is_bad_skill)
 @never_raises()
-def q1(answer: Any, config: Any = None, worlds: Any = None, variant: int | None = None) -> bool:
+def q1(
+    answer: Any,
+    config: Any = None,
+    worlds: Any = None,
+    seed: Any = None,
+    variant: int | None = None,
+) -> bool:
     """Question 1 (predict, then run): the bad skill that costs the fixed 1:1 mixture the most.
 
     Graded against the library's run of the three bad-advice conditions on 25x25 in the stated
@@ -105,6 +119,7 @@ def q1(answer: Any, config: Any = None, worlds: Any = None, variant: int | None 
         config: The notebook's ``GridConfig`` (only for :func:`note_setting`: the question is
             about the stated one).
         worlds: The notebook's worlds (likewise).
+        seed: The notebook's seed (likewise; the stated one is 0).
         variant: The question's variant (the prediction is the same for every variant; the
             keyword keeps a bound checker's record and reveal of it in step).
 
@@ -114,15 +129,15 @@ def q1(answer: Any, config: Any = None, worlds: Any = None, variant: int | None 
     text = choice(answer, BAD_SKILLS)
     if text is None:
         return not_yet(f"answer one of {BAD_SKILLS}, not {describe(answer)}.")
-    note_setting(config, worlds, 1)
+    note_setting(config, worlds, 1, seed)
     stats = _bad_advice_stats()
     worst = max(BAD_SKILLS, key=lambda k: (stats[k][0], -stats[k][1]))
     counts = ", ".join(f"{k} {stats[k][1]}" for k in BAD_SKILLS)
     runs = ab.paper_worlds()[1].runs
     return verdict(
         text == worst,
-        f"{worst}: censored mean >= {stats[worst][0]:,.0f} steps; converged runs of "
-        f"{runs}: {counts}.",
+        f"In the stated setting ({STATED}), {worst} costs the most on 25x25: censored mean "
+        f">= {stats[worst][0]:,.0f} steps; converged runs of {runs}: {counts}.",
         f"{text} is not the costliest on 25x25. Compare the converged runs and censored means "
         "of WALL, AVOID and GH-WRONG in the 25x25 rows of the table.",
     )

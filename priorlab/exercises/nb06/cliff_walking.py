@@ -178,7 +178,7 @@ def _is_cliff_skill(answer: Any) -> bool:
 
 @graded(prediction=_is_cliff_skill)
 @never_raises()
-def q6(answer: Any, seeds: Any = None, variant: int | None = None) -> bool:
+def q6(answer: Any, seeds: Any = None, seed: Any = None, variant: int | None = None) -> bool:
     """Question 6 (predict, then run): the skill that gives the fixed mixture the better start.
 
     Graded against the mean return of the first 10 learning episodes of the fixed 1:1 agent of
@@ -191,6 +191,8 @@ def q6(answer: Any, seeds: Any = None, variant: int | None = None) -> bool:
         seeds: The notebook's ``cliff_seeds`` (only for a note when it is not the stated
             :data:`CLIFF_SEEDS`: the question is about the stated setting); ``None``: not
             passed.
+        seed: The notebook's ``seed`` (only for a note when it is not the stated 0, the seed
+            the stated runs start from); ``None``: not passed.
         variant: The question's variant (the prediction is the same for every variant; the
             keyword keeps a bound checker's record and reveal of it in step).
 
@@ -206,13 +208,20 @@ def q6(answer: Any, seeds: Any = None, variant: int | None = None) -> bool:
             f"{CLIFF_SEEDS}; question 6 is about {CLIFF_SEEDS} runs per agent, so it is "
             "checked with those."
         )
+    if seed is not None and (isinstance(seed, bool) or whole_number(seed) != 0):
+        say(
+            f"Note: your seed ({describe(seed)}) is not the notebook's stated 0; question 6 is "
+            "about the runs from seed 0, so it is checked with those, and the numbers below are "
+            "theirs, not your run's."
+        )
     means = _early_returns(CLIFF_SEEDS)
     best = max(CLIFF_SKILLS, key=lambda k: means[k])
     shown = ", ".join(f"{k} {means[k]:.1f}" for k in CLIFF_SKILLS)
     return verdict(
         text == best,
-        f"Recomputed with the reference safe and edge paths (fixed 1:1, {CLIFF_SEEDS} seeds), "
-        f"mean return of the first 10 episodes: {shown}.",
+        f"Recomputed in the stated setting with the reference safe and edge paths (fixed 1:1, "
+        f"{CLIFF_SEEDS} seeds: 0 to {CLIFF_SEEDS - 1}), mean return of the first 10 episodes: "
+        f"{shown}.",
         "compare the fixed 1:1 rows of the two skills in the first 10 episodes. Think of what "
         "half the choices coming from a learner that knows nothing does on each path.",
     )

@@ -29,13 +29,13 @@ from priorlab.exercises.answers import (
     whole_number,
 )
 from priorlab.exercises.nb06.adaptive_step import TOLERANCE
-from priorlab.exercises.nb06.bad_advice import note_setting
+from priorlab.exercises.nb06.bad_advice import STATED, note_setting
 from priorlab.exercises.questions import graded
 from priorlab.exercises.variants import variant_rng
 from priorlab.experiments import ablations as ab
 from priorlab.experiments import gridworld as gw
 
-__all__ = ["q4_settings", "q4_givens", "q4"]
+__all__ = ["q4_settings", "q4_givens", "q4_setup", "q4"]
 
 #: The naive bonuses of question 4's variants: ``(world, skills) -> scales`` (the ranges where
 #: the shaped optimum is a detour without a near-tie on the way, the ablations' own 0.1 on 25x25
@@ -103,6 +103,28 @@ def q4_givens(variant: int | None = None) -> dict[str, Any]:
     }
 
 
+def q4_setup(world: str) -> Any:
+    """The setup of question 4's world in the stated setting (``gw.GridConfig()``, seed 0).
+
+    The notebook's own ``setups[world]`` where its settings are the stated ones; the question
+    is about the stated setting, so it is asked on this one whatever the notebook's seed.
+
+    Args:
+        world: ``"10x10"`` or ``"25x25"`` (``q4_givens()["world"]``).
+
+    Returns:
+        The :class:`~priorlab.experiments.gridworld.Setup` (a copy: changing it changes no
+        check).
+
+    Raises:
+        ValueError: If ``world`` is not one of the two.
+    """
+    if world not in _WORLDS:
+        raise ValueError(f"world must be one of {_WORLDS}, got {world!r}")
+    index = _WORLDS.index(world)
+    return ab.prepare_world_cached(ab.paper_worlds()[index], gw.GridConfig(), 0, index)[0]
+
+
 @lru_cache(maxsize=64)
 def _truth(world: str, skills: tuple[str, ...], scale: float) -> dict[str, Any]:
     """The shaped task's greedy path and value at S, and the numbers the hints name.
@@ -133,6 +155,7 @@ def q4(
     value: Any,
     config: Any = None,
     worlds: Any = None,
+    seed: Any = None,
     variant: int | None = None,
 ) -> bool:
     """Question 4: the naive-shaping task's greedy path length and value at S.
@@ -145,6 +168,7 @@ def q4(
             :func:`~priorlab.exercises.nb06.bad_advice.note_setting`: the question is about
             the stated one).
         worlds: The notebook's worlds (likewise).
+        seed: The notebook's seed (likewise; the stated one is 0).
         variant: The question's variant (:func:`q4_givens`).
 
     Returns:
@@ -158,15 +182,16 @@ def q4(
     v, why = finite_number(value)
     if v is None:
         return not_yet(f"give the value at S as a number: {why}.")
-    note_setting(config, worlds, 4)
+    note_setting(config, worlds, 4, seed)
     g = q4_givens(variant)
     truth = _truth(g["world"], g["skills"], g["scale"])
     length_ok = steps == truth["length"] and truth["reached"]
     value_ok = abs(v - truth["value"]) <= TOLERANCE
     if length_ok and value_ok:
         say(
-            f"Correct! {steps} steps, {steps - truth['optimal']} more than the task's shortest "
-            f"path ({truth['optimal']}): the shaped task's optimum is a detour. Its value at S, "
+            f"Correct! In the stated setting ({STATED}): {steps} steps, "
+            f"{steps - truth['optimal']} more than the task's shortest path"
+            f" ({truth['optimal']}): the shaped task's optimum is a detour. Its value at S, "
             f"{truth['value']:.3f}, is nearly all bonus: the +1 at G is worth "
             f"{truth['task_value']:.3f} from S on the shortest path."
         )

@@ -56,10 +56,13 @@ from .analysis import (
     convergence,
     convergence_stats,
     convergence_stats_seeded,
+    intervals_overlap,
+    saving_shares,
     speedup_table,
     summarise,
     sweep_stats,
     sweep_stats_seeded,
+    weight_sweep_facts,
     with_censored_medians,
 )
 from .cliff import cliff_walking_comparison
@@ -148,6 +151,9 @@ __all__ = [
     "TEMPERATURES",
     "RULES",
     "summarise",
+    "intervals_overlap",
+    "saving_shares",
+    "weight_sweep_facts",
     "reproduce",
     "report_section",
 ]

@@ -27,6 +27,9 @@ __all__ = [
     "speedup_table",
     "with_censored_medians",
     "summarise",
+    "intervals_overlap",
+    "saving_shares",
+    "weight_sweep_facts",
 ]
 
 #: The columns of :func:`convergence_stats` after ``world, condition``.
@@ -273,3 +276,75 @@ def summarise(results: pd.DataFrame) -> dict[str, Any]:
             }
         out[world] = entry
     return out
+
+
+def intervals_overlap(a: Any, b: Any) -> bool:
+    """Whether two rows' 95% intervals (``ci_low``, ``ci_high``) overlap.
+
+    Args:
+        a: A row of a statistics table (a Series or a mapping).
+        b: Another.
+
+    Returns:
+        ``True`` if they share a point; ``False`` if they do not, or if one has no interval.
+    """
+    return bool(a["ci_low"] <= b["ci_high"] and b["ci_low"] <= a["ci_high"])
+
+
+def saving_shares(
+    stats: pd.DataFrame, pair: str = "OA+GH", singles: tuple[str, ...] = ("OA", "GH")
+) -> dict[str, dict[str, float] | None]:
+    """Per world, each single skill's share of the learning steps the pair saves over TRA.
+
+    ``(censored_mean(TRA) - censored_mean(single)) / (censored_mean(TRA) - censored_mean(pair))``.
+
+    Args:
+        stats: Output of :func:`convergence_stats` (with ``TRA``, ``pair`` and ``singles``).
+        pair: The condition with both skills.
+        singles: The single-skill conditions.
+
+    Returns:
+        ``{world: {single: share}}``; ``None`` for a world where the pair saves nothing.
+    """
+    c = stats.set_index(["world", "condition"])["censored_mean"]
+    out: dict[str, dict[str, float] | None] = {}
+    for world in dict.fromkeys(stats["world"]):
+        saved = c[world, "TRA"] - c[world, pair]
+        out[world] = (
+            {k: float((c[world, "TRA"] - c[world, k]) / saved) for k in singles}
+            if saved > 0
+            else None
+        )
+    return out
+
+
+def weight_sweep_facts(sweep: pd.DataFrame) -> dict[str, Any]:
+    """What a weight sweep's heat map shows, as data (``w_0 = 1``, a full grid).
+
+    Args:
+        sweep: Output of :func:`~priorlab.experiments.ablations.weight_sweep`.
+
+    Returns:
+        ``best`` (the lowest censored mean) and ``ties`` (its ``(w_oa, w_gh)`` cells, in grid
+        order), ``equal`` (the censored mean at ``(1, 1)``), ``worst_raise`` (the step up of one
+        weight already above 0, to the next in the grid, that raises the censored mean most in
+        proportion: ``(from_cell, to_cell)``, or ``None`` if none raises it), ``gh_alone``
+        (the row ``w_oa = 0`` without its ``w_gh = 0`` cell, a Series by ``w_gh``) and
+        ``gh_not_helping`` (the ``w_oa`` whose cell without GH is not slower than every cell of
+        its row with GH).
+    """
+    m = sweep.set_index(["w_oa", "w_gh"])["censored_mean"]
+    oas, ghs = sorted(set(sweep["w_oa"])), sorted(set(sweep["w_gh"]))
+    steps_gh = [(b1, b2) for b1, b2 in zip(ghs, ghs[1:], strict=False) if b1 > 0]
+    steps_oa = [(a1, a2) for a1, a2 in zip(oas, oas[1:], strict=False) if a1 > 0]
+    raises = [((a, b1), (a, b2)) for a in oas for b1, b2 in steps_gh]
+    raises += [((a1, b), (a2, b)) for b in ghs for a1, a2 in steps_oa]
+    worse = [(m[hi] / m[lo], lo, hi) for lo, hi in raises if m[hi] > m[lo]]
+    return {
+        "best": float(m.min()),
+        "ties": [k for k, v in m.items() if v == m.min()],
+        "equal": float(m[1.0, 1.0]),
+        "worst_raise": max(worse)[1:] if worse else None,
+        "gh_alone": m[0.0].drop(0.0),
+        "gh_not_helping": [a for a in oas if not (m[a, 0.0] > m[a].drop(0.0)).all()],
+    }

@@ -15,6 +15,7 @@ import pandas as pd
 
 from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
 from priorlab.ecm.adaptive import AdaptiveMixture
+from priorlab.experiments.common import check_seed
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.base import FunctionSkill
 
@@ -32,6 +33,7 @@ def cliff_walking_comparison(
     epsilon: float = 0.0,
     max_episode_steps: int = 200,
     agents: tuple[str, ...] = CLIFF_AGENTS,
+    seed: int = 0,
 ) -> pd.DataFrame:
     """The ECM on Gymnasium's CliffWalking-v1 with a skill given as a plain function.
 
@@ -39,8 +41,8 @@ def cliff_walking_comparison(
     alone (``Mixture([1])``), the learner mixed 1:1 with the skill (``Mixture([1, 1])``, the
     paper's fixed weights; both are :class:`~priorlab.agent.ECMAgent`'s default, equal-weight
     ECM), and the same with :class:`~priorlab.ecm.adaptive.AdaptiveMixture`
-    (:class:`~priorlab.agent.AdaptiveECMAgent`). Seed ``k`` of every agent uses
-    ``default_rng(k)``; episodes are truncated at ``max_episode_steps``.
+    (:class:`~priorlab.agent.AdaptiveECMAgent`). Run ``k`` of every agent uses
+    ``default_rng(seed + k)``; episodes are truncated at ``max_episode_steps``.
 
     Args:
         skill_fn: Observation -> action (a deterministic controller), wrapped in
@@ -55,13 +57,16 @@ def cliff_walking_comparison(
         max_episode_steps: Truncation of an episode.
         agents: Which of :data:`~priorlab.experiments.ablations.CLIFF_AGENTS` to run (default
             all; an agent's runs do not depend on the others').
+        seed: Base seed (an integer >= 0): the runs use ``seed, ..., seed + seeds - 1``.
 
     Returns:
-        Columns ``agent, seed, episode, return, length``.
+        Columns ``agent, seed, episode, return, length`` (``seed``: the run's own).
 
     Raises:
-        ValueError: For ``episodes`` or ``seeds`` below 1, or an unknown agent.
+        ValueError: For ``episodes`` or ``seeds`` below 1, a ``seed`` that is not an integer
+            >= 0, or an unknown agent.
     """
+    seed = check_seed(seed)
     if int(episodes) < 1 or int(seeds) < 1:
         raise ValueError(f"episodes and seeds must be >= 1; got {episodes}, {seeds}")
     unknown = [a for a in agents if a not in CLIFF_AGENTS]
@@ -69,7 +74,7 @@ def cliff_walking_comparison(
         raise ValueError(f"agents must be some of {CLIFF_AGENTS}; got {agents!r}")
     frames = []
     for name in (a for a in CLIFF_AGENTS if a in agents):
-        for seed in range(int(seeds)):
+        for run_seed in range(seed, seed + int(seeds)):
             env = gymnasium.make("CliffWalking-v1", max_episode_steps=max_episode_steps)
             n_s, n_a = env.observation_space.n, env.action_space.n
             learner = QLearner(n_s, n_a, alpha=alpha, gamma=gamma, replay=True)
@@ -81,7 +86,7 @@ def cliff_walking_comparison(
             else:
                 ecm = AdaptiveMixture([1.0, 1.0], n_states=n_s)
                 agent = AdaptiveECMAgent(learner, ecm, skill, epsilon=epsilon)
-            frame = run_episodes(env, agent, int(episodes), np.random.default_rng(seed))
-            frames.append(frame.assign(agent=name, seed=seed))
+            frame = run_episodes(env, agent, int(episodes), np.random.default_rng(run_seed))
+            frames.append(frame.assign(agent=name, seed=run_seed))
     out = pd.concat(frames, ignore_index=True)
     return out[["agent", "seed", "episode", "return", "length"]]

@@ -77,6 +77,7 @@ def variants_table(
     runs: int = 10,
     budget: int = 100_000,
     seed: int = 0,
+    config: GridConfig | None = None,
 ) -> pd.DataFrame:
     """Run several SBA variants (:func:`run_variant`) and tabulate their convergence.
 
@@ -87,6 +88,8 @@ def variants_table(
         runs: Runs per variant.
         budget: Learning steps per run.
         seed: Base seed.
+        config: Shared settings of every variant's runs, as the notebook's experiment's
+            (default ``GridConfig()``); a variant's own ``config`` keyword overrides it.
 
     Returns:
         One row per variant: ``runs``, ``converged``, ``median (converged)``, ``mean
@@ -97,6 +100,7 @@ def variants_table(
     for name, kw in variants.items():
         kw = dict(kw)
         weights = kw.pop("weights", (1.0, 1.0, 1.0))
+        kw.setdefault("config", config)
         start = time.perf_counter()
         v = run_variant(setup, weights, runs=runs, budget=budget, seed=seed, **kw)
         seconds = time.perf_counter() - start

@@ -21,6 +21,7 @@ from .sweep import RATIO_AROUND, TOLERANCE
 __all__ = [
     "FEATURES",
     "per_map",
+    "map_tails",
     "meets_paper",
     "size_effect",
     "summarise",
@@ -68,6 +69,34 @@ def per_map(runs: pd.DataFrame, sba: str = "SBA", tolerance: bool = False) -> pd
         }
     ).reset_index()
     out["ratio"] = out["tra_mean"] / out["sba_mean"]
+    return out
+
+
+def map_tails(table: pd.DataFrame) -> dict[str, dict[str, Any]]:
+    """Per size, how the agents' censored means spread over the maps, and the tails.
+
+    Args:
+        table: Output of :func:`per_map`.
+
+    Returns:
+        Per size: ``sba`` and ``tra`` (``(min, max)`` of the map means), ``spread`` (``max /
+        min`` per agent), ``top`` (the map with the largest ratio), ``stuck`` (the maps on
+        which some TRA run did not converge, largest ratio first: a DataFrame by map) and
+        ``sba_censored`` (SBA runs that did not converge, over the maps).
+    """
+    out: dict[str, dict[str, Any]] = {}
+    for size, g in table.groupby("size", sort=False):
+        g = g.set_index("map")
+        ranges = {
+            k: (float(g[f"{k}_mean"].min()), float(g[f"{k}_mean"].max())) for k in ("sba", "tra")
+        }
+        out[size] = {
+            **ranges,
+            "spread": {k: hi / lo for k, (lo, hi) in ranges.items()},
+            "top": int(g["ratio"].idxmax()),
+            "stuck": g[g["tra_censored"] > 0].sort_values("ratio", ascending=False),
+            "sba_censored": int(g["sba_censored"].sum()),
+        }
     return out
 
 

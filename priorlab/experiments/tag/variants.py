@@ -11,6 +11,7 @@ draw nothing.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from functools import lru_cache
 
 import pandas as pd
@@ -38,13 +39,14 @@ __all__ = ["compare_curriculum", "sensitivity"]
 def _cached_method(
     increments: tuple[Increment, ...],
     method: str,
+    game: TagConfig,
     learning: LearningConfig,
     seeds: int,
     eval_games: int,
     seed: int,
 ) -> pd.DataFrame:
-    """:func:`run_method` on the default game, cached (callers must not modify the rows)."""
-    config = TagExperimentConfig(learning=learning, eval_games=eval_games, seeds=seeds)
+    """:func:`run_method` on ``game``, cached (callers must not modify the rows)."""
+    config = TagExperimentConfig(game=game, learning=learning, eval_games=eval_games, seeds=seeds)
     return run_method(increments, method, config, seed)
 
 
@@ -54,24 +56,30 @@ def compare_curriculum(
     seeds: int = 10,
     eval_games: int | None = None,
     seed: int = EVALUATION_BASE_SEED,
+    game: TagConfig | None = None,
+    learning: LearningConfig | None = None,
 ) -> pd.DataFrame:
     """``curriculum`` against tabula rasa with as many games: the notebook's experiment, rows.
 
     :func:`run_experiment` with :class:`TagExperimentConfig`'s defaults (our game and learners,
-    2,500 evaluation games, 10 seeds of :data:`EVALUATION_BASE_SEED`), except that
-    ``curriculum`` is the incremental method and ``Increment(2, True, games)`` is tabula rasa,
-    ``games`` being the curriculum's total. Each method's rows are cached (in this process, per
-    curriculum, period, seeds, evaluation games and base seed): asking again costs nothing, and
-    tabula rasa runs once for every curriculum of the same total (the period does not change it:
-    with no prior the multiplexor has the learner alone).
+    2,500 evaluation games, 10 seeds of :data:`EVALUATION_BASE_SEED`) or the ``game`` and
+    ``learning`` given, except that ``curriculum`` is the incremental method and
+    ``Increment(2, True, games)`` is tabula rasa, ``games`` being the curriculum's total. Each
+    method's rows are cached (in this process, per curriculum, game, learners, period, seeds,
+    evaluation games and base seed): asking again costs nothing, and tabula rasa runs once for
+    every curriculum of the same total (the period does not change it: with no prior the
+    multiplexor has the learner alone).
 
     Args:
         curriculum: The incremental method's increments (the last one two Runners).
-        period: Multiplexor period (default: :class:`LearningConfig`'s).
+        period: Multiplexor period (default: ``learning``'s).
         seeds: The first ``seeds`` of the reported seeds, 1 to
             :data:`~priorlab.experiments.common.MAX_RUNS`.
         eval_games: Evaluation games per method and seed (default: the paper's 2,500).
         seed: Base seed.
+        game: The game both methods learn and are evaluated in (default ``TagConfig()``).
+        learning: Both methods' learners (default ``LearningConfig()``; ``period``, if given,
+            replaces its period).
 
     Returns:
         The rows of :func:`run_experiment` (read them with :func:`summarise`,
@@ -83,7 +91,14 @@ def compare_curriculum(
     curriculum = tuple(curriculum)
     if not curriculum or not all(isinstance(i, Increment) for i in curriculum):
         raise ValueError("a curriculum is a non-empty sequence of Increment")
-    learning = LearningConfig() if period is None else LearningConfig(period=period)
+    game = TagConfig() if game is None else game
+    learning = LearningConfig() if learning is None else learning
+    if not isinstance(game, TagConfig) or not isinstance(learning, LearningConfig):
+        raise ValueError("game must be a TagConfig and learning a LearningConfig")
+    # tabula rasa has no prior, so the period does not change it: one cached run for all periods
+    baseline_learning = replace(learning, period=LearningConfig().period)
+    if period is not None:
+        learning = replace(learning, period=period)
     if eval_games is None:
         eval_games = paper_facts("tag")["evaluation_games"]
     key = (
@@ -92,8 +107,9 @@ def compare_curriculum(
         check_seed(seed),
     )
     total = sum(i.games for i in curriculum)
-    baseline = _cached_method((Increment(2, True, total),), "tabula_rasa", LearningConfig(), *key)
-    mine = _cached_method(curriculum, "incremental", learning, *key)
+    tabula_rasa = (Increment(2, True, total),)
+    baseline = _cached_method(tabula_rasa, "tabula_rasa", game, baseline_learning, *key)
+    mine = _cached_method(curriculum, "incremental", game, learning, *key)
     return pd.concat([baseline, mine], ignore_index=True)
 
 
