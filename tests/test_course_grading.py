@@ -365,7 +365,10 @@ def test_a_successful_run_is_quiet_and_writes_the_csv(tmp_path):
         and len(result.stderr.strip().splitlines()) == 1
     ), result.stderr
     assert "8 / 8 points" in result.stdout
-    assert csv.read_text().count("\n") == 6
+    import csv as csv_module
+
+    (row,) = csv_module.DictReader(csv.open())  # the gradebook: one row per student
+    assert [row[f"01:q{k}"] for k in (1, 2, 3, 4)] == ["2", "2", "2", "2"] and row["total"] == "8"
 
 
 @needs_bwrap
