@@ -48,3 +48,24 @@ def test_widget_builds_runs_and_reruns_on_a_move(small, monkeypatch, capsys):
     w0.value = 0.0
     w_oa.value = 0.0
     assert "cannot run this mixture" in capsys.readouterr().out
+
+
+def test_widget_runs_with_the_notebooks_config(small, monkeypatch):
+    """Every run of the widget (TRA, SBA, SBA*) gets the config it was given."""
+    pytest.importorskip("ipywidgets")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from priorlab.widgets import gridworld as widget
+
+    configs = []
+    real = widget.run_variant
+
+    def recording(*args):
+        configs.append(args[-1])
+        return real(*args)
+
+    monkeypatch.setattr(widget, "run_variant", recording)
+    mine = gw.GridConfig(epsilon=0.3)
+    widget.skill_mixing_widget(small, runs=2, budget=3_000, config=mine)
+    assert len(configs) == 3 and all(c is mine for c in configs)

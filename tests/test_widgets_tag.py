@@ -38,8 +38,9 @@ def test_curriculum_widget_builds_and_runs_the_moved_curriculum(monkeypatch, cap
     pytest.importorskip("ipywidgets")
     calls = []
 
-    def fake(curriculum, period, seeds, eval_games, seed):
+    def fake(curriculum, period, seeds, eval_games, seed, game=None, learning=None):
         calls.append((tuple(curriculum), period, seeds, eval_games, seed))
+        assert game is None and learning is None  # the notebook's settings, passed through
         return rows
 
     monkeypatch.setattr(tag, "compare_curriculum", fake)
@@ -65,7 +66,7 @@ def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(
     """Sliders that leave no games for two Runners say so and run nothing."""
     pytest.importorskip("ipywidgets")
     calls = []
-    monkeypatch.setattr(tag, "compare_curriculum", lambda *a: calls.append(a) or rows)
+    monkeypatch.setattr(tag, "compare_curriculum", lambda *a, **k: calls.append(a) or rows)
     box = curriculum_widget(seeds=3, eval_games=10)
     controls, _ = box.children
     solo, vs_defender, _ = controls.children[0].children
@@ -74,3 +75,22 @@ def test_curriculum_widget_refuses_a_curriculum_without_the_target_task(
     button.click()
     assert len(calls) == 1  # only the run on creation
     assert "Not run" in capsys.readouterr().out
+
+
+def test_curriculum_widget_passes_the_notebooks_game_and_learning(monkeypatch, agg, rows):
+    """The settings cell's game and learning reach every run; the period slider starts at its."""
+    pytest.importorskip("ipywidgets")
+    from priorlab.envs.tag import TagConfig
+
+    seen = []
+
+    def fake(curriculum, period, seeds, eval_games, seed, game=None, learning=None):
+        seen.append((period, game, learning))
+        return rows
+
+    monkeypatch.setattr(tag, "compare_curriculum", fake)
+    game, learning = TagConfig(defender_speed=0.7), tag.LearningConfig(period=7)
+    box = curriculum_widget(seeds=2, eval_games=10, game=game, learning=learning)
+    period = box.children[0].children[0].children[2]
+    assert period.value == 7 and 7 in period.options
+    assert seen == [(7, game, learning)]

@@ -51,7 +51,7 @@ from priorlab.course.solution_only import DropSolutionOnly  # noqa: E402
 
 c.GenerateAssignment.preprocessors = [
     DropSolutionOnly,
-    *GenerateAssignment.class_traits()["preprocessors"].default_value,
+    *GenerateAssignment.class_traits()["preprocessors"].default(),
 ]
 '''
 

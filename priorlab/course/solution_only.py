@@ -10,12 +10,18 @@ from __future__ import annotations
 from typing import Any
 
 from nbconvert.preprocessors import Preprocessor
+from traitlets import Bool
 
 from priorlab.course.editions import drop_solution_only
 
 
 class DropSolutionOnly(Preprocessor):
-    """Remove the cells tagged ``solution-only`` (text that answers a question)."""
+    """Remove the cells tagged ``solution-only`` (text that answers a question).
+
+    Enabled by default (nbconvert's preprocessors are off unless enabled).
+    """
+
+    enabled = Bool(True).tag(config=True)
 
     def preprocess(self, nb: Any, resources: dict) -> tuple[Any, dict]:
         """Remove the tagged cells.
