@@ -210,7 +210,8 @@ def test_the_study_is_not_in_the_default_run_and_its_options_are_checked(tmp_pat
             main(["reproduce", "mapfamily", "--maps", bad, "--out", str(tmp_path)])
         assert info.value.code == 2
         assert "maps must lie in 1..500" in capsys.readouterr().err
-    with pytest.raises(ValueError, match="maps must lie in 1..500"):
-        mf.FamilyConfig(maps=0)
+    for bad in (0, 10_001):  # the library's cap is the cluster's (the CLI's, 500, is above)
+        with pytest.raises(ValueError, match="maps must lie in 1..10000"):
+            mf.FamilyConfig(maps=bad)
     with pytest.raises(ValueError, match="sizes must be distinct keys"):
         mf.FamilyConfig(sizes=("10x10", "50x50"))
