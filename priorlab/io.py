@@ -52,6 +52,20 @@ LOCK_NAME = ".priorlab.lock"
 _TEMPORARY = re.compile(r"^\..+\.priorlab-[a-z0-9_]{8}\.tmp$")
 
 
+def probe_write(folder: Path) -> None:
+    """Make and remove a file in ``folder``: whether files can be written there, known at once.
+
+    Args:
+        folder: An existing folder.
+
+    Raises:
+        OSError: If a file cannot be made there (read-only, no permission, a full disk).
+    """
+    fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
+    os.close(fd)
+    os.unlink(probe)
+
+
 def _umask() -> int:
     """The process's umask, read without changing it where the system allows."""
     try:
@@ -318,9 +332,7 @@ def check_outputs(out: Path, folders: list[str]) -> None:
             if folder.is_symlink() and not folder.exists():
                 raise ValueError(f"cannot write {folder}: {input_problem(folder)}")
             ensure_dir(folder)
-            fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
-            os.close(fd)
-            os.unlink(probe)
+            probe_write(folder)
         except OSError as exc:
             raise ValueError(cannot_write(folder, exc)) from None
     for target in [out / "report.md", *(out / name / "summary.json" for name in folders)]:
@@ -366,9 +378,7 @@ def check_output_file(path: Path, option: str) -> Path:
     if not folder.is_dir():
         raise ValueError(f"{option} {path}: {folder} is a file, not a folder")
     try:
-        fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=folder)
-        os.close(fd)
-        os.unlink(probe)
+        probe_write(folder)
     except OSError as exc:
         raise ValueError(f"{option} {cannot_write(folder, exc)}") from None
     return path
@@ -401,9 +411,7 @@ def check_output_folder(path: Path, option: str) -> Path:
     if not existing.is_dir():
         raise ValueError(f"{option} {path}: {existing} is a file, not a folder")
     try:
-        fd, probe = tempfile.mkstemp(prefix=".priorlab-probe.", dir=existing)
-        os.close(fd)
-        os.unlink(probe)
+        probe_write(existing)
     except OSError as exc:
         raise ValueError(f"{option} {cannot_write(existing, exc)}") from None
     return path

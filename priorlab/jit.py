@@ -42,11 +42,11 @@ __all__ = ["compiled", "njit", "cache_folder", "source_digest", "CACHE_DIR"]
 
 def _writable(folder: Path) -> bool:
     """Whether files can be made in ``folder`` (created if missing)."""
+    from priorlab.io import probe_write
+
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
-        os.close(fd)
-        os.unlink(probe)
+        probe_write(folder)
     except OSError:
         return False
     return True

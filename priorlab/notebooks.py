@@ -15,6 +15,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from priorlab.course.editions import notebook_paths
+
 __all__ = [
     "SETTINGS_TAG",
     "execute_notebooks",
@@ -27,10 +29,16 @@ __all__ = [
 ]
 
 
-def notebook_paths() -> list[Path]:
-    """The course notebooks ``notebooks/NN-*.ipynb``, in order (solutions excluded)."""
-    root = Path(__file__).resolve().parent.parent / "notebooks"
-    return sorted(root.glob("[0-9][0-9]-*.ipynb"))
+def _execute(nb: Any, path: Path, timeout: int) -> None:
+    """Run ``nb`` top to bottom in a fresh kernel, with ``path``'s folder as working directory."""
+    from nbclient import NotebookClient
+
+    NotebookClient(
+        nb,
+        timeout=timeout,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(path.parent)}},
+    ).execute()
 
 
 def execute_notebooks(paths: list[Path] | None = None, timeout: int = 600) -> None:
@@ -44,7 +52,6 @@ def execute_notebooks(paths: list[Path] | None = None, timeout: int = 600) -> No
         ValueError: If a path is not a notebook file.
     """
     import nbformat
-    from nbclient import NotebookClient
 
     from priorlab.io import write_text
 
@@ -54,12 +61,7 @@ def execute_notebooks(paths: list[Path] | None = None, timeout: int = 600) -> No
             raise ValueError(f"{path} is not a notebook file")
         nb = nbformat.read(path, as_version=4)
         start = time.perf_counter()
-        NotebookClient(
-            nb,
-            timeout=timeout,
-            kernel_name="python3",
-            resources={"metadata": {"path": str(path.parent)}},
-        ).execute()
+        _execute(nb, path, timeout)
         write_text(path, nbformat.writes(nb) + "\n")
         print(f"{path}: executed in {time.perf_counter() - start:.1f} s", file=sys.stderr)
 
@@ -103,7 +105,6 @@ def run_with(
     import json
 
     import nbformat
-    from nbclient import NotebookClient
 
     from priorlab.course import solutions_edition, student_edition
 
@@ -130,12 +131,7 @@ def run_with(
             ]
         )
         nb.cells.append(nbformat.v4.new_code_cell(code))
-    NotebookClient(
-        nb,
-        timeout=timeout,
-        kernel_name="python3",
-        resources={"metadata": {"path": str(path.parent)}},
-    ).execute()
+    _execute(nb, path, timeout)
     values: dict[str, Any] = {}
     if probes:
         text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.get("name") == "stdout")

@@ -29,14 +29,8 @@ def reference(grade_id: str, check=nb03) -> dict:
     return namespace
 
 
-@pytest.fixture(autouse=True)
-def fresh_book():
-    """Every test starts with no prediction recorded and no experiment run."""
-    BOOK.recorded.clear()
-    BOOK.ran.clear()
-    yield
-    BOOK.recorded.clear()
-    BOOK.ran.clear()
+#: Every test starts with no prediction recorded and no experiment run (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("fresh_book")
 
 
 def judge(answer) -> bool:

@@ -47,14 +47,8 @@ PREDICTIONS = (2, 6, 7)
 BY_HAND = (1, 3, 4, 5)
 
 
-@pytest.fixture(autouse=True)
-def fresh_book():
-    """Each test starts with no prediction recorded and no experiment run (a fresh kernel)."""
-    BOOK.recorded.clear()
-    BOOK.ran.clear()
-    yield
-    BOOK.recorded.clear()
-    BOOK.ran.clear()
+#: Every test starts with no prediction recorded and no experiment run (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("fresh_book")
 
 
 def _namespace(checker=check) -> dict:

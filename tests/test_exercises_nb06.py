@@ -70,14 +70,8 @@ def setups():
     }
 
 
-@pytest.fixture(autouse=True)
-def fresh_book():
-    """Every test starts with no prediction recorded and no experiment run in this process."""
-    BOOK.recorded.clear()
-    BOOK.ran.clear()
-    yield
-    BOOK.recorded.clear()
-    BOOK.ran.clear()
+#: Every test starts with no prediction recorded and no experiment run (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("fresh_book")
 
 
 def _namespace(setups, check=nb06):

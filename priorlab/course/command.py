@@ -239,7 +239,7 @@ def instructor_notebooks(source: Path | None) -> list[Path]:
     Raises:
         ValueError: If none are found, saying to pass ``--source``.
     """
-    from priorlab.notebooks import notebook_paths
+    from priorlab.course.editions import notebook_paths
 
     if source is not None:
         found = sorted(Path(source).glob("[0-9][0-9]-*.ipynb"))

@@ -29,6 +29,17 @@ STUB = "# YOUR CODE HERE"
 EDITIONS = ("student", "solutions")
 """The editions :func:`write_edition` makes."""
 
+
+def notebook_paths() -> list[Path]:
+    """The course notebooks ``notebooks/NN-*.ipynb`` of a clone, in order (``[]`` in a wheel).
+
+    Returns:
+        Their paths (the instructor edition; solutions folders excluded).
+    """
+    root = Path(__file__).resolve().parent.parent.parent / "notebooks"
+    return sorted(root.glob("[0-9][0-9]-*.ipynb"))
+
+
 SOLUTION_ONLY = "solution-only"
 """The cell tag of text that answers a question (a conclusion that answers a prediction, a
 heading that names an answer): kept in the instructor and solutions editions, left out of the

@@ -44,6 +44,18 @@ _WORSE = "below zero: the incremental Runners score less often, beyond luck on t
 _UNCLEAR = "includes zero: these seeds do not tell the two methods apart"
 
 
+def _learning_time(text: Prose, inc: dict[str, Any], tr: dict[str, Any]) -> str:
+    """The incremental Runners' learning time against tabula rasa's: more, less or as much."""
+    return text.compare(
+        inc["learning_sim_days"],
+        tr["learning_sim_days"],
+        "more",
+        "less",
+        "as much",
+        what="sim time",
+    )
+
+
 def _direction(text: Prose, summary: dict[str, Any], what: str = "difference") -> str:
     """The paired difference, its interval and the verdict on the direction, as a clause.
 
@@ -135,14 +147,7 @@ def what_we_see(summary: dict[str, Any], paper: dict[str, Any]) -> Prose:
         )
     text.add(
         "- *Time*: the incremental Runners learn in "
-        + text.compare(
-            inc["learning_sim_days"],
-            tr["learning_sim_days"],
-            "more",
-            "less",
-            "as much",
-            what="sim time",
-        )
+        + _learning_time(text, inc, tr)
         + f" simulated time ({text.num(inc['learning_sim_days'], '{:.2f}', what='inc days')}"
         f" against {text.num(tr['learning_sim_days'], '{:.2f}', what='tabula rasa days')} days).\n"
     )
@@ -216,14 +221,7 @@ def conclusions(summary: dict[str, Any], rates: dict[int, dict[str, float]], n_g
         f"{text.num(d['better_seeds'], '{:d}', what='better seeds')} seeds); "
         + _direction(text, summary)
         + ". They learn in "
-        + text.compare(
-            inc["learning_sim_days"],
-            tr["learning_sim_days"],
-            "more",
-            "less",
-            "as much",
-            what="sim time",
-        )
+        + _learning_time(text, inc, tr)
         + " simulated time.\n"
     )
     return text

@@ -229,6 +229,16 @@ def ignored_skill(quality: Any, below: float, changed: int, steps: int) -> Prose
     return text
 
 
+def _add_rivals_vs_fixed(text: Prose, table: Any, worlds: Any) -> bool:
+    """Add :func:`_rivals_vs_fixed`'s sentence for each world; whether no rival wins on any."""
+    verdicts = []
+    for world in worlds:
+        sentence, none_wins = _rivals_vs_fixed(text, table, world)
+        verdicts.append(none_wins)
+        text.add(sentence + " ")
+    return all(verdicts)
+
+
 def _rivals_vs_fixed(text: Prose, table: pd.DataFrame, world: str) -> tuple[str, bool]:
     """The good-skill rivals run on ``world`` against OA+GH: a sentence, and whether none wins."""
     names = [n for n in GOOD_RIVALS if _has(table, world, n)]
@@ -281,14 +291,9 @@ def rivals(
                 f"shortest path ({_int(text, shortest[world])}). "
             )
     text.add("\n* **Good skills.** ")
-    verdicts = []
-    for world in _worlds(table):
-        sentence, none_wins = _rivals_vs_fixed(text, table, world)
-        verdicts.append(none_wins)
-        text.add(sentence + " ")
     text.add(
         text.verdict(
-            all(verdicts),
+            _add_rivals_vs_fixed(text, table, _worlds(table)),
             "So no rival run here beats the paper's fixed mixture, by either statistic.",
             "So some rival run here beats the paper's fixed mixture, by one statistic at least.",
             what="no rival beats OA+GH",
@@ -467,14 +472,9 @@ def conclusions(
         'space", adjusted as the agent learns, can be built; doing it without losing the good '
         "skills' speed-up is not solved here.\n3. **The rivals with good skills.** "
     )
-    verdicts = []
-    for world in worlds:
-        sentence, none_wins = _rivals_vs_fixed(text, table, world)
-        verdicts.append(none_wins)
-        text.add(sentence + " ")
     text.add(
         text.verdict(
-            all(verdicts),
+            _add_rivals_vs_fixed(text, table, worlds),
             "No rival run here beats the fixed mixture.",
             "Some rival run here beats the fixed mixture.",
             what="conclusion no rival beats OA+GH",
