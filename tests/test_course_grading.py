@@ -560,3 +560,18 @@ def test_the_sandbox_shows_only_what_a_kernel_needs(tmp_path, grader):
         if o.get("output_type") == "stream"
     ]
     assert any("VISIBLE []" in text for text in printed), printed
+
+
+def test_the_feedback_pages_and_graded_copies_are_written_per_student(tmp_path):
+    """--feedback and --graded: one page and one executed copy per student and notebook."""
+    student = tmp_path / "alice"
+    path = submission(student, RIGHT)
+    feedback, graded = tmp_path / "feedback", tmp_path / "graded"
+    result = _grade_cmd(path, "--feedback", feedback, "--graded", graded, "--sandbox", "none")
+    assert result.returncode == 0, result.stderr
+    page = (feedback / "alice" / INSTRUCTOR.with_suffix(".html").name).read_text()
+    assert "8" in page and "q1" in page
+    copy = nbformat.read(graded / "alice" / INSTRUCTOR.name, as_version=4)
+    outputs = [o for c in copy.cells if c.cell_type == "code" for o in c.get("outputs", [])]
+    assert outputs, "the graded copy holds the run's outputs"
+    assert sorted(p.name for p in (graded / "alice").iterdir()) == [INSTRUCTOR.name]
