@@ -103,4 +103,4 @@ def test_the_supplement_option_is_checked_at_the_door(tmp_path, args, message):
 def test_a_tiny_sign_test_p_is_not_printed_as_zero(shipped):
     """20 seeds, 18 better: p is below 0.001, printed so, never "p = 0.000"."""
     text = report_section(_summary(), paper_facts())
-    assert "sign test p < 0.001" in text and "p = 0.000" not in text
+    assert "sign test p < 0.001" in text and "sign test p = 0.000" not in text

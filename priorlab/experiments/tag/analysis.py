@@ -32,6 +32,7 @@ from priorlab.stats import (
 
 __all__ = [
     "summarise",
+    "p_text",
     "sensitivity_table",
     "figure_9",
     "figure_10",
@@ -40,6 +41,18 @@ __all__ = [
 ]
 
 _COLOURS = {"tabula_rasa": "tab:gray", "incremental": "tab:blue"}
+
+
+def p_text(p: float) -> str:
+    """A p-value as text after "p": ``= 0.055``, or ``< 0.001`` where three decimals print 0.
+
+    Args:
+        p: The p-value.
+
+    Returns:
+        The text.
+    """
+    return f"= {p:.3f}" if p >= 0.0005 else "< 0.001"
 
 
 def summarise(results: pd.DataFrame) -> dict[str, Any]:
@@ -198,8 +211,8 @@ def figure_9(results: pd.DataFrame, paper: dict[str, Any] | None = None):
     note = f"incremental - tabula rasa: {d['mean']:+.3f}"
     if d["ci95_seeds"] is not None:
         note += f" [{d['ci95_seeds'][0]:+.3f}, {d['ci95_seeds'][1]:+.3f}]"
-    note += f"\nbetter in {d['better_seeds']} of {d['seeds']} seeds, sign test p = "
-    note += f"{d['sign_test_p']:.3f}"
+    note += f"\nbetter in {d['better_seeds']} of {d['seeds']} seeds, sign test p "
+    note += p_text(d["sign_test_p"])
     ax.text(0.98, 0.97, note, transform=ax.transAxes, ha="right", va="top", fontsize=7)
     ax.set_xticks(range(len(METHODS)), [METHOD_LABELS[m] for m in METHODS])
     ax.set_ylabel("P(score), greedy evaluation games")

@@ -20,6 +20,7 @@ from priorlab.experiments.tag.analysis import (
     figure_9,
     figure_10,
     figure_sensitivity,
+    p_text,
     sensitivity_table,
     summarise,
 )
@@ -198,7 +199,7 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         + (f"{d['t']:.2f}" if d.get("t") is not None else "n/a")
         + f", {d.get('dof', 0)} dof); incremental better in "
         f"{summary['incremental_better_seeds']} of {seeds} seeds (one-sided sign test "
-        f"p = {d.get('sign_test_p', float('nan')):.3f}, sign-flip permutation test "
+        f"p {p_text(d['sign_test_p'])}, sign-flip permutation test "
         f"p = {_p_value(d.get('permutation_p'))}). "
         f"{verdict}",
         "",

@@ -205,18 +205,13 @@ def read_supplement(path: Path | None = None) -> dict[str, Any] | None:
     return content
 
 
-def _p(p: float) -> str:
-    """``= 0.055``, or ``< 0.001`` where three decimals would print 0.000."""
-    return f"= {p:.3f}" if p >= 0.0005 else "< 0.001"
-
-
 def _signed_interval(v: list[float] | None) -> str:
     return "n/a" if v is None else f"[{v[0]:+.2f}, {v[1]:+.2f}]"
 
 
 def _seeds_matter(runs: dict[str, Any]) -> str:
     """The default comparison on the tuning seeds and on 20 seeds, from the supplement."""
-    from priorlab.experiments.tag.analysis import summarise
+    from priorlab.experiments.tag.analysis import p_text, summarise
 
     parts = []
     for key in ("tuning_seeds", "twenty_seeds"):
@@ -227,7 +222,8 @@ def _seeds_matter(runs: dict[str, Any]) -> str:
             f"on the {entry['seeds']} seeds of base {entry['seed']} tabula rasa scored "
             f"{tr:.3f} and incremental {inc:.3f} (ratio {inc / tr:.2f}), incremental better in "
             f"{s['incremental_better_seeds']} of {entry['seeds']} (sign test p "
-            f"{_p(d['sign_test_p'])}), paired difference {d['mean']:+.2f} {_signed_interval(ci)}"
+            f"{p_text(d['sign_test_p'])}), paired difference {d['mean']:+.2f} "
+            f"{_signed_interval(ci)}"
         )
     twenty = summarise(runs["twenty_seeds"]["rows"])["difference"]["ci95_seeds"]
     if twenty is not None and twenty[0] > 0:
