@@ -101,6 +101,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="mapfamily only: random maps per size (default: 30)",
     )
     rep.add_argument(
+        "--sizes",
+        default=None,
+        metavar="LIST",
+        help="mapfamily only: the sizes to study, comma-separated, each N (N x N) or WxH, "
+        "e.g. 10,25,50 (default: 10,25, the paper's); other sizes get a free-cell fraction "
+        "and a budget interpolated from the paper's two",
+    )
+    rep.add_argument(
         "--map",
         type=Path,
         default=None,
@@ -192,6 +200,20 @@ def _out_dir(text: str) -> Path:
     return Path(text)
 
 
+def _sizes(text: str | None) -> tuple[str, ...] | None:
+    """``--sizes``: the map family's sizes, checked as the study checks them.
+
+    Raises:
+        ValueError: If a size is malformed, out of range or given twice.
+    """
+    if text is None:
+        return None
+    from priorlab.experiments.mapfamily import FamilyConfig
+
+    sizes = FamilyConfig(sizes=[part.strip() for part in text.split(",")]).sizes
+    return sizes
+
+
 def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from priorlab.io import (
         cannot_write,
@@ -210,6 +232,8 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         parser.error("--map and --homing-map apply to the gridworld experiment only")
     if args.maps is not None and "mapfamily" not in names:
         parser.error("--maps applies to the mapfamily experiment only")
+    if args.sizes is not None and "mapfamily" not in names:
+        parser.error("--sizes applies to the mapfamily experiment only")
     if args.homing_map_file and not args.map_file:
         parser.error("--homing-map needs --map")
     if args.sensitivity and "tag" not in names:
@@ -244,6 +268,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
                 maps=args.maps,
                 sensitivity_seeds=args.sensitivity_seeds,
                 scheduler=args.scheduler,
+                sizes=_sizes(args.sizes),
             )
             if args.scheduler is not None:  # reached before anything is written
                 from priorlab.cluster import using_scheduler

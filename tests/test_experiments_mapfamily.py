@@ -213,5 +213,109 @@ def test_the_study_is_not_in_the_default_run_and_its_options_are_checked(tmp_pat
     for bad in (0, 10_001):  # the library's cap is the cluster's (the CLI's, 500, is above)
         with pytest.raises(ValueError, match="maps must lie in 1..10000"):
             mf.FamilyConfig(maps=bad)
-    with pytest.raises(ValueError, match="sizes must be distinct keys"):
-        mf.FamilyConfig(sizes=("10x10", "50x50"))
+    with pytest.raises(ValueError, match="sizes must be 1 to 8 distinct sizes"):
+        mf.FamilyConfig(sizes=("10x10", "10"))
+    with pytest.raises(SystemExit) as info:
+        main(["reproduce", "gridworld", "--sizes", "10", "--out", str(tmp_path)])
+    assert info.value.code == 2
+    assert "--sizes applies to the mapfamily experiment only" in capsys.readouterr().err
+    for bad, message in (
+        ("10,x", "a size is N (for N x N) or WxH"),
+        ("", "a size is N (for N x N) or WxH"),
+        ("4", "sides must lie in 5..100"),
+        ("10,101", "sides must lie in 5..100"),
+        ("10,10x10", "distinct sizes"),
+        (",".join(str(n) for n in range(10, 19)), "1 to 8 distinct sizes"),
+    ):
+        with pytest.raises(SystemExit) as info:
+            main(["reproduce", "mapfamily", "--sizes", bad, "--out", str(tmp_path)])
+        assert info.value.code == 2
+        assert message in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())  # nothing written for a refused command
+
+
+@pytest.mark.parametrize(
+    "given, key",
+    [(10, "10x10"), ("25", "25x25"), (" 50 ", "50x50"), ("30X20", "30x20"), ("5x100", "5x100")],
+)
+def test_size_key_forms(given, key):
+    """N, "N" and "WxH" (any case, spaces around) are one key."""
+    assert mf.size_key(given) == key
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [True, 10.0, None, "10x", "x10", "10x10x10", "-10", "1e1", "\u0661\u0660", "4", "101", "5x4"],
+)
+def test_size_key_refuses(bad):
+    """Bools, floats, malformed text, non-ASCII digits and sides outside 5..100 are refused."""
+    with pytest.raises(ValueError, match="size"):
+        mf.size_key(bad)
+
+
+def test_sizes_keep_the_paper_counts_and_interpolate_between_them():
+    """The paper's two sizes are exact; others on the documented line; budgets grow with size."""
+    assert mf.size_counts("10") == (10, 10, 51) and mf.size_budget("10") == 1_000_000
+    assert mf.size_counts("25") == (25, 25, 406) and mf.size_budget("25") == 3_000_000
+    assert mf.size_counts("50") == (50, 50, 1768) and mf.size_budget("50") == 10_700_000
+    # halfway in interior cells: the mean of the paper's two fractions
+    f10, f25 = 51 / 64, 406 / 529
+    interior = (64 + 529) / 2
+    side = next(n for n in range(10, 26) if (n - 2) ** 2 >= interior)
+    frac = mf.size_counts(side)[2] / (side - 2) ** 2
+    assert min(f10, f25) <= frac <= max(f10, f25)
+    free = [mf.size_counts(n)[2] for n in range(5, 101)]
+    budgets = [mf.size_budget(n) for n in range(5, 101)]
+    assert free == sorted(free) and budgets == sorted(budgets)
+    assert all(b % 100_000 == 0 and b >= 100_000 for b in budgets)
+    for n in range(5, 101):  # every size can be drawn with S and G in the corners
+        assert 2 * (n - 2) - 1 <= mf.size_counts(n)[2] <= (n - 2) ** 2
+
+
+def test_other_sizes_have_their_own_streams_and_counts():
+    """A paper size's stream is as before; another size's does not depend on the size list."""
+    assert mf.map_seed(3, "25x25", 4).entropy == np.random.SeedSequence([3, 1, 4]).entropy
+    assert mf.map_seed(3, "25x25", 4).spawn_key == ()
+    a, b = mf.map_seed(3, "12x12", 4), mf.map_seed(3, "12", 4)
+    assert a.entropy == b.entropy == np.random.SeedSequence([3, 2, 12, 12, 4]).entropy
+    family = mf.FamilyConfig(maps=1, runs=1, sizes=("12",))
+    text = mf.family_map("12x12", mf.map_seed(0, "12x12", 0), family)
+    world = gw.GridWorld.from_text(text)
+    assert (world.width, world.height, world.free_cells) == (12, 12, mf.size_counts(12)[2])
+
+
+@pytest.fixture(scope="module")
+def three_sizes(tmp_path_factory):
+    """A study of the paper's 10x10, a 12x12 and a 7x9: 2 maps, 1 run."""
+    out = tmp_path_factory.mktemp("mapfamily3")
+    options = ReproduceOptions(seed=2, runs=1, maps=2, sizes=("10", "12", "7x9"))
+    return out, mf.reproduce(out, options)
+
+
+def test_a_size_list_adds_a_trend_and_rows_the_paper_did_not_run(three_sizes):
+    """Every size has its entry; the trend follows size order; the report says 'not run'."""
+    out, summary = three_sizes
+    assert [k for k in summary if "x" in k and k[0].isdigit()] == ["10x10", "12x12", "7x9"]
+    assert summary["12x12"]["maps_matching_paper"] is None
+    assert summary["10x10"]["maps_matching_paper"] is not None
+    assert summary["size_effect"] is None  # the paper's 25x25 is not in the study
+    assert list(summary["size_trend"]) == ["7x9->10x10", "10x10->12x12"]
+    assert summary["budgets"]["12x12"] == mf.size_budget(12)
+    assert summary["other_sizes"]["7x9"] == dict(
+        zip(("width", "height", "free_cells"), mf.size_counts("7x9"), strict=True)
+    )
+    runs = pd.read_csv(out / "mapfamily" / "runs.csv")
+    assert list(dict.fromkeys(runs["size"])) == ["10x10", "12x12", "7x9"]
+    text = mf.report_section(summary, paper_facts())
+    assert "| 12x12 | 2 x 1 |" in text and "not run" in text and "Size trend" in text
+
+
+def test_a_size_runs_the_same_alone_or_beside_others(three_sizes):
+    """The 12x12 rows of the three-size study equal a study of the 12x12 alone."""
+    out, _ = three_sizes
+    runs = pd.read_csv(out / "mapfamily" / "runs.csv")
+    alone, _ = mf.run_family(mf.FamilyConfig(maps=2, runs=1, sizes=("12x12",)), seed=2)
+    mine = runs[runs["size"] == "12x12"].reset_index(drop=True)
+    pd.testing.assert_frame_equal(
+        mine.drop(columns="size"), alone.drop(columns="size"), check_dtype=False
+    )

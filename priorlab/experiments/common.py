@@ -107,6 +107,8 @@ class ReproduceOptions:
         scheduler: Where the runs go: ``None`` (this process's threads), ``"local"``,
             ``"local:N"`` or a Dask scheduler's address (:mod:`priorlab.cluster`); with one,
             ``maps`` may go up to :data:`MAX_MAPS_CLUSTER`.
+        sizes: The map family's sizes (``mapfamily`` only; ``None``: the paper's two), checked
+            by :class:`~priorlab.experiments.mapfamily.FamilyConfig`.
 
     Raises:
         ValueError: If ``seed``, ``runs``, ``maps`` or ``sensitivity_seeds`` is not an integer
@@ -120,6 +122,7 @@ class ReproduceOptions:
     maps: int | None = None
     sensitivity_seeds: int | None = None
     scheduler: str | None = None
+    sizes: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))

@@ -10,8 +10,9 @@ its growth with size, are a property of the method or of a map.
 The files of this package:
 
 * ``sweep.py`` -- the study as data: :data:`SIZES` (the paper's counts), :data:`BUDGETS`,
-  :class:`FamilyConfig` (maps, runs, obstacle blocks, S/G placement) and the two sensitivity
-  axes declared in advance (:data:`RELATIVE_TEMPERATURE`, :data:`TOLERANCE`);
+  other sizes' counts and budgets (:func:`size_counts`, :func:`size_budget`),
+  :class:`FamilyConfig` (maps, runs, sizes, obstacle blocks, S/G placement) and the two
+  sensitivity axes declared in advance (:data:`RELATIVE_TEMPERATURE`, :data:`TOLERANCE`);
 * ``experiment.py`` -- :func:`run_family`: each map drawn, set up (goal homing learned on its
   homing world) and run by TRA, SBA and SBA-T (GH at the relative temperature); one row per run
   with its convergence under both criteria, one row per map with its features
@@ -36,6 +37,7 @@ from priorlab.experiments.mapfamily.analysis import (
     meets_paper,
     per_map,
     size_effect,
+    size_trend,
     summarise,
 )
 from priorlab.experiments.mapfamily.experiment import (
@@ -58,11 +60,17 @@ from priorlab.experiments.mapfamily.reproduce import (
 from priorlab.experiments.mapfamily.sweep import (
     BUDGETS,
     MAX_MAPS,
+    MAX_SIDE,
+    MAX_SIZES,
+    MIN_SIDE,
     RATIO_AROUND,
     RELATIVE_TEMPERATURE,
     SIZES,
     TOLERANCE,
     FamilyConfig,
+    size_budget,
+    size_counts,
+    size_key,
 )
 
 __all__ = [
@@ -70,6 +78,9 @@ __all__ = [
     "BUDGETS",
     "FEATURES",
     "MAX_MAPS",
+    "MAX_SIDE",
+    "MAX_SIZES",
+    "MIN_SIDE",
     "NAME",
     "RATIO_AROUND",
     "RELATIVE_TEMPERATURE",
@@ -92,6 +103,10 @@ __all__ = [
     "run_family_cached",
     "run_rows",
     "single_map_ratios",
+    "size_budget",
+    "size_counts",
     "size_effect",
+    "size_key",
+    "size_trend",
     "summarise",
 ]

@@ -4,7 +4,9 @@ Per map and agent, the *censored mean* of the convergence steps (a run that did 
 within its budget counted at its budget: :func:`priorlab.stats.censored_steps`, a floor on the
 true mean); per map, the ratio TRA / SBA of those means. Over the maps of a size: the median
 ratio, with a percentile bootstrap interval over maps; and the *size effect*, the 25x25 median
-ratio over the 10x10 one, bootstrapped with the maps of each size resampled apart.
+ratio over the 10x10 one, bootstrapped with the maps of each size resampled apart. A study of
+other sizes (``--sizes``) also gets the *size trend*: the same ratio between each size and the
+next larger one.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import pandas as pd
 
 from priorlab.stats import bootstrap_ci, censored_steps
 
-from .sweep import RATIO_AROUND, TOLERANCE
+from .sweep import RATIO_AROUND, SIZES, TOLERANCE, size_counts
 
 __all__ = [
     "FEATURES",
@@ -24,6 +26,7 @@ __all__ = [
     "map_tails",
     "meets_paper",
     "size_effect",
+    "size_trend",
     "summarise",
     "figure_ratios",
     "figure_features",
@@ -103,6 +106,8 @@ def map_tails(table: pd.DataFrame) -> dict[str, dict[str, Any]]:
 def meets_paper(size: str, sba_mean: float, ratio: float, paper: dict[str, Any]) -> bool:
     """Whether one map's SBA mean and ratio both meet the paper's numbers for its size.
 
+    A size the paper did not run has no numbers to meet (a summary gives ``None`` for it).
+
     The paper's relations are read as: ``<`` below the value, ``>`` above it, ``~`` within a
     factor :data:`~.sweep.RATIO_AROUND` of it (our reading of "~20x").
 
@@ -167,10 +172,35 @@ def _sizes_entry(table: pd.DataFrame, rng: np.random.Generator, n_boot: int) -> 
 
 def _size_effect_of(table: pd.DataFrame, rng: np.random.Generator, n_boot: int) -> Any:
     sizes = list(dict.fromkeys(table["size"]))
-    if sizes[:2] != ["10x10", "25x25"]:
+    if "10x10" not in sizes or "25x25" not in sizes:
         return None
     ratios = {size: table.loc[table["size"] == size, "ratio"].to_numpy() for size in sizes}
     return size_effect(ratios["10x10"], ratios["25x25"], rng, n_boot)
+
+
+def size_trend(
+    table: pd.DataFrame, rng: np.random.Generator, n_boot: int = 2000
+) -> dict[str, Any] | None:
+    """The size effect from each size to the next larger one (in interior cells).
+
+    Args:
+        table: :func:`per_map`'s rows.
+        rng: Generator of the resamples.
+        n_boot: Resamples per interval.
+
+    Returns:
+        ``{"SMALL->LARGE": size_effect(...)}`` per neighbouring pair, or ``None`` when the
+        study has only the paper's two sizes (whose effect is ``size_effect``) or one size.
+    """
+    sizes = list(dict.fromkeys(table["size"]))
+    if len(sizes) < 2 or set(sizes) <= set(SIZES):
+        return None
+    ordered = sorted(sizes, key=lambda k: (size_counts(k)[0] - 2) * (size_counts(k)[1] - 2))
+    ratios = {size: table.loc[table["size"] == size, "ratio"].to_numpy() for size in sizes}
+    return {
+        f"{a}->{b}": size_effect(ratios[a], ratios[b], rng, n_boot)
+        for a, b in zip(ordered, ordered[1:], strict=False)
+    }
 
 
 def summarise(
@@ -194,8 +224,10 @@ def summarise(
         ``ratio_ci95``, ``sba_mean_median``, ``tra_mean_median``, ``maps_matching_paper``,
         ``ratio_range``, ``censored_runs`` (per agent), ``feature_correlation`` (Spearman's
         rho of the ratio with each of :data:`FEATURES`) and ``features_median``; then
-        ``size_effect`` (``ratio_of_median_ratios``, ``ci95``) and ``sensitivity``, the same
-        per-size numbers and size effect under each axis.
+        ``size_effect`` (``ratio_of_median_ratios``, ``ci95``; ``None`` without both paper
+        sizes), ``sensitivity``, the same per-size numbers and size effect under each axis,
+        and with other sizes ``size_trend`` (:func:`size_trend`). ``maps_matching_paper`` is
+        ``None`` for a size the paper did not run.
     """
     table = per_map(runs)
     summary: dict[str, Any] = _sizes_entry(table, rng, n_boot)
@@ -206,7 +238,11 @@ def summarise(
         entry["maps"] = int(len(g))
         entry["runs_per_map"] = int(r.groupby(["map", "agent"]).size().max())
         pairs = zip(g["sba_mean"], g["ratio"], strict=True)
-        entry["maps_matching_paper"] = int(sum(meets_paper(size, s, q, paper) for s, q in pairs))
+        entry["maps_matching_paper"] = (
+            int(sum(meets_paper(size, s, q, paper) for s, q in pairs))
+            if size in paper["gridworld"]["sizes"]
+            else None
+        )
         entry["ratio_range"] = [float(g["ratio"].min()), float(g["ratio"].max())]
         entry["censored_runs"] = {
             agent: int((~a["converged"]).sum()) for agent, a in r.groupby("agent", sort=False)
@@ -226,6 +262,9 @@ def summarise(
         sensitivity[axis] = entry
     sensitivity["tolerance"]["tolerance"] = TOLERANCE
     summary["sensitivity"] = sensitivity
+    trend = size_trend(table, rng, n_boot)  # drawn last: the paper's study's numbers unchanged
+    if trend is not None:
+        summary["size_trend"] = trend
     return summary
 
 
@@ -258,15 +297,16 @@ def figure_ratios(
         offsets = np.linspace(-0.18, 0.18, ratios.size) if ratios.size > 1 else np.zeros(1)
         ax.scatter(k + offsets, ratios, s=14, color="tab:blue", alpha=0.7, zorder=3)
         ax.hlines(np.median(ratios), k - 0.28, k + 0.28, color="black", lw=2, zorder=4)
-        fact = paper["gridworld"]["sizes"][size]["ratio"]
-        ax.hlines(fact["value"], k - 0.4, k + 0.4, color="tab:red", ls="--", lw=1.5, zorder=2)
-        ax.annotate(
-            f"paper {fact['relation']}{fact['value']:g}x",
-            (k + 0.42, fact["value"]),
-            color="tab:red",
-            va="center",
-            fontsize=8,
-        )
+        fact = paper["gridworld"]["sizes"].get(size, {}).get("ratio")
+        if fact is not None:
+            ax.hlines(fact["value"], k - 0.4, k + 0.4, color="tab:red", ls="--", lw=1.5, zorder=2)
+            ax.annotate(
+                f"paper {fact['relation']}{fact['value']:g}x",
+                (k + 0.42, fact["value"]),
+                color="tab:red",
+                va="center",
+                fontsize=8,
+            )
         if single and size in single and single[size] is not None:
             ax.scatter([k], [single[size]], marker="*", s=160, color="tab:orange", zorder=5)
     ax.set_xticks(range(len(sizes)), [f"{s}\n({(table['size'] == s).sum()} maps)" for s in sizes])

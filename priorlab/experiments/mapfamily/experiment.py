@@ -1,6 +1,8 @@
 """Running the map-family study: draw the maps, set each up, run both agents, one row per run.
 
-Every map of a size has its own seed stream, ``SeedSequence([seed, size index, map index])``,
+Every map of a size has its own seed stream, ``SeedSequence([seed, size index, map index])``
+for the paper's two sizes (index 0 and 1) and ``SeedSequence([seed, 2, width, height, map
+index])`` for any other, so that a size's maps do not depend on which other sizes run; it is
 split three ways: one child draws the map, one trains goal homing, one is spawned into one
 stream per run. Run ``r`` of every agent on a map starts from the same stream (common random
 numbers), as in the grid-world experiment; the SBA of axis 1 (``"SBA-T"``) reuses it too.
@@ -22,7 +24,15 @@ from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import check_seed, quiet
 from priorlab.threads import WorkerPool
 
-from .sweep import BUDGETS, RELATIVE_TEMPERATURE, SIZES, TOLERANCE, FamilyConfig
+from .sweep import (
+    RELATIVE_TEMPERATURE,
+    SIZES,
+    TOLERANCE,
+    FamilyConfig,
+    size_budget,
+    size_counts,
+    size_key,
+)
 
 __all__ = [
     "AGENT_NAMES",
@@ -47,18 +57,20 @@ def map_seed(seed: int, size: str, index: int) -> np.random.SeedSequence:
     """The seed stream of map ``index`` of ``size`` (see the module docstring).
 
     Raises:
-        ValueError: If ``seed`` or ``index`` is not an integer >= 0, or ``size`` is unknown.
+        ValueError: If ``seed`` or ``index`` is not an integer >= 0, or ``size`` is not a size
+            (:func:`~.sweep.size_key`).
     """
-    if size not in SIZES:
-        raise ValueError(f"size must be one of {list(SIZES)}; got {size!r}")
-    return np.random.SeedSequence(
-        [check_seed(seed), list(SIZES).index(size), check_seed(index, "index")]
-    )
+    key = size_key(size)
+    seed, index = check_seed(seed), check_seed(index, "index")
+    if key in SIZES:
+        return np.random.SeedSequence([seed, list(SIZES).index(key), index])
+    width, height, _ = size_counts(key)
+    return np.random.SeedSequence([seed, 2, width, height, index])
 
 
 def family_map(size: str, stream: np.random.SeedSequence, family: FamilyConfig) -> str:
     """The map text of one member of the family, drawn from the first child of ``stream``."""
-    width, height, free = SIZES[size]
+    width, height, free = size_counts(size)
     rng = np.random.default_rng(stream.spawn(3)[0])
     return random_map(
         width, height, free, rng, block_sides=family.block_sides, placement=family.placement
@@ -163,7 +175,7 @@ def run_rows(
         not stop at the certificate).
     """
     spec = gw.AGENTS[0] if agent == "TRA" else gw.AGENTS[1]
-    eval_t, eval_steps, _, _ = gw.run_fast(setup, spec, config, rng, BUDGETS[size])
+    eval_t, eval_steps, _, _ = gw.run_fast(setup, spec, config, rng, size_budget(size))
     exact = gw.convergence_step(eval_t, eval_steps, setup.optimal)
     within = gw.convergence_step(eval_t, eval_steps, setup.optimal, TOLERANCE)
     return {
@@ -217,7 +229,7 @@ def run_family(
         for size in family.sizes:
             progress(
                 f"{size}: {family.maps} maps x {len(AGENT_NAMES)} agents x {family.runs} "
-                f"runs, up to {BUDGETS[size]:,} steps each"
+                f"runs, up to {size_budget(size):,} steps each"
             )
             futures = []
             for i in range(family.maps):
@@ -275,7 +287,7 @@ def _run_family_on_cluster(
     for size in family.sizes:
         progress(
             f"{size}: {family.maps} maps x {len(AGENT_NAMES)} agents x {family.runs} "
-            f"runs, up to {BUDGETS[size]:,} steps each, one task per map"
+            f"runs, up to {size_budget(size):,} steps each, one task per map"
         )
         done = map_units(
             lambda i, size=size: one_map(size, i, family, config, seed),

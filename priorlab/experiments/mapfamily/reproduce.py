@@ -26,7 +26,16 @@ from priorlab.paper import format_fact, paper_facts
 
 from .analysis import figure_features, figure_ratios, per_map, summarise
 from .experiment import run_family
-from .sweep import BUDGETS, RATIO_AROUND, RELATIVE_TEMPERATURE, TOLERANCE, FamilyConfig
+from .sweep import (
+    BUDGETS,
+    RATIO_AROUND,
+    RELATIVE_TEMPERATURE,
+    SIZES,
+    TOLERANCE,
+    FamilyConfig,
+    size_budget,
+    size_counts,
+)
 
 __all__ = ["NAME", "reproduce", "report_section", "single_map_ratios"]
 
@@ -60,10 +69,11 @@ def reproduce(
 
     Args:
         out_dir: The folder of every experiment's output.
-        options: The seed, the runs per map (``--runs``) and the maps per size (``--maps``).
+        options: The seed, the runs per map (``--runs``), the maps per size (``--maps``) and
+            the sizes (``--sizes``).
         progress: Called with a line per size and every fifth map.
-        family: The study's settings (default :class:`FamilyConfig` with ``options``' maps
-            and runs).
+        family: The study's settings (default :class:`FamilyConfig` with ``options``' maps,
+            runs and sizes).
 
     Returns:
         The summary, as written to ``summary.json``.
@@ -71,7 +81,9 @@ def reproduce(
     if family is None:
         defaults = FamilyConfig()
         family = FamilyConfig(
-            maps=options.maps or defaults.maps, runs=options.runs or defaults.runs
+            maps=options.maps or defaults.maps,
+            runs=options.runs or defaults.runs,
+            sizes=options.sizes or defaults.sizes,
         )
     config = gw.GridConfig()
     paper = paper_facts()
@@ -94,7 +106,13 @@ def reproduce(
     summary["figures"] = figures
     summary["family"] = asdict(family)
     summary["config"] = asdict(config)
-    summary["budgets"] = dict(BUDGETS)
+    summary["budgets"] = {k: size_budget(k) for k in dict.fromkeys([*BUDGETS, *family.sizes])}
+    others = [k for k in family.sizes if k not in SIZES]
+    if others:
+        summary["other_sizes"] = {
+            k: dict(zip(("width", "height", "free_cells"), size_counts(k), strict=True))
+            for k in others
+        }
     summary["axes"] = {
         "gh_temperature_relative": RELATIVE_TEMPERATURE,
         "tolerance": TOLERANCE,
@@ -120,7 +138,7 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         The section's Markdown.
     """
     facts = paper["gridworld"]["sizes"]
-    sizes = [k for k in summary if k in facts and isinstance(summary[k], dict)]
+    sizes = [k for k in summary.get("family", {}).get("sizes", facts) if k in summary]
     single = summary.get("single_map_ratio") or {}
     lines = [
         "## Beyond one map: the grid-world claim over a family of random maps",
@@ -138,15 +156,19 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     ]
     for size in sizes:
         e = summary[size]
-        fact = facts[size]
+        fact = facts.get(size)
         one = single.get(size)
         censored = e.get("censored_runs", {})
+        matching = e.get("maps_matching_paper")
+        matched = "-" if matching is None else f"{matching} of {e['maps']}"
         lines.append(
             f"| {size} | {e['maps']} x {e['runs_per_map']} | {e['ratio_median']:.1f} "
             f"{_interval(e['ratio_ci95'])} | {e['ratio_range'][0]:.1f}-{e['ratio_range'][1]:.1f} "
-            f"| {'-' if one is None else f'{one:.1f}'} | {format_fact(fact['ratio'])} | "
-            f"{e['sba_mean_median']:,.0f} | {format_fact(fact['SBA_convergence_steps'])} | "
-            f"{e['maps_matching_paper']} of {e['maps']} | "
+            f"| {'-' if one is None else f'{one:.1f}'} | "
+            f"{'not run' if fact is None else format_fact(fact['ratio'])} | "
+            f"{e['sba_mean_median']:,.0f} | "
+            f"{'not run' if fact is None else format_fact(fact['SBA_convergence_steps'])} | "
+            f"{matched} | "
             f"{censored.get('TRA', 0)} / {censored.get('SBA', 0)} |"
         )
     effect = summary.get("size_effect")
@@ -163,6 +185,25 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             f"advantage {grows} with the state space over this family (the paper: it grows, "
             "from ~20x to more than 75x)."
         )
+    trend = summary.get("size_trend")
+    if trend:
+        others = summary.get("other_sizes", {})
+        counted = ", ".join(
+            f"{k}: {v['free_cells']:,} free cells, {summary['budgets'][k]:,} steps"
+            for k, v in others.items()
+        )
+        steps = "; ".join(
+            f"{pair.replace('->', ' to ')}: {e['ratio_of_median_ratios']:.2f} "
+            f"{_interval(e['ci95'])}"
+            for pair, e in trend.items()
+        )
+        lines += [
+            "",
+            f"**Size trend** (each size's median ratio over the next smaller one's): {steps}. "
+            f"Sizes the paper did not run ({counted}) take a free-cell fraction and a budget "
+            "interpolated from the paper's two worlds (our choice; "
+            "`priorlab.experiments.mapfamily.size_counts`, `size_budget`).",
+        ]
     axes = summary.get("axes", {})
     sens = summary.get("sensitivity", {})
     labels = {
