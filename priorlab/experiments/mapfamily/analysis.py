@@ -264,6 +264,8 @@ def summarise(
     summary["sensitivity"] = sensitivity
     trend = size_trend(table, rng, n_boot)  # drawn last: the paper's study's numbers unchanged
     if trend is not None:
+        if "10x10->25x25" in trend and summary["size_effect"] is not None:
+            trend["10x10->25x25"] = summary["size_effect"]  # one interval for one quantity
         summary["size_trend"] = trend
     return summary
 
