@@ -405,3 +405,26 @@ def test_real_line_ends_still_split_rows():
         assert blocked.shape == (4, 5) and start == (1, 1) and goal == (3, 2)
     with pytest.raises(ValueError, match="unknown character"):
         parse_map("#####\n#S\x1f.#\n#..G#\n#####\n")
+
+
+def test_encode_and_is_blocked_check_their_cells():
+    """encode(-1, 0, 0) is refused (not -8); is_blocked(1.5, 1) is a ValueError, not IndexError."""
+    world = GridWorld()
+    assert world.encode(1, 2, 3) == (2 * world.width + 1) * 8 + 3
+    assert world.decode(world.encode(np.int64(1), 2, 3)) == (1, 2, 3)
+    for args, name in (
+        ((-1, 0, 0), "x"),
+        ((world.width, 0, 0), "x"),
+        ((0, world.height, 0), "y"),
+        ((0, 0, 8), "o"),
+        ((0, 0, -1), "o"),
+        ((1.0, 0, 0), "x"),
+        ((True, 0, 0), "x"),
+    ):
+        with pytest.raises(ValueError, match=f"^{name} must be an integer"):
+            world.encode(*args)
+    assert world.is_blocked(-1, 0) and world.is_blocked(0, world.height)  # outside: the wall
+    assert world.is_blocked(np.int64(0), np.int32(0))
+    for args, name in (((1.5, 1), "x"), ((1, 1.5), "y"), ((None, 1), "x"), ((1, True), "y")):
+        with pytest.raises(ValueError, match=f"^{name} must be an integer"):
+            world.is_blocked(*args)

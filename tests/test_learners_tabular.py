@@ -386,3 +386,24 @@ def test_a_replayed_update_that_would_overflow_is_refused_and_the_episode_forgot
         learner.end_episode()  # ... replayed: 1e308 + 1e308 overflows
     assert np.all(np.isfinite(learner.q))
     learner.end_episode()  # nothing left to replay
+
+
+def test_a_table_too_large_is_refused_at_the_door():
+    """QLearner(n_states=10**12) is a ValueError naming the cap, before any allocation."""
+    from priorlab.learners.tabular import MAX_TABLE_ENTRIES
+
+    with pytest.raises(ValueError, match="MAX_TABLE_ENTRIES"):
+        QLearner(n_states=10**12, n_actions=3)
+    with pytest.raises(ValueError, match="MAX_TABLE_ENTRIES"):
+        QLearner(n_states=MAX_TABLE_ENTRIES // 3 + 1, n_actions=3)
+    assert QLearner(n_states=MAX_TABLE_ENTRIES // 3, n_actions=3).q.size <= MAX_TABLE_ENTRIES
+
+
+def test_updates_that_overflow_leave_q_finite_and_say_so():
+    """alpha = gamma = 1 and r = 1e308 twice: the second update is refused, Q stays finite."""
+    learner = QLearner(n_states=2, n_actions=1, alpha=1.0, gamma=1.0)
+    learner.update(0, 0, 1e308, 0, False)
+    with pytest.raises(ValueError, match="not a finite number"):
+        learner.update(0, 0, 1e308, 0, False)
+    assert np.isfinite(learner.q).all() and learner.q[0, 0] == 1e308
+    assert learner.visits[0, 0] == 1

@@ -465,3 +465,24 @@ def test_evaluate_policy_refuses_a_bool_policy_as_policy_iteration_does():
     with pytest.raises(ValueError, match="initial_policy"):
         policy_iteration(mdp, initial_policy=np.ones(3, bool))
     assert np.all(np.isfinite(evaluate_policy(mdp, np.ones(3, int))))
+
+
+def test_from_gymnasium_refuses_a_wrapper_the_model_would_ignore():
+    """TransformReward (or any wrapper but make's own) is refused, not silently ignored."""
+    import gymnasium
+    from gymnasium.wrappers import TransformObservation, TransformReward
+
+    env = gymnasium.make("FrozenLake-v1")
+    FiniteMDP.from_gymnasium(env, 0.9)  # make's TimeLimit, OrderEnforcing, PassiveEnvChecker
+    FiniteMDP.from_gymnasium(env.unwrapped, 0.9)
+    with pytest.raises(ValueError, match="wrapped in TransformReward"):
+        FiniteMDP.from_gymnasium(TransformReward(env, lambda r: 10 * r), 0.9)
+    inner = TransformObservation(env.unwrapped, lambda s: s, env.observation_space)
+    with pytest.raises(ValueError, match="wrapped in TransformObservation"):
+        FiniteMDP.from_gymnasium(gymnasium.wrappers.TimeLimit(inner, 50), 0.9)
+
+    class TimeLimit(gymnasium.Wrapper):  # a look-alike name outside gymnasium is refused too
+        pass
+
+    with pytest.raises(ValueError, match="wrapped in TimeLimit"):
+        FiniteMDP.from_gymnasium(TimeLimit(env.unwrapped), 0.9)

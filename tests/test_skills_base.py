@@ -128,3 +128,13 @@ def test_a_bool_among_the_numbers_of_a_table_is_refused():
     skill = FunctionSkill(lambda s: [0, True], 2, "flag")
     with pytest.raises(ValueError, match=r"the output of skill 'flag' must be an array of real"):
         skill.probabilities(0)
+
+
+def test_a_uniform_skill_too_large_is_refused_at_the_door():
+    """UniformSkill(10**10) is a ValueError, not a MemoryError."""
+    from priorlab.skills.base import MAX_ACTIONS
+
+    for bad in (10**10, MAX_ACTIONS + 1):
+        with pytest.raises(ValueError, match="n_actions must be an integer"):
+            UniformSkill(bad)
+    assert UniformSkill(MAX_ACTIONS).probabilities(0).size == MAX_ACTIONS

@@ -241,8 +241,19 @@ class GridWorld(gymnasium.Env):
     # -- states ---------------------------------------------------------------------------------
 
     def encode(self, x: int, y: int, o: int) -> int:
-        """State index of cell ``(x, y)`` facing orientation ``o``."""
-        return (int(y) * self.width + int(x)) * 8 + int(o)
+        """State index of cell ``(x, y)`` facing orientation ``o``.
+
+        Raises:
+            ValueError: If ``x``, ``y`` or ``o`` is not an integer in ``0..width-1``,
+                ``0..height-1`` or ``0..7`` (so ``encode(-1, 0, 0)`` is refused, not -8).
+        """
+        x = check_integer("x", x, 0, self.width)
+        y = check_integer("y", y, 0, self.height)
+        return self._encode(x, y, check_integer("o", o, 0, 8))
+
+    def _encode(self, x: int, y: int, o: int) -> int:
+        """:meth:`encode` without its checks, for cells this class has found itself."""
+        return (y * self.width + x) * 8 + o
 
     def _check_state(self, name: str, s: object) -> int:
         """``s`` as an ``int`` if it is a state index ``0..n_states-1`` (never -1 for the last)."""
@@ -259,7 +270,18 @@ class GridWorld(gymnasium.Env):
         return x, y, o
 
     def is_blocked(self, x: int, y: int) -> bool:
-        """Whether cell ``(x, y)`` is an obstacle or outside the map (the outer wall)."""
+        """Whether cell ``(x, y)`` is an obstacle or outside the map (the outer wall).
+
+        Raises:
+            ValueError: If ``x`` or ``y`` is not an integer (numpy's integers count; a bool or
+                a float such as 1.5 does not).
+        """
+        if type(x) is not int or type(y) is not int:
+            x, y = check_integer("x", x, -(2**62)), check_integer("y", y, -(2**62))
+        return self._blocked(x, y)
+
+    def _blocked(self, x: int, y: int) -> bool:
+        """:meth:`is_blocked` without its checks."""
         if not (0 <= x < self.width and 0 <= y < self.height):
             return True
         return bool(self.blocked[y, x])
@@ -283,10 +305,10 @@ class GridWorld(gymnasium.Env):
         return len(seen) * 8 * 3
 
     def _can_move(self, x: int, y: int, dx: int, dy: int) -> bool:
-        if self.is_blocked(x + dx, y + dy):
+        if self._blocked(x + dx, y + dy):
             return False
         if dx and dy and not self.diagonal_past_corners:
-            return not (self.is_blocked(x + dx, y) or self.is_blocked(x, y + dy))
+            return not (self._blocked(x + dx, y) or self._blocked(x, y + dy))
         return True
 
     def _build_model(self) -> GridModel:
@@ -298,8 +320,8 @@ class GridWorld(gymnasium.Env):
         gx, gy = self.goal_cell
         for s in range(n):
             x, y, o = self.decode(s)
-            next_state[s, CW] = self.encode(x, y, (o + 1) % 8)
-            next_state[s, CCW] = self.encode(x, y, (o - 1) % 8)
+            next_state[s, CW] = self._encode(x, y, (o + 1) % 8)
+            next_state[s, CCW] = self._encode(x, y, (o - 1) % 8)
             if self.blocked[y, x]:
                 next_state[s, FWD] = s
                 continue
@@ -310,7 +332,7 @@ class GridWorld(gymnasium.Env):
                 continue
             dx, dy = HEADINGS[o]
             if self._can_move(x, y, dx, dy):
-                next_state[s, FWD] = self.encode(x + dx, y + dy, o)
+                next_state[s, FWD] = self._encode(x + dx, y + dy, o)
                 if (x + dx, y + dy) == (gx, gy):
                     reward[s, FWD] = 1.0
                     terminal[s, FWD] = True
@@ -335,7 +357,7 @@ class GridWorld(gymnasium.Env):
         todo: deque[int] = deque()
         gx, gy = self.goal_cell
         for o in range(8):
-            dist[self.encode(gx, gy, o)] = 0
+            dist[self._encode(gx, gy, o)] = 0
         for s in range(n):
             if not m.free[s] or dist[s] == 0:
                 continue

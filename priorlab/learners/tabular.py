@@ -21,8 +21,14 @@ __all__ = [
     "q_learning_update",
     "greedy_distribution",
     "epsilon_greedy_distribution",
+    "MAX_TABLE_ENTRIES",
     "QLearner",
 ]
+
+#: The most entries ``n_states * n_actions`` a :class:`QLearner`'s table may have: the table and
+#: its visit counts take 16 bytes an entry (160 MB at the cap); the largest grid world
+#: (``MAX_MAP_CELLS`` cells x 8 orientations x 3 actions) needs 600,000.
+MAX_TABLE_ENTRIES = 10_000_000
 
 
 def q_learning_target(r: float, q_next_max: float, terminal: bool, gamma: float) -> float:
@@ -179,7 +185,9 @@ class QLearner:
         visits: Updates made so far of each ``Q(s, a)``, online and replayed.
 
     Raises:
-        ValueError: Naming the argument that is not a number of the right kind or in range.
+        ValueError: Naming the argument that is not a number of the right kind or in range,
+            or if the table would have more than :data:`MAX_TABLE_ENTRIES` entries (checked
+            before anything is allocated).
     """
 
     n_states: int
@@ -199,6 +207,12 @@ class QLearner:
         """Check every argument, then make the Q-table and the visit counts."""
         self.n_states = check_integer("n_states", self.n_states, low=1)
         self.n_actions = check_integer("n_actions", self.n_actions, low=1)
+        if self.n_states * self.n_actions > MAX_TABLE_ENTRIES:
+            raise ValueError(
+                f"a Q-table of n_states={self.n_states:,} x n_actions={self.n_actions:,} "
+                f"entries is above MAX_TABLE_ENTRIES = {MAX_TABLE_ENTRIES:,} (16 bytes an "
+                "entry with its visit counts); use a smaller state space or a linear learner"
+            )
         self.alpha = check_real("alpha", self.alpha, 0.0, 1.0, low_open=True)
         self.gamma = check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
         self.q0 = check_real("q0", self.q0)

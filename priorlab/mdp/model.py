@@ -9,7 +9,7 @@ import numpy as np
 
 from priorlab.checks import check_discrete_space, check_real, check_real_array, is_integer
 
-__all__ = ["FiniteMDP", "MAX_MODEL_ENTRIES"]
+__all__ = ["FiniteMDP", "MAX_MODEL_ENTRIES", "MODEL_WRAPPERS"]
 
 #: The largest model :meth:`FiniteMDP.from_gymnasium` builds, in entries ``S * A * S`` of one
 #: dense array (``S`` counting the added end state). ``P`` and ``R`` are dense float arrays and
@@ -57,6 +57,27 @@ def _transitions(model: dict, s: int, a: int, n: int) -> list[tuple[float, int, 
             )
         checked.append((p, int(s_next), r, bool(terminated)))
     return checked
+
+
+#: The wrappers :meth:`FiniteMDP.from_gymnasium` looks through: those ``gymnasium.make`` adds,
+#: which change neither the dynamics nor the rewards (``TimeLimit`` truncates episodes, which a
+#: model of the MDP has no place for; its discounted values are those of the unbounded MDP).
+MODEL_WRAPPERS = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
+
+
+def _check_wrappers(env: Any) -> None:
+    """Refuse a wrapper whose change the model in ``unwrapped.P`` would not show."""
+    layer, seen = env, 0
+    while hasattr(layer, "env") and layer is not getattr(layer, "unwrapped", layer) and seen < 100:
+        kind = type(layer)
+        if kind.__name__ not in MODEL_WRAPPERS or not kind.__module__.startswith("gymnasium."):
+            raise ValueError(
+                f"env is wrapped in {kind.__name__}, which the model cannot show: "
+                "FiniteMDP.from_gymnasium reads unwrapped.P, the environment's own dynamics "
+                f"and rewards, and looks only through {', '.join(MODEL_WRAPPERS)}; pass the "
+                "env without it, or build the FiniteMDP from arrays"
+            )
+        layer, seen = layer.env, seen + 1
 
 
 @dataclass(frozen=True)
@@ -164,15 +185,18 @@ class FiniteMDP:
             The MDP, ``n + 1`` states; ``state_names`` are ``"0" .. "n-1"`` and ``"end"``.
 
         Raises:
-            ValueError: If ``gamma`` is not a real number in ``(0, 1]``; if the env has no
-                tabular model, its spaces are not discrete or do not start at 0, or the model
-                would hold more than :data:`MAX_MODEL_ENTRIES` entries ``S * A * S`` (checked
-                before anything is allocated); or, naming the state and action, if a state or
-                action is missing from the model or an entry is not ``(p, s', r, terminated)``
-                with finite real ``p >= 0`` and ``r``, ``s'`` an integer in ``0..n-1`` and
-                ``terminated`` a bool.
+            ValueError: If ``gamma`` is not a real number in ``(0, 1]``; if the env is wrapped
+                in a wrapper other than those ``gymnasium.make`` adds (:data:`MODEL_WRAPPERS`),
+                since the model is read from ``unwrapped.P`` and a wrapper such as
+                ``TransformReward`` would be silently ignored; if the env has no tabular model,
+                its spaces are not discrete or do not start at 0, or the model would hold more
+                than :data:`MAX_MODEL_ENTRIES` entries ``S * A * S`` (checked before anything
+                is allocated); or, naming the state and action, if a state or action is missing
+                from the model or an entry is not ``(p, s', r, terminated)`` with finite real
+                ``p >= 0`` and ``r``, ``s'`` an integer in ``0..n-1`` and ``terminated`` a bool.
         """
         check_real("gamma", gamma, 0.0, 1.0, low_open=True)
+        _check_wrappers(env)
         inner = getattr(env, "unwrapped", env)
         model = getattr(inner, "P", None)
         if not isinstance(model, dict):

@@ -20,9 +20,14 @@ __all__ = [
     "FunctionSkill",
     "TabularSkill",
     "UniformSkill",
+    "MAX_ACTIONS",
     "check_distribution",
     "tabulate",
 ]
+
+#: The most actions a :class:`UniformSkill` may have: its row is allocated at once (8 MB at
+#: the cap); the paper's worlds have 3 actions, the tag game 5.
+MAX_ACTIONS = 1_000_000
 
 
 def check_distribution(p: Any, n_actions: int, what: str = "distribution") -> np.ndarray:
@@ -186,15 +191,15 @@ class UniformSkill(Skill):
     """The random controller: every action equally likely.
 
     Args:
-        n_actions: Number of actions, an integer >= 1.
+        n_actions: Number of actions, an integer in ``1..MAX_ACTIONS``.
 
     Raises:
-        ValueError: If ``n_actions`` is not an integer >= 1 (a bool, a float or a string is
-            refused).
+        ValueError: If ``n_actions`` is not an integer in ``1..MAX_ACTIONS`` (a bool, a float
+            or a string is refused).
     """
 
     def __init__(self, n_actions: int) -> None:
-        self.n_actions = check_integer("n_actions", n_actions, low=1)
+        self.n_actions = check_integer("n_actions", n_actions, 1, MAX_ACTIONS + 1)
         self.name = "uniform"
         self._p = np.full(self.n_actions, 1.0 / self.n_actions)
 
