@@ -36,6 +36,9 @@ __all__ = [
     "check_path",
     "check_real_array",
     "check_discrete_space",
+    "MAX_RUNS",
+    "check_seed",
+    "check_count",
 ]
 
 
@@ -262,3 +265,54 @@ def check_discrete_space(space: object, name: str) -> int:
             f"indices 0..n-1); got start={start!r}"
         )
     return check_integer(f"{name}.n", n, low=1)
+
+
+#: The most independent runs per condition ``priorlab reproduce --runs`` accepts: each is a
+#: learning run of up to 3,000,000 steps (25x25 grid world), so 1,000 of them take about a day
+#: on two cores and hold every evaluation row in memory; more is a typo, not an experiment.
+MAX_RUNS = 1000
+
+
+def check_seed(seed: object, name: str = "seed") -> int:
+    """A seed as a Python ``int``: any integer type (``np.int64`` too), >= 0.
+
+    Args:
+        seed: The value given.
+        name: Its name, for the message.
+
+    Returns:
+        ``int(seed)``.
+
+    Raises:
+        ValueError: If ``seed`` is not an integer (a bool, float, string or ``None``), or < 0.
+    """
+    return check_integer(name, seed, 0)
+
+
+def check_count(name: str, value: object, cap: int, why: str, low: int = 1) -> int:
+    """A number of runs, maps or seeds as a Python ``int``: an integer in ``low..cap``.
+
+    The one door of every cap on repeated work (:data:`MAX_RUNS`, :data:`MAX_MAPS`): a count
+    above the cap is refused with the cap and why it is there.
+
+    Args:
+        name: The count's name, for the message.
+        value: The value given.
+        cap: The largest count allowed.
+        why: Why the cap is there, for the message (what one more costs).
+        low: The smallest count allowed.
+
+    Returns:
+        ``int(value)``.
+
+    Raises:
+        ValueError: If ``value`` is not an integer (a bool, float, string or ``None``), or lies
+            outside ``low..cap`` ("runs must lie in 1..1000 (why); got 0").
+    """
+    if not is_integer(value):
+        raise ValueError(
+            f"{name} must be an integer in {low}..{cap}; got {value!r} ({type(value).__name__})"
+        )
+    if not low <= value <= cap:
+        raise ValueError(f"{name} must lie in {low}..{cap} ({why}); got {value}")
+    return int(value)

@@ -26,6 +26,7 @@ it), which caches the machine code on disk so that a second run does not compile
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import sys
@@ -37,7 +38,7 @@ from typing import Any
 
 import numba
 
-__all__ = ["compiled", "njit", "cache_folder", "source_digest", "CACHE_DIR"]
+__all__ = ["compiled", "njit", "cache_folder", "cache_dir", "source_digest"]
 
 
 def _writable(folder: Path) -> bool:
@@ -96,20 +97,39 @@ def _cache_dir() -> Path | None:
     return sub if _writable(sub) else None
 
 
-#: Where compiled code is cached in this process (``None``: not cached).
-CACHE_DIR = _cache_dir()
-if CACHE_DIR is None:
-    print(
-        "priorlab: no writable folder for numba's cache (NUMBA_CACHE_DIR, ~/.cache, the temp "
-        "folder); compiled code is not cached and compiles afresh in each process",
-        file=sys.stderr,
-    )
-else:
-    numba.config.CACHE_DIR = str(CACHE_DIR)
+@functools.cache
+def cache_dir() -> Path | None:
+    """Where compiled code is cached in this process (``None``: not cached), decided once.
+
+    Nothing happens when :mod:`priorlab.jit` is imported: the folder is chosen (as the module
+    docstring says), numba is pointed at it (``numba.config.CACHE_DIR``, the setting behind
+    the documented ``NUMBA_CACHE_DIR``) and, when no folder can be written, the one line is
+    printed, all at the first :func:`njit`, that is when the first compiled function is made.
+
+    Returns:
+        The cache folder of this source, or ``None``.
+    """
+    folder = _cache_dir()
+    if folder is None:
+        print(
+            "priorlab: no writable folder for numba's cache (NUMBA_CACHE_DIR, ~/.cache, the "
+            "temp folder); compiled code is not cached and compiles afresh in each process",
+            file=sys.stderr,
+        )
+    else:
+        numba.config.CACHE_DIR = str(folder)
+    return folder
 
 
 def _discard_unreadable_cache(dispatcher: Any) -> None:
-    """Make ``dispatcher`` treat a cache file it cannot read as absent (and overwrite it)."""
+    """Make ``dispatcher`` treat a cache file it cannot read as absent (and overwrite it).
+
+    numba has no public hook for this: a cache file that cannot be unpickled raises in every
+    later process. So this wraps the dispatcher's own ``_cache.load_overload`` and flushes
+    ``_cache._cache_file``, both private to numba; ``tests/test_jit.py`` pins the numba
+    version this was checked on (``constraints.txt``) and checks both still exist, so a numba
+    upgrade that moves them fails a test instead of silently dropping the guard.
+    """
     cache = getattr(dispatcher, "_cache", None)
     load = getattr(cache, "load_overload", None)
     if load is None:
@@ -143,7 +163,8 @@ def njit(func: Callable | None = None, **options: Any) -> Any:
     Returns:
         The compiled dispatcher, or a decorator that makes one.
     """
-    options["cache"] = bool(options.get("cache", True)) and CACHE_DIR is not None
+    folder = cache_dir()
+    options["cache"] = bool(options.get("cache", True)) and folder is not None
 
     def decorate(f: Callable) -> Any:
         dispatcher = numba.njit(**options)(f)

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from priorlab.checks import is_integer
+from priorlab.checks import MAX_RUNS, check_count, check_seed, is_integer
 
-__all__ = ["categorical", "uniform_argmax", "index_from_uniform", "check_rng"]
+__all__ = ["categorical", "uniform_argmax", "index_from_uniform", "check_rng", "spawn_generators"]
 
 
 def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
@@ -109,3 +109,17 @@ def uniform_argmax(rng: np.random.Generator, values: np.ndarray) -> int:
                 return i
             k -= 1
     return first
+
+
+def spawn_generators(seed: int, n: int) -> list[np.random.Generator]:
+    """``n`` independent generators from one seed (``SeedSequence(seed).spawn(n)``).
+
+    Raises:
+        ValueError: If ``seed`` is not an integer >= 0 (``None`` would mean fresh entropy: a
+            different result every time), or ``n`` is not an integer in ``0..MAX_RUNS`` (one
+            generator per run).
+    """
+    seed = check_seed(seed)
+    why = f"one generator per run, at most MAX_RUNS = {MAX_RUNS}; more is a typo, not an experiment"
+    n = check_count("n", n, MAX_RUNS, why, low=0)
+    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]

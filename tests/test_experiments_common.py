@@ -3,13 +3,9 @@
 import numpy as np
 import pytest
 
-from priorlab.experiments.common import (
-    MAX_RUNS,
-    ReproduceOptions,
-    check_seed,
-    spawn_generators,
-    world_seeds,
-)
+from priorlab.checks import MAX_RUNS, check_seed
+from priorlab.experiments.common import ReproduceOptions, world_seeds
+from priorlab.sampling import spawn_generators
 
 
 @pytest.mark.parametrize("seed", [0, 7, np.int64(7), np.uint8(7), np.int32(0)])
@@ -47,20 +43,6 @@ def test_sensitivity_seeds_are_capped(seeds):
         ReproduceOptions(sensitivity_seeds=seeds)
     assert ReproduceOptions(sensitivity_seeds=np.int64(MAX_RUNS)).sensitivity_seeds == MAX_RUNS
     assert ReproduceOptions().sensitivity_seeds is None
-
-
-def test_spawn_generators_is_capped_at_one_generator_per_run():
-    """n up to MAX_RUNS is made; one more is refused at once (10**9 ran out of memory)."""
-    assert len(spawn_generators(0, MAX_RUNS)) == MAX_RUNS
-    assert spawn_generators(0, 0) == []
-    for n in (MAX_RUNS + 1, 10**9):
-        with pytest.raises(ValueError, match=rf"^n must lie in 0\.\.{MAX_RUNS} \(one generator"):
-            spawn_generators(0, n)
-    with pytest.raises(ValueError, match=rf"^n must lie in 0\.\.{MAX_RUNS} \(.*\); got -1$"):
-        spawn_generators(0, -1)
-    for n in (2.0, None, True):
-        with pytest.raises(ValueError, match=rf"^n must be an integer in 0\.\.{MAX_RUNS}; got"):
-            spawn_generators(0, n)
 
 
 def test_map_file_must_be_a_path():

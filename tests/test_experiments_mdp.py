@@ -206,7 +206,7 @@ def test_q_learning_config_accepts_values_just_inside():
 
 def test_run_controllers_caps_runs_like_the_cli():
     """runs above MAX_RUNS is refused before any generator is made; MAX_RUNS itself is fine."""
-    from priorlab.experiments.common import MAX_RUNS
+    from priorlab.checks import MAX_RUNS
 
     cfg = QLearningConfig(steps=2, every=1)
     with pytest.raises(ValueError, match=rf"runs must lie in 1\.\.{MAX_RUNS} \(.*\); got 1001"):

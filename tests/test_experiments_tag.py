@@ -337,7 +337,7 @@ def test_tag_experiment_config_accepts_values_just_inside():
 
 def test_tag_experiment_seeds_at_the_cap_are_accepted():
     """Near miss: MAX_RUNS seeds (a numpy integer too) is a valid experiment; one more is not."""
-    from priorlab.experiments.common import MAX_RUNS
+    from priorlab.checks import MAX_RUNS
 
     assert TagExperimentConfig(seeds=np.int64(MAX_RUNS)).seeds == MAX_RUNS
     with pytest.raises(ValueError, match=rf"^seeds must lie in 1\.\.{MAX_RUNS} "):

@@ -182,3 +182,41 @@ def test_every_compiled_twin_uses_the_c_librarys_math_not_numpys():
                 if before is None or before.argval != "math":  # np.exp, or an array's .sum()
                     found.append(f"{func.__qualname__}: {before and before.argval}.{here.argval}")
     assert not found, found
+
+
+def test_importing_jit_has_no_side_effects(tmp_path):
+    """Importing priorlab.jit prints nothing and leaves numba's cache folder as it was."""
+    script = (
+        "import numba, sys; before = numba.config.CACHE_DIR; import priorlab.jit as j; "
+        "assert numba.config.CACHE_DIR == before, numba.config.CACHE_DIR; "
+        "assert j.cache_dir.cache_info().currsize == 0; "
+        "f = j.njit(cache=False)(lambda x: x + 1); print(f(1)); "
+        "assert numba.config.CACHE_DIR == str(j.cache_dir())"
+    )
+    env = {**os.environ, "NUMBA_CACHE_DIR": "", "XDG_CACHE_HOME": str(tmp_path)}
+    env.pop("NUMBA_CACHE_DIR")
+    result = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "2" and "priorlab:" not in result.stderr
+
+
+def test_the_private_numba_hooks_of_the_cache_guard_are_there():
+    """numba's private ``_cache.load_overload`` and ``_cache._cache_file`` still exist.
+
+    :func:`priorlab.jit._discard_unreadable_cache` wraps them (numba has no public way to treat
+    an unreadable cache file as absent). They were checked on the numba pinned in
+    constraints.txt; a numba without them fails here, not silently in a student's kernel.
+    """
+    import numba
+
+    pinned = next(
+        line.split("==")[1].strip()
+        for line in (Path(__file__).parents[1] / "constraints.txt").read_text().splitlines()
+        if line.startswith("numba==")
+    )
+    assert numba.__version__ == pinned
+    dispatcher = numba.njit(cache=True)(lambda x: x)
+    cache = dispatcher._cache
+    assert callable(cache.load_overload) and callable(cache._cache_file.flush)

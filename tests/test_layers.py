@@ -4,8 +4,8 @@ Every module's imports are read with ``ast``, those inside functions included (a
 hidden in a function is still an arrow a reader must follow). The order, bottom to top:
 
 0. ``checks``, ``sampling``, ``io``, ``paper``, ``stats``, ``jit``, ``stopping``, ``threads``,
-   ``mdp``, ``prose``, ``cluster`` (and the package helper ``_lazy``): arrays, files, numbers,
-   sentences, signals, threads and clusters, knowing nothing of agents;
+   ``memo``, ``mdp``, ``prose``, ``cluster`` (and the package helper ``_lazy``): arrays, files,
+   numbers, sentences, signals, threads, memos and clusters, knowing nothing of agents;
 1. ``envs``; 2. ``learners``; 3. ``skills``; 4. ``ecm``; 5. ``agent``; 6. ``experiments``;
 7. the faces: ``cli``, ``report``, ``widgets``, ``plotting``, ``exercises``, ``narration``,
    ``course``, ``notebooks``, ``warmup``, ``__main__`` and the package ``priorlab`` itself (its
@@ -34,6 +34,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
         "jit",
         "stopping",
         "threads",
+        "memo",
         "mdp",
         "prose",
         "cluster",

@@ -3,8 +3,15 @@
 import numpy as np
 import pytest
 
+from priorlab.checks import MAX_RUNS
 from priorlab.jit import compiled
-from priorlab.sampling import categorical, check_rng, index_from_uniform, uniform_argmax
+from priorlab.sampling import (
+    categorical,
+    check_rng,
+    index_from_uniform,
+    spawn_generators,
+    uniform_argmax,
+)
 
 # Each function on both forms: the readable function and its compiled twin (priorlab.jit).
 _INDEX = compiled(index_from_uniform)
@@ -82,3 +89,17 @@ def test_check_rng_returns_the_generator():
     assert check_rng(rng) is rng
     with pytest.raises(ValueError, match=r"default_rng\(7\)"):
         check_rng(7)
+
+
+def test_spawn_generators_is_capped_at_one_generator_per_run():
+    """n up to MAX_RUNS is made; one more is refused at once (10**9 ran out of memory)."""
+    assert len(spawn_generators(0, MAX_RUNS)) == MAX_RUNS
+    assert spawn_generators(0, 0) == []
+    for n in (MAX_RUNS + 1, 10**9):
+        with pytest.raises(ValueError, match=rf"^n must lie in 0\.\.{MAX_RUNS} \(one generator"):
+            spawn_generators(0, n)
+    with pytest.raises(ValueError, match=rf"^n must lie in 0\.\.{MAX_RUNS} \(.*\); got -1$"):
+        spawn_generators(0, -1)
+    for n in (2.0, None, True):
+        with pytest.raises(ValueError, match=rf"^n must be an integer in 0\.\.{MAX_RUNS}; got"):
+            spawn_generators(0, n)

@@ -279,12 +279,11 @@ class Sandbox:
         """
         for sub in ("home/.cache/numba", "home/.config/matplotlib", "work", "runtime", "tmp"):
             (private / sub).mkdir(parents=True, exist_ok=True)
-        from priorlab.jit import CACHE_DIR
+        from priorlab.jit import cache_dir
 
-        if CACHE_DIR is not None and CACHE_DIR.is_dir():
-            shutil.copytree(
-                CACHE_DIR, private / "home/.cache/numba" / CACHE_DIR.name, dirs_exist_ok=True
-            )
+        cached = cache_dir()
+        if cached is not None and cached.is_dir():
+            shutil.copytree(cached, private / "home/.cache/numba" / cached.name, dirs_exist_ok=True)
         try:
             import matplotlib
 

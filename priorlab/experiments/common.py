@@ -1,9 +1,11 @@
 """What every experiment of ``priorlab reproduce`` shares.
 
-Its options (:class:`ReproduceOptions`, with the door checks :func:`check_seed` and
-:func:`check_count`, and the caps :data:`MAX_RUNS` and :data:`MAX_MAPS`), its progress line
-(:class:`StderrProgress`, :func:`quiet`), the seed streams (:func:`spawn_generators`,
-:func:`world_seeds`). The worker threads are :mod:`priorlab.threads`.
+Its options (:class:`ReproduceOptions` and the caps :data:`MAX_MAPS`,
+:data:`MAX_MAPS_CLUSTER`), its progress line (:class:`StderrProgress`, :func:`quiet`), the grid
+worlds' seed streams (:func:`world_seeds`). The base layer holds the rest: the counts and seeds
+(:func:`priorlab.checks.check_count`, :func:`~priorlab.checks.check_seed`,
+:data:`~priorlab.checks.MAX_RUNS`), one generator per run
+(:func:`priorlab.sampling.spawn_generators`) and the worker threads (:mod:`priorlab.threads`).
 """
 
 from __future__ import annotations
@@ -12,81 +14,28 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Protocol
 
 import numpy as np
 
-from priorlab.checks import check_integer, check_path, is_integer
+from priorlab.checks import MAX_RUNS, check_count, check_path, check_seed
 
 __all__ = [
-    "MAX_RUNS",
     "MAX_MAPS",
     "MAX_MAPS_CLUSTER",
-    "check_seed",
-    "check_count",
     "ReproduceOptions",
     "Progress",
     "StderrProgress",
     "quiet",
-    "spawn_generators",
     "world_seeds",
 ]
 
-#: The most independent runs per condition ``priorlab reproduce --runs`` accepts: each is a
-#: learning run of up to 3,000,000 steps (25x25 grid world), so 1,000 of them take about a day
-#: on two cores and hold every evaluation row in memory; more is a typo, not an experiment.
-MAX_RUNS = 1000
 #: The most random maps per size ``priorlab reproduce mapfamily --maps`` accepts.
 MAX_MAPS = 500
 #: The same with ``--scheduler`` (a Dask cluster): a task per map, so time is no longer the
 #: limit on a large cluster, but the command holds every run's row (30 per map and size) in
 #: memory: 10,000 maps per size are about 600,000 rows, some hundreds of MB.
 MAX_MAPS_CLUSTER = 10_000
-
-
-def check_seed(seed: Any, name: str = "seed") -> int:
-    """A seed as a Python ``int``: any integer type (``np.int64`` too), >= 0.
-
-    Args:
-        seed: The value given.
-        name: Its name, for the message.
-
-    Returns:
-        ``int(seed)``.
-
-    Raises:
-        ValueError: If ``seed`` is not an integer (a bool, float, string or ``None``), or < 0.
-    """
-    return check_integer(name, seed, 0)
-
-
-def check_count(name: str, value: Any, cap: int, why: str, low: int = 1) -> int:
-    """A number of runs, maps or seeds as a Python ``int``: an integer in ``low..cap``.
-
-    The one door of every cap on repeated work (:data:`MAX_RUNS`, :data:`MAX_MAPS`): a count
-    above the cap is refused with the cap and why it is there.
-
-    Args:
-        name: The count's name, for the message.
-        value: The value given.
-        cap: The largest count allowed.
-        why: Why the cap is there, for the message (what one more costs).
-        low: The smallest count allowed.
-
-    Returns:
-        ``int(value)``.
-
-    Raises:
-        ValueError: If ``value`` is not an integer (a bool, float, string or ``None``), or lies
-            outside ``low..cap`` ("runs must lie in 1..1000 (why); got 0").
-    """
-    if not is_integer(value):
-        raise ValueError(
-            f"{name} must be an integer in {low}..{cap}; got {value!r} ({type(value).__name__})"
-        )
-    if not low <= value <= cap:
-        raise ValueError(f"{name} must lie in {low}..{cap} ({why}); got {value}")
-    return int(value)
 
 
 @dataclass(frozen=True)
@@ -185,20 +134,6 @@ class StderrProgress:
 
 def quiet(message: str) -> None:
     """A progress callback that prints nothing."""
-
-
-def spawn_generators(seed: int, n: int) -> list[np.random.Generator]:
-    """``n`` independent generators from one seed (``SeedSequence(seed).spawn(n)``).
-
-    Raises:
-        ValueError: If ``seed`` is not an integer >= 0 (``None`` would mean fresh entropy: a
-            different result every time), or ``n`` is not an integer in ``0..MAX_RUNS`` (one
-            generator per run).
-    """
-    seed = check_seed(seed)
-    why = f"one generator per run, at most MAX_RUNS = {MAX_RUNS}; more is a typo, not an experiment"
-    n = check_count("n", n, MAX_RUNS, why, low=0)
-    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
 
 
 def world_seeds(

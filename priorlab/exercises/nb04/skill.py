@@ -22,7 +22,7 @@ from priorlab.exercises.answers import never_raises, not_yet, say
 from priorlab.exercises.data import Probe
 from priorlab.exercises.questions import graded
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.common import spawn_generators
+from priorlab.sampling import spawn_generators
 from priorlab.skills.base import FunctionSkill
 from priorlab.stats import censored_steps
 

@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 
 from priorlab.agent import AdaptiveECMAgent, ECMAgent, run_episodes
+from priorlab.checks import check_seed
 from priorlab.ecm.adaptive import AdaptiveMixture
-from priorlab.experiments.common import check_seed
 from priorlab.learners.tabular import QLearner
 from priorlab.skills.base import FunctionSkill
 

@@ -11,7 +11,6 @@ session.
 
 from __future__ import annotations
 
-import copy
 import os
 from dataclasses import replace
 from functools import partial
@@ -20,12 +19,13 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from priorlab.checks import check_seed
 from priorlab.cluster import map_units
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
 from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.common import check_seed, quiet, world_seeds
+from priorlab.experiments.common import quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.experiments.gridworld.loop import (
     evaluate_point,
@@ -34,6 +34,7 @@ from priorlab.experiments.gridworld.loop import (
     skill_stack,
 )
 from priorlab.learners.tabular import QLearner
+from priorlab.memo import Memo
 from priorlab.sampling import check_rng
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
 
@@ -174,9 +175,10 @@ def with_gh_temperature(setup: gw.Setup, temperature: float) -> gw.Setup:
     return replace(setup, skills={**setup.skills, **skills}, tables={**setup.tables, **tables})
 
 
-#: Memos of :func:`prepare_world_cached` and :func:`run_conditions_cached`.
-_SETUP_CACHE: dict[tuple, tuple[gw.Setup, list[np.random.SeedSequence]]] = {}
-_RUN_CACHE: dict[tuple, pd.DataFrame] = {}
+#: Memo of :func:`prepare_world_cached`: a learned setup per world, settings and seed.
+SETUPS = Memo("ablations.prepare_world", 16)
+#: Memo of :func:`run_conditions_cached`: one frame of runs per world x condition x settings.
+RUNS = Memo("ablations.run_conditions", 512, copier=pd.DataFrame.copy)
 
 
 def prepare_world_cached(
@@ -197,9 +199,7 @@ def prepare_world_cached(
         ValueError: If ``seed`` or ``world_index`` is not an integer >= 0.
     """
     key = (spec, config, check_seed(seed), check_seed(world_index, "world_index"))
-    if key not in _SETUP_CACHE:
-        _SETUP_CACHE[key] = prepare_world(spec, config, seed, world_index)
-    return copy.deepcopy(_SETUP_CACHE[key])
+    return SETUPS.get(key, lambda: prepare_world(spec, config, key[2], key[3]))
 
 
 def _ecm(condition: Condition, config: gw.GridConfig, n_states: int) -> Any:
@@ -503,11 +503,11 @@ def run_conditions_cached(
         setup, seeds = prepare_world_cached(spec, config, seed, index)
         setups[spec.key] = setup
         keys = [(spec, int(index), cond, config, int(seed)) for cond in conditions]
-        todo = [c for c, k in zip(conditions, keys, strict=True) if k not in _RUN_CACHE]
-        missing = list(dict.fromkeys(todo))
+        held = {c: RUNS.get(k, None) for c, k in zip(conditions, keys, strict=True) if k in RUNS}
+        missing = [c for c in dict.fromkeys(conditions) if c not in held]
         rows = _runs_of_world(setup, seeds, spec, missing, config)
         for i, cond in enumerate(missing):
-            part = rows[i * spec.runs : (i + 1) * spec.runs]
-            _RUN_CACHE[(spec, int(index), cond, config, int(seed))] = pd.concat(part)
-        frames.extend(_RUN_CACHE[k] for k in keys)
+            held[cond] = pd.concat(rows[i * spec.runs : (i + 1) * spec.runs])
+            RUNS.put((spec, int(index), cond, config, int(seed)), held[cond])
+        frames.extend(held[cond] for cond in conditions)
     return pd.concat(frames, ignore_index=True), setups

@@ -18,6 +18,7 @@ from typing import Any
 import pandas as pd
 
 from priorlab.experiments import gridworld as gw
+from priorlab.memo import Memo
 
 from .analysis import _run_summary, convergence
 from .experiment import _runs_of_world, prepare_world_cached, run_conditions, with_gh_temperature
@@ -147,7 +148,7 @@ def rule_comparison(
 
 
 #: Memo of :func:`rule_comparison_cached`: one convergence table per world x condition x rule.
-_RULE_CACHE: dict[tuple, pd.DataFrame] = {}
+RULE_TABLES = Memo("ablations.rule_comparison", 256, copier=pd.DataFrame.copy)
 
 
 def rule_comparison_cached(
@@ -179,9 +180,12 @@ def rule_comparison_cached(
     for rule in rules:
         for cond in conditions:
             key = (spec, index, cond, replace(config, rule=rule), config, int(seed))
-            if key not in _RULE_CACHE:
-                _RULE_CACHE[key] = _setting_sweep(
-                    spec, (cond,), config, seed, "rule", "rule", (rule,), config
+            frames.append(
+                RULE_TABLES.get(
+                    key,
+                    lambda cond=cond, rule=rule: _setting_sweep(
+                        spec, (cond,), config, seed, "rule", "rule", (rule,), config
+                    ),
                 )
-            frames.append(_RULE_CACHE[key])
+            )
     return pd.concat(frames, ignore_index=True)

@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pandas as pd
 
+from priorlab.checks import check_seed
 from priorlab.ecm.mixture import Mixture
 from priorlab.envs.baird import (
     BAIRD_ALPHA,
@@ -33,7 +34,6 @@ from priorlab.envs.counterexamples import (
     two_state_features,
     two_state_growth_factor,
 )
-from priorlab.experiments.common import check_seed
 from priorlab.experiments.divergence.kernel import off_policy_td
 from priorlab.experiments.divergence.sweep import TWO_STATE_STABLE_GAMMA, DivergenceConfig
 from priorlab.learners.linear import (

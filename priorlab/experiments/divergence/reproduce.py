@@ -21,10 +21,11 @@ from priorlab.envs.counterexamples import (
     two_state_gamma_threshold,
     two_state_growth_factor,
 )
-from priorlab.experiments.common import Progress, ReproduceOptions, quiet, spawn_generators
+from priorlab.experiments.common import Progress, ReproduceOptions, quiet
 from priorlab.experiments.divergence import analysis, experiment, theory
 from priorlab.experiments.divergence.sweep import NAME, DivergenceConfig
 from priorlab.io import ensure_dir, write_csv, write_figure, write_json
+from priorlab.sampling import spawn_generators
 
 __all__ = ["reproduce", "report_section"]
 

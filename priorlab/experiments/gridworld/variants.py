@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from priorlab.experiments.common import spawn_generators
 from priorlab.experiments.gridworld.analysis import convergence_table
 from priorlab.experiments.gridworld.experiment import results_frame
 from priorlab.experiments.gridworld.loop import Setup, run_fast
 from priorlab.experiments.gridworld.sweep import AgentSpec, GridConfig
+from priorlab.sampling import spawn_generators
 from priorlab.stats import censored_steps
 
 

@@ -18,10 +18,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from priorlab.checks import check_seed
 from priorlab.cluster import active_client, map_units
 from priorlab.envs.gridworld import random_map
 from priorlab.experiments import gridworld as gw
-from priorlab.experiments.common import check_seed, quiet
+from priorlab.experiments.common import quiet
+from priorlab.memo import Memo
 from priorlab.threads import WorkerPool
 
 from .sweep import (
@@ -49,8 +51,9 @@ __all__ = [
 #: The agents of the study: the paper's two, and the SBA with GH at the relative temperature.
 AGENT_NAMES = ("TRA", "SBA", "SBA-T")
 
-#: :func:`run_family_cached`'s memo: ``(family, config, seed)`` -> ``(runs, maps)``.
-_FAMILY_CACHE: dict[tuple, tuple[pd.DataFrame, pd.DataFrame]] = {}
+#: :func:`run_family_cached`'s memo: ``(family, config, seed)`` -> ``(runs, maps)``; a few
+#: studies (a notebook's and a changed setting or two).
+FAMILIES = Memo("mapfamily.run_family", 4, copier=lambda pair: (pair[0].copy(), pair[1].copy()))
 
 
 def map_seed(seed: int, size: str, index: int) -> np.random.SeedSequence:
@@ -325,7 +328,4 @@ def run_family_cached(
     family = FamilyConfig() if family is None else family
     config = gw.GridConfig() if config is None else config
     key = (family, config, check_seed(seed))
-    if key not in _FAMILY_CACHE:
-        _FAMILY_CACHE[key] = run_family(family, config, key[2])
-    runs, maps = _FAMILY_CACHE[key]
-    return runs.copy(), maps.copy()
+    return FAMILIES.get(key, lambda: run_family(family, config, key[2]))

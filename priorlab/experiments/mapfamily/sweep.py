@@ -37,7 +37,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from priorlab.experiments.common import MAX_MAPS, MAX_MAPS_CLUSTER, check_seed
+from priorlab.checks import check_seed
+from priorlab.experiments.common import MAX_MAPS, MAX_MAPS_CLUSTER
 
 __all__ = [
     "SIZES",

@@ -14,9 +14,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from priorlab.checks import MAX_RUNS, check_count, check_seed
 from priorlab.ecm.mixture import SELECTION_RULES, Mixture
 from priorlab.envs.finite import FiniteMDPEnv
-from priorlab.experiments.common import MAX_RUNS, check_count, check_seed, spawn_generators
 from priorlab.experiments.mdp import kernel
 from priorlab.experiments.mdp.sweep import CONTROLLERS, QLearningConfig
 from priorlab.learners.tabular import QLearner
@@ -27,7 +27,7 @@ from priorlab.mdp import (
     three_state_mdp,
     value_iteration,
 )
-from priorlab.sampling import check_rng
+from priorlab.sampling import check_rng, spawn_generators
 
 __all__ = [
     "controller_ecm",
@@ -236,7 +236,7 @@ def run_controllers(
 
     Args:
         config: Learning parameters.
-        runs: Runs per controller, 1 to :data:`~priorlab.experiments.common.MAX_RUNS` (as
+        runs: Runs per controller, 1 to :data:`~priorlab.checks.MAX_RUNS` (as
             ``priorlab reproduce --runs``).
         seed: Base seed, an integer >= 0 (each run its own ``SeedSequence`` child, shared
             across controllers). ``None`` is refused: it would draw fresh entropy, a different
@@ -249,7 +249,7 @@ def run_controllers(
 
     Raises:
         ValueError: If ``seed`` is not an integer >= 0
-            (:func:`~priorlab.experiments.common.check_seed`) or ``runs`` not one in
+            (:func:`~priorlab.checks.check_seed`) or ``runs`` not one in
             ``1..MAX_RUNS`` (checked before any generator is made).
     """
     seed = check_seed(seed)

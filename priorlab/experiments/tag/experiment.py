@@ -20,6 +20,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
+from priorlab.checks import check_seed
 from priorlab.cluster import map_units
 from priorlab.ecm.multiplexor import Multiplexor
 from priorlab.envs.tag import (
@@ -33,7 +34,7 @@ from priorlab.envs.tag import (
     TagGame,
     game_outcome,
 )
-from priorlab.experiments.common import Progress, check_seed, quiet
+from priorlab.experiments.common import Progress, quiet
 from priorlab.experiments.tag import kernel
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,

@@ -18,9 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from priorlab.checks import check_integer, check_real, is_integer
+from priorlab.checks import MAX_RUNS, check_count, check_integer, check_real, is_integer
 from priorlab.envs.tag import TagConfig
-from priorlab.experiments.common import MAX_RUNS, check_count
 from priorlab.paper import paper_facts
 
 __all__ = [
@@ -163,7 +162,7 @@ def check_seeds(seeds: object) -> int:
 
     Raises:
         ValueError: If ``seeds`` is not an integer, or lies outside ``1..MAX_RUNS``
-            (:func:`~priorlab.experiments.common.check_count`).
+            (:func:`~priorlab.checks.check_count`).
     """
     why = "each seed learns both methods' curricula and plays their evaluation games"
     return check_count("seeds", seeds, MAX_RUNS, why)

@@ -16,9 +16,9 @@ from functools import lru_cache
 
 import pandas as pd
 
-from priorlab.checks import check_integer
+from priorlab.checks import MAX_RUNS, check_count, check_integer, check_seed
 from priorlab.envs.tag import TagConfig
-from priorlab.experiments.common import MAX_RUNS, Progress, check_count, check_seed, quiet
+from priorlab.experiments.common import Progress, quiet
 from priorlab.experiments.tag.experiment import run_experiment, run_method
 from priorlab.experiments.tag.sweep import (
     EVALUATION_BASE_SEED,
@@ -74,7 +74,7 @@ def compare_curriculum(
         curriculum: The incremental method's increments (the last one two Runners).
         period: Multiplexor period (default: ``learning``'s).
         seeds: The first ``seeds`` of the reported seeds, 1 to
-            :data:`~priorlab.experiments.common.MAX_RUNS`.
+            :data:`~priorlab.checks.MAX_RUNS`.
         eval_games: Evaluation games per method and seed (default: the paper's 2,500).
         seed: Base seed.
         game: The game both methods learn and are evaluated in (default ``TagConfig()``).
@@ -127,7 +127,7 @@ def sensitivity(
 
     Args:
         points: ``(defender_speed, alpha)`` pairs.
-        seeds: Seeds per point, 1 to :data:`~priorlab.experiments.common.MAX_RUNS` (default
+        seeds: Seeds per point, 1 to :data:`~priorlab.checks.MAX_RUNS` (default
             :data:`SENSITIVITY_SEEDS`).
         eval_games: Evaluation games per method and seed (>= 1).
         seed: Base seed (default :data:`SENSITIVITY_BASE_SEED`: not the main run's seeds).
