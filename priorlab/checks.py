@@ -20,11 +20,14 @@ its names, a learning step and its cap) use the predicates with their own words.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 import os
 import reprlib
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -39,6 +42,7 @@ __all__ = [
     "MAX_RUNS",
     "check_seed",
     "check_count",
+    "renamed_fields",
 ]
 
 
@@ -316,3 +320,43 @@ def check_count(name: str, value: object, cap: int, why: str, low: int = 1) -> i
     if not low <= value <= cap:
         raise ValueError(f"{name} must lie in {low}..{cap} ({why}); got {value}")
     return int(value)
+
+
+def renamed_fields(renames: dict[str, str]) -> Callable[[type], type]:
+    """A class decorator: a field's old name, given or read, is a clear error naming the new one.
+
+    For a (data)class whose field was renamed: ``Cls(old=...)``, ``dataclasses.replace(obj,
+    old=...)`` and ``obj.old`` raise, saying what the field is called now and why, instead of
+    ``TypeError: unexpected keyword`` or a silent default.
+
+    Args:
+        renames: Old name -> ``"new_name: why"`` (the message's tail).
+
+    Returns:
+        The decorator.
+    """
+
+    def decorate(cls: type) -> type:
+        init = cls.__init__
+
+        def message(old: str) -> str:
+            new, _, why = renames[old].partition(":")
+            return f"{cls.__name__}.{old} is now {new.strip()}: {why.strip()}"
+
+        @functools.wraps(init)
+        def __init__(self: Any, *args: Any, **kwargs: Any) -> None:  # noqa: N807
+            for old in renames:
+                if old in kwargs:
+                    raise ValueError(message(old))
+            init(self, *args, **kwargs)
+
+        def __getattr__(self: Any, name: str) -> Any:  # noqa: N807
+            if name in renames:
+                raise AttributeError(message(name))
+            raise AttributeError(f"{cls.__name__!r} object has no attribute {name!r}")
+
+        cls.__init__ = __init__  # type: ignore[misc]
+        cls.__getattr__ = __getattr__  # type: ignore[attr-defined]
+        return cls
+
+    return decorate

@@ -20,7 +20,7 @@ import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from priorlab.experiments import EXPERIMENTS, PAPER_EXPERIMENTS, load_experiment
 from priorlab.experiments.common import ReproduceOptions, StderrProgress
@@ -53,6 +53,17 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    _add_reproduce(sub)
+    _add_run_notebooks(sub)
+    _add_warm_up(sub)
+    from priorlab.course.command import add_parser as add_course_parser
+
+    add_course_parser(sub, _Parser)
+    return parser
+
+
+def _add_reproduce(sub: Any) -> None:
+    """``priorlab reproduce`` and its options common to every experiment."""
     rep = sub.add_parser(
         "reproduce",
         help="rerun the paper's experiments and write CSVs, figures, summaries and report.md",
@@ -93,6 +104,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="N",
         help="independent runs (seeds) per condition (default: the paper's numbers)",
     )
+    _add_experiment_options(rep)
+
+
+def _add_experiment_options(rep: argparse.ArgumentParser) -> None:
+    """The options of ``priorlab reproduce`` that apply to one experiment, and --scheduler."""
     rep.add_argument(
         "--maps",
         type=int,
@@ -157,6 +173,10 @@ def build_parser() -> argparse.ArgumentParser:
         "'priorlab[cluster]'): local (one worker process per core), local:N, or a running "
         "scheduler's address, tcp://host:8786; the same numbers as without it",
     )
+
+
+def _add_run_notebooks(sub: Any) -> None:
+    """``priorlab run-notebooks``."""
     nb = sub.add_parser(
         "run-notebooks",
         help="re-execute notebooks in place so their stored outputs match the current code",
@@ -167,6 +187,10 @@ def build_parser() -> argparse.ArgumentParser:
     nb.add_argument(
         "--timeout", type=int, default=600, metavar="S", help="per-cell timeout (default: 600)"
     )
+
+
+def _add_warm_up(sub: Any) -> None:
+    """``priorlab warm-up``."""
     warm = sub.add_parser(
         "warm-up",
         help="compile every kernel once into numba's cache, so that the first notebook run "
@@ -181,10 +205,6 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="EXPERIMENT",
         help="which kernels: any of mdp, divergence, gridworld, ablations, tag (default: all)",
     )
-    from priorlab.course.command import add_parser as add_course_parser
-
-    add_course_parser(sub, _Parser)
-    return parser
 
 
 def _course(args: argparse.Namespace) -> int:

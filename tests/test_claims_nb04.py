@@ -222,7 +222,7 @@ def test_boltzmann_reading(experiment):
     """Sec. 5: sampling with a Boltzmann learner: every run converges, skills help about 3x."""
     _, _, s = experiment
     specs = [gw.paper_world(size, runs, budget) for size, runs, budget in gw.PAPER_WORLDS]
-    config = gw.GridConfig(p0="boltzmann", p0_temperature=1.0, rule="sample", epsilon=0.0)
+    config = gw.GridConfig(p0="boltzmann", p0_temperature=1.0, rule="sample", rule_epsilon=0.0)
     results, setups = gw.run_experiment(specs, config, seed=0)
     for v in gw.summarise(results, setups).values():
         assert v["TRA"]["converged_runs"] == v["TRA"]["runs"]
@@ -319,7 +319,7 @@ def test_variants_table_takes_the_notebooks_config(experiment):
     """Sec. 6: the table runs with the notebook's config (issue 23: it ignored it)."""
     _, setups, _ = experiment
     variants = {"no skill (TRA)": dict(use_oa=False, use_gh=False)}
-    config = gw.GridConfig(epsilon=0.3)
+    config = gw.GridConfig(rule_epsilon=0.3)
     default = gw.variants_table(setups["10x10"], variants, runs=10, budget=100_000)
     ours = gw.variants_table(setups["10x10"], variants, runs=10, budget=100_000, config=config)
     direct = gw.run_variant(setups["10x10"], (1.0, 1.0, 1.0), 1.0, False, False, config=config)

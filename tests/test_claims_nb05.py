@@ -355,6 +355,6 @@ def test_family_tail_claims(family):
 
 def test_another_config_may_give_the_other_answer():
     """The text warns that another config may flip question 7: epsilon = 0.3 does."""
-    runs, _ = mf.run_family_cached(check.FAMILY, replace(CONFIG, epsilon=0.3), seed=0)
+    runs, _ = mf.run_family_cached(check.FAMILY, replace(CONFIG, rule_epsilon=0.3), seed=0)
     medians = mf.per_map(runs).groupby("size")["ratio"].median()
     assert medians["25x25"] > medians["10x10"]

@@ -280,10 +280,10 @@ def test_epsilon_greedy_strike_probability_at_state_a():
     p = np.array(givens["p"])
     fixed = Mixture(givens["fixed_weights"]).distribution(p)
     adaptive = adaptive_step._adaptive_after_step(givens).distribution(p)
-    assert CONFIG.rule == "epsilon_greedy" and CONFIG.epsilon == 0.5
+    assert CONFIG.rule == "epsilon_greedy" and CONFIG.rule_epsilon == 0.5
     assert int(np.argmax(fixed)) == 0 and int(np.argmax(adaptive)) == 2  # FWD, then CCW
-    before = selection_probabilities(fixed, CONFIG.rule, CONFIG.epsilon)[0]
-    after = selection_probabilities(adaptive, CONFIG.rule, CONFIG.epsilon)[0]
+    before = selection_probabilities(fixed, CONFIG.rule, CONFIG.rule_epsilon)[0]
+    after = selection_probabilities(adaptive, CONFIG.rule, CONFIG.rule_epsilon)[0]
     assert (round(before, 3), round(after, 3)) == (0.667, 0.167)
 
 

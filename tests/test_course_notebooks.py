@@ -22,8 +22,11 @@ SECRET = b"priorlab-test-secret-0123456789"
 
 #: A student's first experiment: another epsilon in the notebooks that build a ``GridConfig``.
 CHANGED_CONFIG = {
-    "04-skill-mixing.ipynb": ("config = gw.GridConfig()", "config = gw.GridConfig(epsilon=0.3)"),
-    "05-ablations.ipynb": ("config = gw.GridConfig()", "config = gw.GridConfig(epsilon=0.3)"),
+    "04-skill-mixing.ipynb": (
+        "config = gw.GridConfig()",
+        "config = gw.GridConfig(rule_epsilon=0.3)",
+    ),
+    "05-ablations.ipynb": ("config = gw.GridConfig()", "config = gw.GridConfig(rule_epsilon=0.3)"),
 }
 
 

@@ -472,7 +472,7 @@ def test_variants_are_good_questions():
             p = w @ rows / w.sum()
             assert _clear(p) and np.abs(p - rows.mean(axis=0)).max() > 0.01
         g4 = nb04.q4_givens(question_variant(seed, "q4"))
-        assert g4["epsilon"] in givens.EPSILONS and g4["epsilon"] != GridConfig().epsilon
+        assert g4["epsilon"] in givens.EPSILONS and g4["epsilon"] != GridConfig().rule_epsilon
 
 
 def test_the_published_question_is_the_variant_none():

@@ -158,12 +158,12 @@ def test_q1_wrong_answers(answers, capsys):
 
 
 def test_q1_is_about_its_own_epsilon_not_the_config(capsys):
-    """A variant's epsilon is printed with its state; the answer at config.epsilon is named."""
+    """A variant's epsilon is printed with its state; the answer at config.rule_epsilon is named."""
     for seed in range(20):
         c = check.variant(seed)
         g = c.q1_givens()
-        assert g["epsilon"] != CONFIG.epsilon
-        assert c.q1(q1_at(g, CONFIG.epsilon)) is False
+        assert g["epsilon"] != CONFIG.rule_epsilon
+        assert c.q1(q1_at(g, CONFIG.rule_epsilon)) is False
         assert "the experiment's epsilon" in capsys.readouterr().out
 
 
@@ -256,7 +256,9 @@ def p_leave_epsilon_greedy() -> dict:
     out = {}
     for c in ab.PAPER_CONDITIONS:
         p = Mixture(c.weights).distribution(np.array([b["p0"], *(b[k] for k in c.skills)]))
-        out[c.name] = float(1 - selection_probabilities(p, "epsilon_greedy", CONFIG.epsilon)[1])
+        out[c.name] = float(
+            1 - selection_probabilities(p, "epsilon_greedy", CONFIG.rule_epsilon)[1]
+        )
     return out
 
 
@@ -340,9 +342,11 @@ def test_epsilon_greedy_probabilities_match_the_rule():
     rng = np.random.default_rng(0)
     for c in ab.PAPER_CONDITIONS:
         p = Mixture(c.weights).distribution(np.array([a["p0"], *(a[k] for k in c.skills)]))
-        draws = [select_by_rule(rng, p, "epsilon_greedy", CONFIG.epsilon) for _ in range(20_000)]
+        draws = [
+            select_by_rule(rng, p, "epsilon_greedy", CONFIG.rule_epsilon) for _ in range(20_000)
+        ]
         freq = np.bincount(draws, minlength=3) / len(draws)
-        exact = selection_probabilities(p, "epsilon_greedy", CONFIG.epsilon)
+        exact = selection_probabilities(p, "epsilon_greedy", CONFIG.rule_epsilon)
         assert np.allclose(freq, exact, atol=0.015)
 
 
@@ -497,7 +501,7 @@ def test_the_grader_decides_a_prediction_on_its_value():
 
 
 @pytest.mark.parametrize(
-    "config", [replace(CONFIG, epsilon=0.3), replace(CONFIG, gh_max_steps=1), {"epsilon": 0.5}]
+    "config", [replace(CONFIG, rule_epsilon=0.3), replace(CONFIG, gh_max_steps=1), {"epsilon": 0.5}]
 )
 def test_a_changed_config_changes_no_verdict(config, answers, capsys):
     """A student's config changes no prediction's verdict: the stated setting's, with a note.
@@ -587,7 +591,7 @@ def test_variants_are_good_questions():
             p = Mixture(c.weights).distribution(np.array([g1["p0"], *(g1[s] for s in c.skills)]))
             assert _lead(p) > check.CLEAR_GAP or np.sort(p)[-1] == np.sort(p)[-2]
         truth = q1_at(g1, g1["epsilon"])
-        for slip in (p_ecm_fwd(g1), q1_at(g1, CONFIG.epsilon)):
+        for slip in (p_ecm_fwd(g1), q1_at(g1, CONFIG.rule_epsilon)):
             assert max(abs(truth[n] - slip[n]) for n in truth) > 2 * check.TOLERANCE
         g3 = check.q3_givens(question_variant(seed, "q3"))
         assert g3["state"] in kind_b and len(g3["w_oa"]) == 5
@@ -619,7 +623,7 @@ def test_variants_are_good_questions():
 
 def test_the_published_question_is_the_variant_none():
     """Without a roster (variant None) the givens are states A and B with today's numbers."""
-    assert check.q1_givens() == {**check.state_a(), "epsilon": CONFIG.epsilon}
+    assert check.q1_givens() == {**check.state_a(), "epsilon": CONFIG.rule_epsilon}
     assert check.q3_givens() == {**check.state_b(), "w_0": 1.0, "w_GH": 1.0, "w_oa": check.W_OA}
     assert check.q4_givens()["temperatures"] == check.TEMPERATURES
     assert check.q4_givens()["weights"] == (1.0, 1.0, 1.0)

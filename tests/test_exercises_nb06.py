@@ -449,7 +449,7 @@ def test_q1_is_checked_on_the_stated_setting_whatever_the_config(capsys, monkeyp
     monkeypatch.setattr(ab, "run_conditions_cached", spy)
     assert _raw(1)("AVOID", CONFIG, ab.paper_worlds()) is True
     assert not capsys.readouterr().out.startswith("Note")
-    changed = (gw.GridConfig(epsilon=0.3), ab.paper_worlds(runs=4))
+    changed = (gw.GridConfig(rule_epsilon=0.3), ab.paper_worlds(runs=4))
     for config, worlds in ((changed[0], None), (None, changed[1]), changed, ("config", "w")):
         assert _raw(1)("AVOID", config, worlds) is True
         lines = capsys.readouterr().out.splitlines()

@@ -26,7 +26,7 @@ def small():
 
 def test_replay_runs_the_episode_in_reverse():
     """One 3-step episode down a corridor gives Q(S, FWD) = gamma**2: only reverse replay can."""
-    config = gw.GridConfig(epsilon=0.0, eval_every=1000)
+    config = gw.GridConfig(rule_epsilon=0.0, eval_every=1000)
     setup = gw.prepare(CORRIDOR, None, config, np.random.default_rng(0))
     setup = replace(setup, world=gw.GridWorld.from_text(CORRIDOR, start_orientation="E"))
     setup.skills["F"] = FunctionSkill(lambda s: 0, 3, "forward")
@@ -45,7 +45,7 @@ def test_replay_runs_the_episode_in_reverse():
     "config",
     [
         gw.GridConfig(),
-        gw.GridConfig(epsilon=0.1, rule="sample", p0="epsilon_greedy", p0_epsilon=0.2),
+        gw.GridConfig(rule_epsilon=0.1, rule="sample", p0="epsilon_greedy", p0_epsilon=0.2),
         gw.GridConfig(alpha=0.5, gamma=0.95, episode_cap=40, stop="never", eval_cap=30),
         gw.GridConfig(p0="boltzmann", p0_temperature=0.1, rule="sample"),
     ],
@@ -161,7 +161,7 @@ def test_report_section_sets_paper_numbers_beside_ours():
 def test_config_and_agents_are_checked():
     """Bad settings raise ValueError naming the field."""
     with pytest.raises(ValueError, match="epsilon"):
-        gw.GridConfig(epsilon=2.0)
+        gw.GridConfig(rule_epsilon=2.0)
     with pytest.raises(ValueError, match="rule"):
         gw.GridConfig(rule="softmax")
     with pytest.raises(ValueError, match="weights"):

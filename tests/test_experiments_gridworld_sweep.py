@@ -13,7 +13,7 @@ REAL_FIELDS = (
     "q0",
     "p0_epsilon",
     "p0_temperature",
-    "epsilon",
+    "rule_epsilon",
     "gh_temperature",
 )
 INT_FIELDS = ("eval_every", "eval_cap", "gh_max_steps")
@@ -72,13 +72,13 @@ def test_numpy_scalars_pass_unchanged():
     """numpy floats and integers are numbers of their kind, and are kept as given."""
     config = GridConfig(
         alpha=np.float64(0.5),
-        epsilon=np.float32(0.25),
+        rule_epsilon=np.float32(0.25),
         eval_every=np.int64(10),
         workers=np.int32(2),
     )
-    assert config.alpha == 0.5 and config.epsilon == 0.25
+    assert config.alpha == 0.5 and config.rule_epsilon == 0.25
     assert config.eval_every == 10 and config.workers == 2
-    assert GridConfig(alpha=1, gamma=1, q0=-1, epsilon=0, p0_epsilon=1).alpha == 1
+    assert GridConfig(alpha=1, gamma=1, q0=-1, rule_epsilon=0, p0_epsilon=1).alpha == 1
 
 
 @pytest.mark.parametrize(
@@ -87,7 +87,7 @@ def test_numpy_scalars_pass_unchanged():
         ({"alpha": 0.0}, r"alpha must lie in \(0, 1\]"),
         ({"alpha": 1 + 1e-12}, r"alpha must lie in \(0, 1\]"),
         ({"gamma": 0}, r"gamma must lie in \(0, 1\]"),
-        ({"epsilon": -1e-12}, r"epsilon must lie in \[0, 1\]"),
+        ({"rule_epsilon": -1e-12}, r"rule_epsilon must lie in \[0, 1\]"),
         ({"p0_epsilon": 1.5}, r"p0_epsilon must lie in \[0, 1\]"),
         ({"alpha": float("nan")}, "alpha must lie in"),
         ({"q0": float("inf")}, "q0 must be finite"),
@@ -113,7 +113,7 @@ def test_the_range_checks_remain(kwargs, message):
     "kwargs",
     [
         {"alpha": 1.0, "gamma": 1.0},
-        {"epsilon": 0.0, "p0_epsilon": 1.0},
+        {"rule_epsilon": 0.0, "p0_epsilon": 1.0},
         {"eval_every": 1, "eval_cap": 1, "gh_max_steps": 1, "episode_cap": 1, "workers": 1},
         {"p0": "boltzmann", "p0_temperature": 1e-3},
     ],
@@ -144,3 +144,22 @@ def test_an_unused_p0_temperature_is_not_held_to_the_boltzmann_floor():
     assert GridConfig(p0="greedy", p0_temperature=1e-320).p0_temperature == 1e-320
     with pytest.raises(ValueError, match="too small"):
         dataclasses.replace(GridConfig(p0_temperature=1e-320), p0="boltzmann")
+
+
+def test_the_old_name_of_the_rules_epsilon_is_a_clear_error():
+    """GridConfig(epsilon=...), replace(c, epsilon=...) and c.epsilon name rule_epsilon."""
+    from dataclasses import replace
+
+    import pytest
+
+    message = r"GridConfig\.epsilon is now rule_epsilon: the ECM selection rule's epsilon"
+    with pytest.raises(ValueError, match=message):
+        GridConfig(epsilon=0.3)
+    with pytest.raises(ValueError, match=message):
+        replace(GridConfig(), epsilon=0.3)
+    with pytest.raises(AttributeError, match=message):
+        GridConfig().epsilon  # noqa: B018
+    with pytest.raises(AttributeError, match="has no attribute 'epsilom'"):
+        GridConfig().epsilom  # noqa: B018
+    assert replace(GridConfig(), rule_epsilon=0.3).rule_epsilon == 0.3
+    assert GridConfig(rule_epsilon=0.3) == GridConfig(rule_epsilon=0.3)

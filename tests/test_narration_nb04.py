@@ -42,7 +42,7 @@ SHRINKS = {
     "10x10": _world(_agent(60_000, 8_000, 900_000), _agent(3_000, 1_000, 6_000)),
     "25x25": _world(_agent(500_000, 20_000, 2e6, converged=9), _agent(30_000, 25_000, 60_000)),
 }
-#: Censored means grow, medians shrink (as with GridConfig(epsilon=0.3)).
+#: Censored means grow, medians shrink (as with GridConfig(rule_epsilon=0.3)).
 MIXED = {
     "10x10": _world(_agent(30_000, 17_000, 90_000), _agent(1_000, 1_000, 2_000)),
     "25x25": _world(_agent(870_000, 114_000, 2e6), _agent(10_000, 10_000, 60_000)),

@@ -1,7 +1,7 @@
 """Notebook 04's words follow its runs: other settings, fixed Markdown, no answer in the text.
 
 The notebook runs twice (solutions edition) with its settings cell changed: another seed and
-another ``GridConfig(epsilon=...)``. Its computed prose must hold in both, and its key claims
+another ``GridConfig(rule_epsilon=...)``. Its computed prose must hold in both, and its key claims
 (looked up by their ``what`` label) must state that run's own numbers.
 """
 
@@ -17,7 +17,7 @@ from priorlab.notebooks import markdown_numbers, prose_problems, run_with, shown
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "04-skill-mixing.ipynb"
 PROBES = {
-    "epsilon": "config.epsilon",
+    "epsilon": "config.rule_epsilon",
     "seed": "seed",
     "floor": "{k: v.get('ratio_mean_floor') for k, v in summary.items()}",
     "median": "{k: v.get('ratio_median') for k, v in summary.items()}",
@@ -33,7 +33,8 @@ def _claims(nb) -> dict:
 
 
 @pytest.fixture(
-    scope="module", params=[("seed = 0", "seed = 7"), ("GridConfig()", "GridConfig(epsilon=0.3)")]
+    scope="module",
+    params=[("seed = 0", "seed = 7"), ("GridConfig()", "GridConfig(rule_epsilon=0.3)")],
 )
 def run(request):
     """The notebook with one setting changed: its node and the probes' values."""

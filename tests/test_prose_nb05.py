@@ -1,7 +1,7 @@
 """Notebook 05's words follow its runs: another seed, another epsilon, the stored run.
 
 The solutions edition runs twice with its settings cell changed (``seed = 7``, and
-``GridConfig(epsilon=0.3)``, under which GH alone is slower than TRA on 10x10); each run's
+``GridConfig(rule_epsilon=0.3)``, under which GH alone is slower than TRA on 10x10); each run's
 computed prose must hold (:func:`priorlab.notebooks.prose_problems`), and its key claims are
 checked against that run's own numbers, read back by probes. The fixed Markdown may state only
 numbers that no setting changes, and the student edition no answer of a question.
@@ -49,8 +49,8 @@ def seed7():
 
 @pytest.fixture(scope="module")
 def epsilon03():
-    """The notebook run with GridConfig(epsilon=0.3)."""
-    return run_with(NOTEBOOK, [("gw.GridConfig()", "gw.GridConfig(epsilon=0.3)")], PROBES)
+    """The notebook run with GridConfig(rule_epsilon=0.3)."""
+    return run_with(NOTEBOOK, [("gw.GridConfig()", "gw.GridConfig(rule_epsilon=0.3)")], PROBES)
 
 
 def check_run(nb, values) -> None:

@@ -37,8 +37,8 @@ def seed_7():
 
 @pytest.fixture(scope="module")
 def epsilon_3():
-    """The notebook with ``config = gw.GridConfig(epsilon=0.3)``."""
-    return _run([("config = gw.GridConfig()", "config = gw.GridConfig(epsilon=0.3)")])
+    """The notebook with ``config = gw.GridConfig(rule_epsilon=0.3)``."""
+    return _run([("config = gw.GridConfig()", "config = gw.GridConfig(rule_epsilon=0.3)")])
 
 
 def _claims(nb):

@@ -66,6 +66,6 @@ def test_widget_runs_with_the_notebooks_config(small, monkeypatch):
         return real(*args)
 
     monkeypatch.setattr(widget, "run_variant", recording)
-    mine = gw.GridConfig(epsilon=0.3)
+    mine = gw.GridConfig(rule_epsilon=0.3)
     widget.skill_mixing_widget(small, runs=2, budget=3_000, config=mine)
     assert len(configs) == 3 and all(c is mine for c in configs)

@@ -83,10 +83,6 @@ def _common(parser: Any, roster: bool = True) -> None:
 
 def add_parser(sub: Any, parser_class: type) -> None:
     """Add ``course`` and its actions to the ``priorlab`` command's sub-parsers."""
-    from priorlab.course.grading import DEFAULT_CELL_TIME_LIMIT, DEFAULT_TIME_LIMIT, MAX_JOBS
-    from priorlab.course.sandbox import DEFAULT_MEMORY_LIMIT, SANDBOXES
-    from priorlab.exercises.predictions import MODES
-
     course = sub.add_parser(
         "course",
         help="the class: student and solution editions of the notebooks, and grading",
@@ -99,6 +95,13 @@ def add_parser(sub: Any, parser_class: type) -> None:
     )
     course.set_defaults(subparser=course)
     csub = course.add_subparsers(dest="course_command", metavar="ACTION", parser_class=parser_class)
+    _add_editions(csub)
+    _add_grade(csub)
+    _add_nbgrader(csub)
+
+
+def _add_editions(csub: Any) -> None:
+    """``course student`` and ``course solutions``."""
     for name, what in (
         (
             "student",
@@ -124,6 +127,10 @@ def add_parser(sub: Any, parser_class: type) -> None:
                 help="add a first cell that pip-installs this one requirement (for Colab), "
                 "e.g. 'priorlab @ git+https://github.com/OWNER/priorlab'",
             )
+
+
+def _add_grade(csub: Any) -> None:
+    """``course grade`` and its options."""
     grade = csub.add_parser(
         "grade",
         help="grade handed-in notebooks: points per question, a gradebook, feedback",
@@ -138,6 +145,13 @@ def add_parser(sub: Any, parser_class: type) -> None:
     grade.set_defaults(subparser=grade)
     grade.add_argument("paths", nargs="+", type=Path, metavar="SUBMITTED", help="what to grade")
     _common(grade)
+    _add_grade_options(grade)
+
+
+def _add_grade_options(grade: Any) -> None:
+    """What ``course grade`` writes: the gradebook, feedback, graded copies; lateness, scoring."""
+    from priorlab.exercises.predictions import MODES
+
     grade.add_argument(
         "--csv", type=Path, default=None, metavar="FILE", help="the gradebook: a row per student"
     )
@@ -176,6 +190,14 @@ def add_parser(sub: Any, parser_class: type) -> None:
         help="how a 'predict, then run' question scores: right or wrong as recorded before "
         "its experiment (recorded, the default), or for being made",
     )
+    _add_grade_run_options(grade)
+
+
+def _add_grade_run_options(grade: Any) -> None:
+    """How ``course grade`` runs each notebook: time limits, jobs, the sandbox, a config file."""
+    from priorlab.course.grading import DEFAULT_CELL_TIME_LIMIT, DEFAULT_TIME_LIMIT, MAX_JOBS
+    from priorlab.course.sandbox import DEFAULT_MEMORY_LIMIT, SANDBOXES
+
     grade.add_argument(
         "--time-limit",
         type=float,
@@ -218,6 +240,10 @@ def add_parser(sub: Any, parser_class: type) -> None:
         metavar="FILE",
         help="a TOML file with any of these options (names as here, with _ for -)",
     )
+
+
+def _add_nbgrader(csub: Any) -> None:
+    """``course nbgrader``."""
     lay = csub.add_parser(
         "nbgrader",
         help="lay out an nbgrader course: source/<notebook>/ and nbgrader_config.py",

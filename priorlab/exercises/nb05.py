@@ -101,7 +101,8 @@ CLEAR_GAP = 0.005
 
 #: What a variant draws from: question 1's epsilons (two decimals), the weights of questions
 #: 3-5, the ``w_OA`` question 3 asks and the temperatures question 4 asks.
-_EPSILONS = tuple(e / 100 for e in range(10, 81) if abs(e - 100 * gw.GridConfig().epsilon) >= 5)
+_EPS = gw.GridConfig().rule_epsilon  # the experiment's, which no variant draws
+_EPSILONS = tuple(e / 100 for e in range(10, 81) if abs(e - 100 * _EPS) >= 5)
 _WEIGHTS = (0.5, 1.0, 1.5, 2.0, 3.0)
 _W_OA_ASKED = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0)
 _T_ASKED = (0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0)
@@ -164,7 +165,7 @@ def q1_givens(variant: int | None = None) -> dict[str, Any]:
 
     Args:
         variant: The question's variant (``None``: the published question, state A at the
-            experiment's ``GridConfig().epsilon``).
+            experiment's ``GridConfig().rule_epsilon``).
 
     Returns:
         The state's givens (as :func:`state_a`) and ``epsilon``. A variant's epsilon has two
@@ -173,7 +174,7 @@ def q1_givens(variant: int | None = None) -> dict[str, Any]:
         ``p_ECM(FWD)`` itself and from the answer at the experiment's epsilon.
     """
     if variant is None:
-        return {**state_a(), "epsilon": gw.GridConfig().epsilon}
+        return {**state_a(), "epsilon": _EPS}
     rng, states = variant_rng(variant), kind_a_states()
     while True:
         g = {**_pick(rng, states), "epsilon": float(rng.choice(_EPSILONS))}
@@ -181,7 +182,7 @@ def q1_givens(variant: int | None = None) -> dict[str, Any]:
         if (
             all(_clear(p, ties=True) for p in p_ecm.values())
             and _apart(truth, {k: float(p[0]) for k, p in p_ecm.items()})
-            and _apart(truth, _q1_truth(g, gw.GridConfig().epsilon))
+            and _apart(truth, _q1_truth(g, _EPS))
         ):
             return g
 
@@ -404,12 +405,12 @@ def q1(answer: Any, variant: int | None = None) -> bool:
         )
         return True
     names = ", ".join(wrong)
-    notebook = gw.GridConfig().epsilon
+    notebook = gw.GridConfig().rule_epsilon
     at_notebook = _q1_truth(g, notebook)
     if eps != notebook and all(abs(values[k] - at_notebook[k]) <= TOLERANCE for k in truth):
         say(
-            f"Not yet ({names}): that is the rule at the experiment's epsilon (config.epsilon = "
-            f"{notebook:g}); this question's epsilon is {eps:g}, printed with its state."
+            f"Not yet ({names}): that is the rule at config.rule_epsilon = {notebook:g}; this "
+            f"question's epsilon is {eps:g}, printed with its state."
         )
     elif any(abs(values[k] - p_ecm[k]) <= TOLERANCE for k in wrong):
         say(

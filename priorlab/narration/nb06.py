@@ -17,6 +17,10 @@ import pandas as pd
 
 from priorlab.prose import Prose
 
+from .nb06_cliff import EARLY, LATE_FROM, cliff_edge, cliff_safe, compare_returns, windows
+from .nb06_cliff import RETURN as _RETURN
+from .nb06_cliff import count as _int
+
 __all__ = ["BAD_SKILLS", "reading", "bad_advice", "ignored_skill", "rivals"]
 __all__ += ["cliff_safe", "cliff_edge", "conclusions"]
 
@@ -27,11 +31,7 @@ GOOD_RIVALS = ("REUSE", "ROLLIN", "PRODUCT", "QINIT", "SHAPE-POT")
 WALL_METHODS = ("WALL", "ADAPT:WALL", "REUSE:WALL", "ROLLIN:WALL", "PRODUCT:WALL")
 _STEPS = "{:,.0f}"
 _RATIO = "{:.2f}"
-_RETURN = "{:.1f}"
-#: The CliffWalking windows: the first episodes ("early"), and the first late one.
-EARLY, LATE_FROM = 10, 60
 _SLOWER = ("slower than", "faster than", "as fast as")
-_BETTER = ("better than", "worse than", "as good as")
 
 
 def _table(stats: pd.DataFrame) -> pd.DataFrame:
@@ -39,11 +39,6 @@ def _table(stats: pd.DataFrame) -> pd.DataFrame:
     if isinstance(stats.index, pd.MultiIndex):
         return stats
     return stats.set_index(["world", "condition"])
-
-
-def _int(text: Prose, value: Any, what: str = "") -> str:
-    """A count, recorded as a number the text states."""
-    return text.num(int(value), "{:,d}", what=what)
 
 
 def _has(table: pd.DataFrame, world: str, name: str) -> bool:
@@ -313,104 +308,6 @@ def rivals(
     return text
 
 
-def _windows(frame: pd.DataFrame, early: int, late_from: int, keys: list[str]) -> pd.DataFrame:
-    """Mean return over the first ``early`` episodes and from ``late_from`` on, worst late."""
-    late = frame[frame["episode"] >= late_from].groupby(keys, sort=False)["return"]
-    first = frame[frame["episode"] < early].groupby(keys, sort=False)["return"].mean()
-    return pd.DataFrame({"early": first, "late": late.mean(), "worst": late.min()})
-
-
-def _cliff_compare(text: Prose, a: float, b: float, what: str) -> str:
-    return text.compare(a, b, *_BETTER, what=what)
-
-
-def cliff_safe(cliff: pd.DataFrame) -> Prose:
-    """CliffWalking with the safe skill: the fixed mixture early and late, the adaptive ECM.
-
-    Early: the first :data:`EARLY` episodes; late: from episode :data:`LATE_FROM` on.
-
-    Args:
-        cliff: The runs (``agent``, ``seed``, ``episode``, ``return``).
-
-    Returns:
-        The paragraph.
-    """
-    text, m = Prose(), _windows(cliff, EARLY, LATE_FROM, ["agent"])
-    runs, last = cliff["seed"].nunique(), int(cliff["episode"].max())
-    fixed, alone, adaptive = m.loc["fixed 1:1"], m.loc["learner alone"], m.loc["adaptive"]
-    table = cliff[cliff["episode"].between(5, 12)].pivot_table("return", "episode", "agent")
-    worst = int((table["fixed 1:1"] == table.min(axis=1)).sum())
-    text.add(
-        f"With {_int(text, runs)} runs per agent, over the first "
-        f"{_int(text, EARLY)} episodes the fixed mixture averages "
-        f"{text.num(fixed['early'], _RETURN)}, "
-        f"{_cliff_compare(text, fixed['early'], alone['early'], 'safe fixed vs alone early')} the "
-        f"learner alone's {text.num(alone['early'], _RETURN)}; in "
-        f"{_int(text, worst)} of the episodes {_int(text, 5)} to "
-        f"{_int(text, 12)} of the second table it is the worst of the three. From episode "
-        f"{_int(text, LATE_FROM)} to {_int(text, last)} it averages "
-        f"{text.num(fixed['late'], _RETURN)}, "
-        f"{_cliff_compare(text, fixed['late'], alone['late'], 'safe fixed vs alone late')} the "
-        f"learner alone's {text.num(alone['late'], _RETURN)}. The adaptive ECM averages "
-        f"{text.num(adaptive['late'], _RETURN)} late "
-        f"({_cliff_compare(text, adaptive['late'], alone['late'], 'safe adaptive late')}"
-        f" the learner alone) and {text.num(adaptive['early'], _RETURN)} early "
-        f"({_cliff_compare(text, adaptive['early'], alone['early'], 'safe adaptive early')}"
-        " the learner alone): "
-        + text.verdict(
-            bool(adaptive["early"] <= alone["early"]),
-            "it gives up all of the skill's early gain.",
-            "it keeps part of the skill's early gain.",
-            what="safe adaptive gives up early gain",
-        )
-    )
-    return text
-
-
-def cliff_edge(both: pd.DataFrame) -> Prose:
-    """CliffWalking with the safe and the edge skill: the fixed mixture's start and end.
-
-    Args:
-        both: The runs of both skills (``skill``, ``agent``, ``episode``, ``return``).
-
-    Returns:
-        The paragraph.
-    """
-    text, m = Prose(), _windows(both, EARLY, LATE_FROM, ["skill", "agent"])
-    safe, edge = m.loc[("safe", "fixed 1:1")], m.loc[("edge", "fixed 1:1")]
-    alone, adaptive = m.loc[("edge", "learner alone")], m.loc[("edge", "adaptive")]
-    text.add(
-        f"With the edge skill the fixed mixture's first {_int(text, EARLY)} episodes "
-        f"average {text.num(edge['early'], _RETURN)}, "
-        f"{_cliff_compare(text, edge['early'], safe['early'], 'fixed edge vs safe early')} with "
-        f"the safe one ({text.num(safe['early'], _RETURN)}) and "
-        f"{_cliff_compare(text, edge['early'], alone['early'], 'fixed edge vs alone early')} the "
-        f"learner alone's {text.num(alone['early'], _RETURN)}. Late it averages "
-        f"{text.num(edge['late'], _RETURN)}, "
-        f"{_cliff_compare(text, edge['late'], safe['late'], 'fixed edge vs safe late')} with the "
-        f"safe skill ({text.num(safe['late'], _RETURN)}) and "
-        f"{_cliff_compare(text, edge['late'], alone['late'], 'fixed edge vs alone late')} the "
-        f"learner alone's {text.num(alone['late'], _RETURN)}; its worst late episode returns "
-        f"{text.num(edge['worst'], _RETURN)}, "
-        + text.verdict(
-            bool(edge["worst"] > -100), "no fall", "a fall off the cliff", what="edge late fall"
-        )
-        + ". "
-        + text.verdict(
-            bool(edge["early"] < safe["early"]),
-            "Advice that is best for an agent that follows it is risky for a mixture that takes "
-            "half of its actions from a learner that knows nothing, next to a cliff.",
-            "Here the shorter path's advice pays from the start.",
-            what="edge starts worse",
-        )
-        + f" The adaptive ECM averages {text.num(adaptive['late'], _RETURN)} late and "
-        f"{text.num(adaptive['early'], _RETURN)} early "
-        f"({_cliff_compare(text, adaptive['early'], alone['early'], 'edge adaptive early')}"
-        " the learner alone)."
-    )
-    return text
-
-
 def conclusions(
     stats: pd.DataFrame,
     both: pd.DataFrame,
@@ -453,6 +350,34 @@ def conclusions(
         for bad in BAD_SKILLS:
             text.add(f"   * {world}: {_against(text, table, world, bad, 'TRA')}.\n")
     text.add("   The paper's ECM has no way to notice any of it.\n")
+    m = windows(both, EARLY, LATE_FROM, ["skill", "agent"])
+    _conclude_adaptive(text, table, worlds, m, wall_quality)
+    text.add(
+        text.verdict(
+            _add_rivals_vs_fixed(text, table, worlds),
+            "No rival run here beats the fixed mixture.",
+            "Some rival run here beats the fixed mixture.",
+            what="conclusion no rival beats OA+GH",
+        )
+        + "\n4. **Sec. 2.5's warning.** "
+    )
+    _conclude_shaping(text, table, worlds, naive_last, shortest)
+    _conclude_cliff(text, m)
+    for world in worlds:
+        k, n = table.loc[(world, "TRA"), ["converged_runs", "runs"]]
+        text.add(f"`TRA` converged in {_int(text, k)} of {_int(text, n)} runs on {world}. ")
+    text.add(
+        "Where it did not always converge, the speed-up by censored mean of a condition that "
+        "always converged is a lower bound; `eta_quality` was chosen on these tasks, so the "
+        "adaptive numbers flatter it somewhat."
+    )
+    return text
+
+
+def _conclude_adaptive(
+    text: Prose, table: pd.DataFrame, worlds: list[str], m: pd.DataFrame, wall_quality: float
+) -> None:
+    """Conclusion 2: the adaptive ECM with bad skills, with good ones, on CliffWalking."""
     by_mean, by_median, cases = _adaptive_tally(table)
     text.add(
         "2. **Adapting the weights from the learner's Q.** With a bad skill the adaptive ECM "
@@ -463,24 +388,24 @@ def conclusions(
     )
     for world in worlds:
         text.add(f"on {world}, {_by_mean(text, table, world, 'ADAPT:OA+GH', 'OA+GH')}; ")
-    m = _windows(both, EARLY, LATE_FROM, ["skill", "agent"])
     ad, alone = m.loc[("safe", "adaptive"), "early"], m.loc[("safe", "learner alone"), "early"]
     text.add(
         f"on CliffWalking its first episodes average {text.num(ad, _RETURN)}, "
-        f"{_cliff_compare(text, ad, alone, 'conclusion adaptive vs alone early')} the learner "
+        f"{compare_returns(text, ad, alone, 'conclusion adaptive vs alone early')} the learner "
         f"alone's {text.num(alone, _RETURN)}. A weighting function that \"varies over the state "
         'space", adjusted as the agent learns, can be built; doing it without losing the good '
         "skills' speed-up is not solved here.\n3. **The rivals with good skills.** "
     )
-    text.add(
-        text.verdict(
-            _add_rivals_vs_fixed(text, table, worlds),
-            "No rival run here beats the fixed mixture.",
-            "Some rival run here beats the fixed mixture.",
-            what="conclusion no rival beats OA+GH",
-        )
-        + "\n4. **Sec. 2.5's warning.** "
-    )
+
+
+def _conclude_shaping(
+    text: Prose,
+    table: pd.DataFrame,
+    worlds: list[str],
+    naive_last: dict[str, list[int]],
+    shortest: dict[str, int],
+) -> None:
+    """Conclusion 4: naive against potential-based shaping."""
     for world in worlds:
         if _has(table, world, "SHAPE-NAIVE") and naive_last.get(world):
             k = int(table.loc[(world, "SHAPE-NAIVE"), "converged_runs"])
@@ -495,25 +420,20 @@ def conclusions(
         "A bonus for following the skills changes the task (question 4); a potential keeps it."
         "\n5. **Fixed weights on CliffWalking.** "
     )
+
+
+def _conclude_cliff(text: Prose, m: pd.DataFrame) -> None:
+    """Conclusion 5: fixed weights on CliffWalking, late and early."""
     for skill in ("safe", "edge"):
         fixed, solo = m.loc[(skill, "fixed 1:1"), "late"], m.loc[(skill, "learner alone"), "late"]
         text.add(
             f"With the {skill} skill the fixed mixture's late episodes average "
-            f"{text.num(fixed, _RETURN)}, {_cliff_compare(text, fixed, solo, f'{skill} late')} "
+            f"{text.num(fixed, _RETURN)}, {compare_returns(text, fixed, solo, f'{skill} late')} "
             f"the learner alone's {text.num(solo, _RETURN)}. "
         )
     e, s = m.loc[("edge", "fixed 1:1"), "early"], m.loc[("safe", "fixed 1:1"), "early"]
     text.add(
         f"Early the edge skill's mixture averages {text.num(e, _RETURN)}, "
-        f"{_cliff_compare(text, e, s, 'conclusion edge vs safe early')} the safe one's "
+        f"{compare_returns(text, e, s, 'conclusion edge vs safe early')} the safe one's "
         f"{text.num(s, _RETURN)}.\n\n"
     )
-    for world in worlds:
-        k, n = table.loc[(world, "TRA"), ["converged_runs", "runs"]]
-        text.add(f"`TRA` converged in {_int(text, k)} of {_int(text, n)} runs on {world}. ")
-    text.add(
-        "Where it did not always converge, the speed-up by censored mean of a condition that "
-        "always converged is a lower bound; `eta_quality` was chosen on these tasks, so the "
-        "adaptive numbers flatter it somewhat."
-    )
-    return text

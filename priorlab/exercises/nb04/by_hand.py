@@ -278,7 +278,7 @@ def q4(p_sample: Any, p_eps_greedy: Any, variant: int | None = None) -> bool:
         say(f"Not yet (p_sample): {hint}")
         return False
     naive = np.where(p == p.max(), 1.0 - eps, eps / (p.size - 1))  # the slip: 1 - eps greedy
-    notebook_eps = GridConfig().epsilon
+    notebook_eps = GridConfig().rule_epsilon
     if np.all(np.abs(b - naive) <= TOLERANCE):
         hint = (
             "the paper's greedy share is (N - eps (N - 1)) / N, not 1 - eps: the random pick "

@@ -44,7 +44,7 @@ GAMMAS = (0.85, 0.9, 0.95)
 Q1_TEMPERATURES = (0.05, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5)
 #: The ECM weights a variant of questions 3 and 4 draws from.
 WEIGHTS = (0.5, 1.0, 1.5, 2.0, 3.0)
-#: Question 4's epsilons (never the notebook's ``GridConfig().epsilon``, so the slip shows).
+#: Question 4's epsilons (never the notebook's ``GridConfig().rule_epsilon``, so the slip shows).
 EPSILONS = (0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4)
 #: The least lead of ``p_ECM``'s greedy action over the next (questions 3 and 4), and the least
 #: gap between a truth and a slip the hints name: twice the 3-decimal tolerance, and more.
@@ -194,11 +194,11 @@ def q4_givens(variant: int | None = None) -> dict[str, Any]:
 
     Returns:
         ``sources``, ``p_sources`` and ``weights`` (drawn as :func:`q3_givens` draws them), and
-        ``epsilon`` (in :data:`EPSILONS`, never ``GridConfig().epsilon``).
+        ``epsilon`` (in :data:`EPSILONS`, never ``GridConfig().rule_epsilon``).
     """
     if variant is None:
         return {**q3_givens(), "epsilon": 0.2}
     rng = variant_rng(variant)
     sources = _draw_sources(rng)
-    choices = [e for e in EPSILONS if e != GridConfig().epsilon]
+    choices = [e for e in EPSILONS if e != GridConfig().rule_epsilon]
     return {**sources, "epsilon": float(rng.choice(choices))}

@@ -205,7 +205,7 @@ def prepare_world_cached(
 def _ecm(condition: Condition, config: gw.GridConfig, n_states: int) -> Any:
     """The reference ECM object of a condition."""
     w = condition.weights
-    rule, eps = config.rule, config.epsilon
+    rule, eps = config.rule, config.rule_epsilon
     if condition.method == "adaptive":
         c = condition
         return AdaptiveMixture(
@@ -354,7 +354,7 @@ def _run_rule(
         codes["p0_kind"],
         float(codes["p0_parameter"]),
         codes["rule"],
-        float(config.epsilon),
+        float(config.rule_epsilon),
         _METHOD_CODES[c.method],
         params,
         int(budget),

@@ -77,23 +77,7 @@ def reproduce(
     at = table.set_index("beta")
     eps = config.tvr_epsilons[len(config.tvr_epsilons) // 2]
     summary: dict[str, Any] = {
-        "two_state_alpha": config.two_state_alpha,
-        "two_state_gamma": config.two_state_gamma,
-        "two_state_growth_factor": experiment.two_state_measured_growth(
-            config.two_state_alpha, config.two_state_gamma
-        ),
-        "two_state_growth_factor_closed_form": two_state_growth_factor(
-            config.two_state_alpha, config.two_state_gamma
-        ),
-        "two_state_gamma_threshold_measured": experiment.measured_gamma_threshold(
-            "two_state", config.two_state_alpha
-        ),
-        "two_state_gamma_threshold_closed_form": two_state_gamma_threshold(),
-        "tvr_epsilon": eps,
-        "tvr_gamma_threshold_measured": experiment.measured_gamma_threshold(
-            "tsitsiklis_van_roy", epsilon=eps
-        ),
-        "tvr_gamma_threshold_closed_form": tsitsiklis_van_roy_gamma_threshold(eps),
+        **_examples_summary(config, eps),
         "gamma": config.gamma,
         "alpha": config.alpha,
         "figure_steps": config.figure_steps,
@@ -121,6 +105,48 @@ def reproduce(
         "betas": list(config.betas),
         "config": {k: v for k, v in asdict(config).items() if k not in ("betas", "gamma_grid")},
     }
+    _write_files(folder, two_state, tvr, fig_off, fig_on, sweep, table, expected, measured, exact)
+    progress(f"divergence: written in {time.perf_counter() - start:.1f} s")
+    write_json(folder / "summary.json", summary)
+    return summary
+
+
+def _examples_summary(config: DivergenceConfig, eps: float) -> dict[str, Any]:
+    """The summary's entries of the two-state and Tsitsiklis-Van Roy examples."""
+    return {
+        "two_state_alpha": config.two_state_alpha,
+        "two_state_gamma": config.two_state_gamma,
+        "two_state_growth_factor": experiment.two_state_measured_growth(
+            config.two_state_alpha, config.two_state_gamma
+        ),
+        "two_state_growth_factor_closed_form": two_state_growth_factor(
+            config.two_state_alpha, config.two_state_gamma
+        ),
+        "two_state_gamma_threshold_measured": experiment.measured_gamma_threshold(
+            "two_state", config.two_state_alpha
+        ),
+        "two_state_gamma_threshold_closed_form": two_state_gamma_threshold(),
+        "tvr_epsilon": eps,
+        "tvr_gamma_threshold_measured": experiment.measured_gamma_threshold(
+            "tsitsiklis_van_roy", epsilon=eps
+        ),
+        "tvr_gamma_threshold_closed_form": tsitsiklis_van_roy_gamma_threshold(eps),
+    }
+
+
+def _write_files(
+    folder: Path,
+    two_state: pd.DataFrame,
+    tvr: pd.DataFrame,
+    fig_off: pd.DataFrame,
+    fig_on: pd.DataFrame,
+    sweep: pd.DataFrame,
+    table: pd.DataFrame,
+    expected: pd.DataFrame,
+    measured: Any,
+    exact: Any,
+) -> None:
+    """Write the experiment's CSVs and figures into ``folder``."""
     write_csv(folder / "two_state.csv", two_state)
     write_csv(folder / "tsitsiklis_van_roy.csv", tvr)
     write_csv(folder / "figure_11_2.csv", pd.concat([fig_off, fig_on], ignore_index=True))
@@ -137,29 +163,12 @@ def reproduce(
     write_figure(
         folder / "beta_sweep.png", analysis.figure_beta_sweep(sweep, expected, measured, exact)
     )
-    progress(f"divergence: written in {time.perf_counter() - start:.1f} s")
-    write_json(folder / "summary.json", summary)
-    return summary
 
 
-def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
-    """The Markdown section of ``report.md`` for this experiment.
-
-    Args:
-        summary: :func:`reproduce`'s summary.
-        paper: :func:`priorlab.paper.paper_facts` (the ``divergence`` section holds the claim).
-
-    Returns:
-        Markdown text.
-    """
-    facts = paper.get(NAME, {})
-    claim = facts.get("claim", "the ECM alleviates the divergence of strict off-policy controllers")
-    section = facts.get("section", "2.4, 3.2")
-    s = summary
-    gap = s["beta_threshold"] - s["beta_threshold_exact"]
-    relation = f"{gap:+.3f} from"
+def _quantity_rows(s: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """The report table's rows: quantity, ours, the closed form or Sutton & Barto's."""
     fig_n, sweep_n = f"{s['figure_steps']:,}", f"{s['sweep_steps']:,}"
-    rows = [
+    return [
         (
             f"w -> 2w: growth per update (alpha {s['two_state_alpha']:g}, "
             f"gamma {s['two_state_gamma']:g})",
@@ -213,7 +222,26 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             f"{s['beta_threshold_closed_form']:.4f} (worked by hand)",
         ),
     ]
-    table = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)
+
+
+def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
+    """The Markdown section of ``report.md`` for this experiment.
+
+    Args:
+        summary: :func:`reproduce`'s summary.
+        paper: :func:`priorlab.paper.paper_facts` (the ``divergence`` section holds the claim).
+
+    Returns:
+        Markdown text.
+    """
+    facts = paper.get(NAME, {})
+    claim = facts.get("claim", "the ECM alleviates the divergence of strict off-policy controllers")
+    section = facts.get("section", "2.4, 3.2")
+    s = summary
+    gap = s["beta_threshold"] - s["beta_threshold_exact"]
+    relation = f"{gap:+.3f} from"
+    sweep_n = f"{s['sweep_steps']:,}"
+    table = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in _quantity_rows(s))
     return f"""## Off-policy divergence and the ECM (Sec. {section})
 
 The paper claims, without an experiment: "{claim}". We show it on the standard examples of

@@ -240,7 +240,7 @@ def run_reference(
     learner = QLearner(
         env.n_states, 3, alpha=config.alpha, gamma=config.gamma, q0=config.q0, replay=True
     )
-    ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.epsilon)
+    ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.rule_epsilon)
     skills = [setup.skills[name] for name in agent.skills]
     episode_cap = config.episode_cap or budget
     eval_t: list[int] = []
@@ -372,7 +372,7 @@ def run_fast(
         codes["p0_kind"],
         float(codes["p0_parameter"]),
         codes["rule"],
-        float(config.epsilon),
+        float(config.rule_epsilon),
         int(budget),
         int(config.eval_every),
         int(config.eval_cap),

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from priorlab.checks import is_integer, is_real
+from priorlab.checks import is_integer, is_real, renamed_fields
 from priorlab.ecm.mixture import SELECTION_RULES, check_weights
 from priorlab.envs.gridworld import map_path
 
@@ -30,7 +30,7 @@ _REAL_FIELDS = (
     "q0",
     "p0_epsilon",
     "p0_temperature",
-    "epsilon",
+    "rule_epsilon",
     "gh_temperature",
 )
 #: A bound on how far the learner's ``|Q|`` can move from ``|q0|`` in any run: the grid world's
@@ -41,6 +41,12 @@ Q_DRIFT_BOUND = 2.0**63
 _INT_FIELDS = ("eval_every", "eval_cap", "episode_cap", "gh_max_steps", "workers")
 
 
+@renamed_fields(
+    {
+        "epsilon": "rule_epsilon: the ECM selection rule's epsilon, so that each epsilon says "
+        "whose it is (the learner's own p_0 has p0_epsilon)"
+    }
+)
 @dataclass(frozen=True)
 class GridConfig:
     """Every setting of the grid-world experiment the paper leaves open, shared by TRA and SBA.
@@ -66,9 +72,11 @@ class GridConfig:
             refuses a temperature too small for its table.
         rule: Selection rule of the ECM (Sec. 4.2.1): ``"epsilon_greedy"`` (the paper's
             epsilon-greedy on ``p_ECM``: the greedy action of ``p_ECM``, ties uniform, except
-            with probability ``epsilon`` a uniformly random action) or ``"sample"``.
-        epsilon: Epsilon of the epsilon-greedy rule. 0.5 (our choice, see the notebook): less
-            leaves the tabula rasa agent stuck for millions of steps on a slightly longer path.
+            with probability ``rule_epsilon`` a uniformly random action) or ``"sample"``.
+        rule_epsilon: Epsilon of the ECM's epsilon-greedy rule (the paper does not give it;
+            it was ``epsilon`` before, and that name is now an error naming this one). 0.5 (our
+            choice, see the notebook): less leaves the tabula rasa agent stuck for millions of
+            steps on a slightly longer path.
         eval_every: Learning steps between evaluations (the paper's 250).
         eval_cap: Step cap of one evaluation run; a run that does not reach G records the cap.
         episode_cap: Step cap of a learning episode (then replay, and restart at S), or
@@ -94,7 +102,7 @@ class GridConfig:
     p0_epsilon: float = 0.0
     p0_temperature: float = 1.0
     rule: str = "epsilon_greedy"
-    epsilon: float = 0.5
+    rule_epsilon: float = 0.5
     eval_every: int = 250
     eval_cap: int = 1000
     episode_cap: int | None = None
@@ -124,7 +132,7 @@ class GridConfig:
             value = getattr(self, name)
             if not 0.0 < value <= 1.0:
                 raise ValueError(f"{name} must lie in (0, 1]; got {value}")
-        for name in ("epsilon", "p0_epsilon"):
+        for name in ("rule_epsilon", "p0_epsilon"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"{name} must lie in [0, 1]; got {value}")

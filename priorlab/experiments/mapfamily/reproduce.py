@@ -172,7 +172,24 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             f"{censored.get('TRA', 0)} / {censored.get('SBA', 0)} |"
         )
     effect = summary.get("size_effect")
+    lines += ["", *_size_effect_lines(summary)]
+    lines += _sensitivity_lines(summary, sizes, effect)
+    if not single:
+        lines += [
+            "",
+            "Our one-map ratios appear here when `priorlab reproduce gridworld` has run into the "
+            "same folder.",
+        ]
     lines.append("")
+    for key, path in summary.get("figures", {}).items():
+        lines.append(f"![{key}]({path})")
+    return "\n".join(lines) + "\n"
+
+
+def _size_effect_lines(summary: dict[str, Any]) -> list[str]:
+    """The report's size effect (10x10 -> 25x25) and, with other sizes, the size trend."""
+    lines: list[str] = []
+    effect = summary.get("size_effect")
     if effect:
         grows = (
             "grows"
@@ -204,6 +221,14 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             "interpolated from the paper's two worlds (our choice; "
             "`priorlab.experiments.mapfamily.size_counts`, `size_budget`).",
         ]
+    return lines
+
+
+def _sensitivity_lines(
+    summary: dict[str, Any], sizes: list[str], effect: dict[str, Any] | None
+) -> list[str]:
+    """The report's table of the two sensitivity axes beside the study as run."""
+    lines: list[str] = []
     axes = summary.get("axes", {})
     sens = summary.get("sensitivity", {})
     labels = {
@@ -237,13 +262,4 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
                 "-" if not eff else f"{eff['ratio_of_median_ratios']:.2f} {_interval(eff['ci95'])}"
             )
             lines.append(f"| {label} | " + " | ".join(cells) + f" | {eff_text} |")
-    if not single:
-        lines += [
-            "",
-            "Our one-map ratios appear here when `priorlab reproduce gridworld` has run into the "
-            "same folder.",
-        ]
-    lines.append("")
-    for key, path in summary.get("figures", {}).items():
-        lines.append(f"![{key}]({path})")
-    return "\n".join(lines) + "\n"
+    return lines

@@ -147,6 +147,27 @@ def _direction(ratio: float, paper_ratio: float) -> str:
 def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     """Markdown for ``report.md``: our Figs. 9 and 10 numbers beside the paper's (Sec. 4.1.3)."""
     tag = paper["tag"] if "tag" in paper else paper
+    tr, inc = summary["tabula_rasa"], summary["incremental"]
+    ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
+    paper_ratio = tag["p_score"]["incremental"]["value"] / tag["p_score"]["tabula_rasa"]["value"]
+    lines = [
+        *_method_table(summary, tag),
+        *_result_lines(summary, tag),
+        *_choices_lines(summary),
+        "**Where ours differ and why.** "
+        + _direction(ratio, paper_ratio)
+        + " Absolute P(score) and days depend on the game, which the paper does not give. "
+        "The paper reports one run.",
+        "",
+        *(p + "\n" for p in supplement_paragraphs(summary, read_supplement())),
+        "![Fig. 9](tag/figure_9.png) ![Fig. 10](tag/figure_10.png)",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _method_table(summary: dict[str, Any], tag: dict[str, Any]) -> list[str]:
+    """The report's table: P(score) and simulated days per method, ours beside the paper's."""
     lines = [
         "## Sec. 4.1: incremental learning with the multiplexor (robot tag, Figs. 9-10)",
         "",
@@ -165,6 +186,11 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             f"| {tag['p_score'][method]['value']} | {s['learning_sim_days']:.2f} "
             f"| {tag['learning_sim_days'][method]['value']} |"
         )
+    return lines
+
+
+def _result_lines(summary: dict[str, Any], tag: dict[str, Any]) -> list[str]:
+    """The report's paragraphs on the paired difference, the two intervals and the days."""
     tr, inc = summary["tabula_rasa"], summary["incremental"]
     seeds = inc["seeds"]
     ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
@@ -188,7 +214,7 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
             "The paired difference's 95% interval includes zero: these seeds do not show "
             "that the incremental Runners are better; the direction is suggestive only."
         )
-    lines += [
+    return [
         "",
         f"Base seed {summary.get('base_seed', 'n/a')} ({seeds} seeds); the open parameters were "
         f"tuned on other seeds (base {summary.get('tuning_base_seed', TUNING_BASE_SEED)}).",
@@ -219,6 +245,12 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         "paper's are its simulator's, so only the ratio is comparable: "
         f"{days_ratio:.2f}x ours, {paper_days_ratio:.2f}x the paper's.",
         "",
+    ]
+
+
+def _choices_lines(summary: dict[str, Any]) -> list[str]:
+    """The report's paragraph on how the open parameters were chosen."""
+    return [
         "**How we chose what the paper leaves open, honestly.** The paper stresses that its "
         "decisions were made before results; ours were not all. The game's speeds started "
         "from the game alone (hand-written Runners: one running straight at the goal never "
@@ -235,13 +267,4 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         "depends on the Defender's speed and the step size is what the sensitivity grid "
         "measures (`priorlab reproduce tag --sensitivity` prints its table).",
         "",
-        "**Where ours differ and why.** "
-        + _direction(ratio, paper_ratio)
-        + " Absolute P(score) and days depend on the game, which the paper does not give. "
-        "The paper reports one run.",
-        "",
-        *(p + "\n" for p in supplement_paragraphs(summary, read_supplement())),
-        "![Fig. 9](tag/figure_9.png) ![Fig. 10](tag/figure_10.png)",
-        "",
     ]
-    return "\n".join(lines)
