@@ -164,7 +164,7 @@ def test_q1_is_about_its_own_epsilon_not_the_config(capsys):
         g = c.q1_givens()
         assert g["epsilon"] != CONFIG.rule_epsilon
         assert c.q1(q1_at(g, CONFIG.rule_epsilon)) is False
-        assert "the experiment's epsilon" in capsys.readouterr().out
+        assert "the rule at config.rule_epsilon" in capsys.readouterr().out
 
 
 def test_q1_rounded_answer_passes(answers):
