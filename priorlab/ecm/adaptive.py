@@ -45,8 +45,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from priorlab.ecm.base import ECM
-from priorlab.ecm.mixture import check_rule, check_weights, select_by_rule
+from priorlab.ecm.base import ECM, mixture_distribution
+from priorlab.ecm.mixture import check_rule, check_weights, select_action, select_by_rule
 
 __all__ = [
     "AdaptiveMixture",
@@ -54,6 +54,8 @@ __all__ = [
     "adapt_weights",
     "adaptive_weights",
     "normalise_by_max",
+    "adaptive_observe",
+    "adaptive_choose",
 ]
 
 
@@ -169,6 +171,53 @@ def adaptive_weights(
     return None
 
 
+def adaptive_observe(
+    s: int, q_row: np.ndarray, p_sources: np.ndarray, params: np.ndarray, table: np.ndarray
+) -> None:
+    """Charge each source its losses in state ``s`` and update the weights, in place.
+
+    :func:`source_losses`, then :func:`adapt_weights` on the state's row and the quality
+    factors, then :func:`adaptive_weights` into the weights row. The state of
+    :class:`AdaptiveMixture`, shared by its readable methods and the compiled form:
+
+    Args:
+        s: The state.
+        q_row: The learner's ``Q(s, .)``.
+        p_sources: The sources' rows, shape ``(n_sources, A)``.
+        params: ``[eta, eta_quality, loss_scale, per_state]`` (``per_state`` 1.0 or 0.0).
+        table: ``n + 4`` rows of ``n_sources``: the weight table ``l_j(.)`` (``n`` rows: one
+            per state, or one), the quality factors ``g_j``, the weights ``w_j = g_j l_j(s)``
+            and the two losses of the last state observed.
+    """
+    n = table.shape[0] - 4
+    row = s if params[3] > 0.0 else 0
+    losses = table[n + 2 :]
+    source_losses(q_row, p_sources, params[2], losses)
+    adapt_weights(table[row], table[n], losses[0], losses[1], params[0], params[1])
+    adaptive_weights(table[row], table[n], table[n + 1])
+
+
+def adaptive_choose(
+    gen: np.random.Generator,
+    s: int,
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    params: np.ndarray,
+    table: np.ndarray,
+    rule: int,
+    epsilon: float,
+    p_ecm: np.ndarray,
+) -> int:
+    """The compiled form's step: :func:`adaptive_observe`, then the mixture and the rule.
+
+    Returns:
+        The action.
+    """
+    adaptive_observe(s, q_row, p_sources, params, table)
+    mixture_distribution(table[table.shape[0] - 3], p_sources, p_ecm)
+    return select_action(gen, p_ecm, rule, epsilon)
+
+
 class AdaptiveMixture(ECM):
     """The mixture ECM with multiplicative-weights adaptation from the learner's Q (Sec. 6).
 
@@ -227,8 +276,12 @@ class AdaptiveMixture(ECM):
         self.rule = rule
         self.epsilon = epsilon
         rows = int(n_states) if per_state else 1
-        self.table = np.tile(self.prior, (rows, 1))
-        self.quality = np.ones(self.n_sources)
+        self._params = np.array([eta, eta_quality, loss_scale, float(self.per_state)])
+        self._state = np.zeros((rows + 4, self.n_sources))
+        self.table = self._state[:rows]  # views: the state adaptive_observe updates
+        self.quality = self._state[rows]
+        self.table[:] = self.prior
+        self.quality[:] = 1.0
         self._row = 0
 
     def reset(self) -> None:
@@ -249,10 +302,11 @@ class AdaptiveMixture(ECM):
             The regrets charged, shape ``(n_sources,)``.
         """
         self._row = int(state) if self.per_state else 0
-        regret, worse = source_losses(np.asarray(q_row, dtype=float), p_sources, self.loss_scale)
-        local = self.table[self._row]
-        adapt_weights(local, self.quality, regret, worse, self.eta, self.eta_quality)
-        return regret
+        q = np.asarray(q_row, dtype=float)
+        adaptive_observe(
+            self._row, q, np.asarray(p_sources, dtype=float), self._params, self._state
+        )
+        return self._state[-2].copy()
 
     def weights_at(self, t: int) -> np.ndarray:
         """``w_j = g_j l_j(s)`` in the state last observed (``t`` is unused: evidence is)."""
@@ -263,6 +317,12 @@ class AdaptiveMixture(ECM):
     ) -> int:
         """Select the action from ``p_ECM`` by the rule (as :meth:`priorlab.ecm.Mixture.select`)."""
         return select_by_rule(rng, self.distribution(p_sources, t, check), self.rule, self.epsilon)
+
+    kernel_choose = staticmethod(adaptive_choose)
+
+    def kernel_arrays(self, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
+        """Copies of the settings and of the state table (:func:`adaptive_observe`)."""
+        return self._params.copy(), self._state.copy()
 
     def __repr__(self) -> str:
         return (

@@ -9,11 +9,21 @@ time; the mixture (Sec. 4.2.1) is the case of fixed (or scheduled) weights.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from priorlab.checks import is_integer
 
-__all__ = ["ECM", "MAX_STEP", "check_source_distributions", "check_step", "mixture_distribution"]
+__all__ = [
+    "ECM",
+    "MAX_STEP",
+    "begin_nothing",
+    "check_source_distributions",
+    "check_step",
+    "mixture_distribution",
+    "no_table",
+]
 
 #: One past the largest learning step ``t`` an ECM accepts (``2 ** 62``): far beyond any run,
 #: and small enough that the compiled kernels' 64-bit step arithmetic cannot overflow.
@@ -106,6 +116,15 @@ def check_source_distributions(p_sources: np.ndarray, n_sources: int) -> np.ndar
     return p
 
 
+def begin_nothing(params: np.ndarray, table: np.ndarray, t: int) -> None:
+    """The compiled ``kernel_begin`` of an ECM that does nothing when an episode begins."""
+
+
+def no_table() -> np.ndarray:
+    """The ``table`` of a compiled form that keeps none: a 1 x 1 array."""
+    return np.zeros((1, 1))
+
+
 class ECM:
     """Base class of Exploration Control Modules.
 
@@ -146,3 +165,34 @@ class ECM:
     ) -> int:
         """Pick the action to execute from the sources' distributions at learning step ``t``."""
         raise NotImplementedError
+
+    # -- the hooks an agent loop calls, the same for every ECM ----------------------------------
+
+    def begin_episode(self, t: int) -> None:
+        """Called at the first step of each episode, at learning step ``t`` (default: nothing)."""
+
+    def observe(self, state: int, q_row: np.ndarray, p_sources: np.ndarray) -> None:
+        """Called before each :meth:`select` with ``s``, the learner's ``Q(s, .)`` and the sources.
+
+        The default does nothing; an ECM that learns from that evidence overrides it.
+        """
+
+    # -- the compiled form ----------------------------------------------------------------------
+
+    #: The compiled form's hooks, plain functions that the kernels compile
+    #: (:func:`priorlab.jit.compiled`): ``kernel_begin(params, table, t)`` at each episode's
+    #: first step, and ``kernel_choose(gen, s, q_row, p_sources, params, table, rule, epsilon,
+    #: p_ecm) -> action`` at every step; ``params`` and ``table`` are :meth:`kernel_arrays`.
+    kernel_begin: Any = staticmethod(begin_nothing)
+    kernel_choose: Any = None
+
+    def kernel_arrays(self, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled form's state: ``(params, table)``, float arrays its hooks read and write.
+
+        Args:
+            n_actions: Actions of the task (room for scratch rows).
+
+        Raises:
+            ValueError: If this ECM has no compiled form.
+        """
+        raise ValueError(f"{type(self).__name__} has no compiled form")

@@ -13,12 +13,13 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from priorlab.checks import check_integer, check_real, check_real_array
-from priorlab.ecm.base import ECM, check_step
+from priorlab.ecm.base import ECM, check_step, mixture_distribution, no_table
 from priorlab.learners.tabular import epsilon_greedy_distribution
 from priorlab.sampling import categorical, check_rng, uniform_argmax
 
 __all__ = [
     "Mixture",
+    "mixture_choose",
     "check_weights",
     "check_rule",
     "select_action",
@@ -189,6 +190,40 @@ def selection_probabilities(p: np.ndarray, rule: str, epsilon: float) -> np.ndar
     return epsilon_greedy_distribution(q, epsilon)
 
 
+def mixture_choose(
+    gen: np.random.Generator,
+    s: int,
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    params: np.ndarray,
+    table: np.ndarray,
+    rule: int,
+    epsilon: float,
+    p_ecm: np.ndarray,
+) -> int:
+    """The compiled form's step of :class:`Mixture`: ``p_ECM`` from weights ``params``, the rule.
+
+    The paper's formula and rule, :func:`~priorlab.ecm.base.mixture_distribution` and
+    :func:`select_action`, in the order :meth:`Mixture.select` applies them.
+
+    Args:
+        gen: The run's generator.
+        s: The state (unused).
+        q_row: The learner's ``Q(s, .)`` (unused).
+        p_sources: The sources' rows, shape ``(N + 1, A)``.
+        params: The weights ``w_0..w_N``.
+        table: Unused.
+        rule: The selection rule's code (:data:`RULE_SAMPLE`, :data:`RULE_EPSILON_GREEDY`).
+        epsilon: Epsilon of the epsilon-greedy rule.
+        p_ecm: Room for ``p_ECM``, written.
+
+    Returns:
+        The action.
+    """
+    mixture_distribution(params, p_sources, p_ecm)
+    return select_action(gen, p_ecm, rule, epsilon)
+
+
 class Mixture(ECM):
     """The paper's mixing ECM (Sec. 4.2.1).
 
@@ -274,6 +309,18 @@ class Mixture(ECM):
         """
         check_rng(rng)
         return select_by_rule(rng, self.distribution(p_sources, t, check), self.rule, self.epsilon)
+
+    kernel_choose = staticmethod(mixture_choose)
+
+    def kernel_arrays(self, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(weights, no table)`` for :func:`mixture_choose`.
+
+        Raises:
+            ValueError: For a weight schedule, which has no compiled form.
+        """
+        if self._weights is None:
+            raise ValueError("a Mixture with a weight schedule has no compiled form")
+        return np.array(self._weights, dtype=float), no_table()
 
     def __repr__(self) -> str:
         w = "schedule" if self._schedule is not None else self._weights.tolist()

@@ -26,8 +26,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from priorlab.ecm.base import ECM, check_source_distributions, mixture_distribution
-from priorlab.ecm.mixture import check_rule, check_weights, select_by_rule
+from priorlab.ecm.base import ECM, check_source_distributions, mixture_distribution, no_table
+from priorlab.ecm.mixture import (
+    SELECTION_RULES,
+    check_rule,
+    check_weights,
+    select_action,
+    select_by_rule,
+)
 from priorlab.sampling import categorical
 
 __all__ = [
@@ -38,6 +44,12 @@ __all__ = [
     "product_distribution",
     "roll_in_steps",
     "select_by_rule",
+    "guide_or_learner",
+    "reuse_begin",
+    "reuse_choose",
+    "roll_in_begin",
+    "roll_in_choose",
+    "product_choose",
 ]
 
 
@@ -92,10 +104,119 @@ def product_distribution(
     return None
 
 
+def guide_or_learner(
+    gen: np.random.Generator,
+    guide: bool,
+    p_sources: np.ndarray,
+    params: np.ndarray,
+    rule: int,
+    epsilon: float,
+    p_ecm: np.ndarray,
+) -> int:
+    """An episodic ECM's step: the guide samples its mixture, or the learner's rule on ``p_0``.
+
+    The guide is the skills' mixture with weights ``params[4:]`` (``w_1..w_N``); the step is
+    counted in ``params[3]`` (``h``, the steps since the episode began).
+
+    Returns:
+        The action.
+    """
+    if guide:
+        mixture_distribution(params[4:], p_sources[1:], p_ecm)
+        a = categorical(gen, p_ecm)
+    else:
+        a = select_action(gen, p_sources[0], rule, epsilon)
+    params[3] += 1.0
+    return a
+
+
+def reuse_begin(params: np.ndarray, table: np.ndarray, t: int) -> None:
+    """pi-reuse at an episode's first step: ``psi_h = psi``, ``h = 0``.
+
+    ``params`` is ``[psi, upsilon, psi_h, h, w_1..w_N]`` (:class:`PolicyReuse`).
+    """
+    params[2] = params[0]
+    params[3] = 0.0
+
+
+def reuse_choose(
+    gen: np.random.Generator,
+    s: int,
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    params: np.ndarray,
+    table: np.ndarray,
+    rule: int,
+    epsilon: float,
+    p_ecm: np.ndarray,
+) -> int:
+    """pi-reuse's step: reuse the skills w.p. ``psi_h`` (one draw), then ``psi_h *= upsilon``.
+
+    So ``psi_h = psi upsilon^h`` at the ``h``-th step of an episode (Fernandez & Veloso 2006).
+
+    Returns:
+        The action.
+    """
+    a = guide_or_learner(gen, gen.random() < params[2], p_sources, params, rule, epsilon, p_ecm)
+    params[2] = params[2] * params[1]
+    return a
+
+
+def roll_in_begin(params: np.ndarray, table: np.ndarray, t: int) -> None:
+    """A roll-in episode beginning at learning step ``t``: its guide steps, ``h = 0``.
+
+    ``params`` is ``[h0, anneal_steps, horizon, h, w_1..w_N]`` (:class:`RollIn`).
+    """
+    params[2] = roll_in_steps(int(params[0]), int(params[1]), t)
+    params[3] = 0.0
+
+
+def roll_in_choose(
+    gen: np.random.Generator,
+    s: int,
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    params: np.ndarray,
+    table: np.ndarray,
+    rule: int,
+    epsilon: float,
+    p_ecm: np.ndarray,
+) -> int:
+    """A roll-in step: the guide during the episode's first ``horizon`` steps, then the learner.
+
+    Returns:
+        The action.
+    """
+    return guide_or_learner(gen, params[3] < params[2], p_sources, params, rule, epsilon, p_ecm)
+
+
+def product_choose(
+    gen: np.random.Generator,
+    s: int,
+    q_row: np.ndarray,
+    p_sources: np.ndarray,
+    params: np.ndarray,
+    table: np.ndarray,
+    rule: int,
+    epsilon: float,
+    p_ecm: np.ndarray,
+) -> int:
+    """Policy shaping's step: :func:`product_distribution` with exponents ``params``, the rule.
+
+    Returns:
+        The action.
+    """
+    product_distribution(params, p_sources, p_ecm)
+    return select_action(gen, p_ecm, rule, epsilon)
+
+
 class EpisodicECM(ECM):
     """An ECM that hands each step either to a guide (the skills) or to the learner.
 
-    Which one acts may depend on the step within the episode.
+    Which one acts may depend on the step within the episode. Its state lives in one array
+    (``[a, b, c, h, w_1..w_N]``: two settings, one running value, the step ``h`` and the guide's
+    weights) that the readable methods and the compiled form share, through the same hooks
+    (:func:`guide_or_learner` and each subclass's begin and choose functions).
 
     Args:
         skill_weights: Weights ``w_1..w_N`` of the skills in the guide policy (their mixture).
@@ -110,7 +231,6 @@ class EpisodicECM(ECM):
         ValueError: For bad weights or a bad rule.
     """
 
-    h: int = 0
     episode_start: int = 0
 
     def __init__(self, skill_weights: Sequence[float] | np.ndarray, rule: str, epsilon: float):
@@ -118,20 +238,37 @@ class EpisodicECM(ECM):
         self.n_sources = 1 + self.skill_weights.size
         self.rule = rule
         self.epsilon = check_rule(rule, epsilon)
+        self._params = np.concatenate((np.zeros(4), self.skill_weights))
+        self._table = no_table()
+
+    @property
+    def h(self) -> int:
+        """Actions selected since the episode began."""
+        return int(self._params[3])
+
+    @h.setter
+    def h(self, value: int) -> None:
+        self._params[3] = float(value)
 
     def begin_episode(self, t: int) -> None:
         """Start a new episode at learning step ``t``."""
-        self.h = 0
         self.episode_start = int(t)
+        type(self).kernel_begin(self._params, self._table, int(t))
 
-    def _guide_or_learner(self, rng: np.random.Generator, p: np.ndarray, guide: bool) -> int:
-        """The guide samples its mixture, or the learner applies its rule to ``p_0``."""
-        if guide:
-            a = categorical(rng, mixture_distribution(self.skill_weights, p[1:]))
-        else:
-            a = select_by_rule(rng, p[0], self.rule, self.epsilon)
-        self.h += 1
-        return a
+    def select(
+        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
+    ) -> int:
+        """The guide or the learner acts, as this rule decides (its compiled hook, run here)."""
+        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
+        rule = SELECTION_RULES.index(self.rule)
+        out = np.empty(p.shape[1])
+        return type(self).kernel_choose(
+            rng, 0, p[0], p, self._params, self._table, rule, self.epsilon, out
+        )
+
+    def kernel_arrays(self, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
+        """A copy of the state array, and no table."""
+        return self._params.copy(), no_table()
 
 
 class PolicyReuse(EpisodicECM):
@@ -156,6 +293,9 @@ class PolicyReuse(EpisodicECM):
         ValueError: For bad weights, ``psi`` or ``upsilon`` outside ``[0, 1]``, or a bad rule.
     """
 
+    kernel_begin = staticmethod(reuse_begin)
+    kernel_choose = staticmethod(reuse_choose)
+
     def __init__(
         self,
         skill_weights: Sequence[float] | np.ndarray,
@@ -170,27 +310,22 @@ class PolicyReuse(EpisodicECM):
                 raise ValueError(f"{name} must lie in [0, 1]; got {value}")
         self.psi = float(psi)
         self.upsilon = float(upsilon)
-        self.psi_h = self.psi
+        self._params[:3] = (self.psi, self.upsilon, self.psi)
 
-    def begin_episode(self, t: int) -> None:
-        """Start an episode: ``psi_h`` back to ``psi``."""
-        super().begin_episode(t)
-        self.psi_h = self.psi
+    @property
+    def psi_h(self) -> float:
+        """The probability of reusing at the episode's next step."""
+        return float(self._params[2])
+
+    @psi_h.setter
+    def psi_h(self, value: float) -> None:
+        self._params[2] = float(value)
 
     def weights_at(self, t: int) -> np.ndarray:
         """``(1 - psi_h, psi_h w_1 / sum w, ...)``: the weights of the equivalent mixture."""
         return np.concatenate(
             ([1.0 - self.psi_h], self.psi_h * self.skill_weights / self.skill_weights.sum())
         )
-
-    def select(
-        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
-    ) -> int:
-        """Reuse the skills w.p. ``psi_h`` (sampling them), else the learner's rule on ``p_0``."""
-        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        a = self._guide_or_learner(rng, p, rng.random() < self.psi_h)
-        self.psi_h = self.psi_h * self.upsilon
-        return a
 
 
 class RollIn(EpisodicECM):
@@ -215,6 +350,9 @@ class RollIn(EpisodicECM):
         ValueError: For bad weights, ``h0 < 0``, ``anneal_steps < 1`` or a bad rule.
     """
 
+    kernel_begin = staticmethod(roll_in_begin)
+    kernel_choose = staticmethod(roll_in_choose)
+
     def __init__(
         self,
         skill_weights: Sequence[float] | np.ndarray,
@@ -230,29 +368,22 @@ class RollIn(EpisodicECM):
             raise ValueError(f"anneal_steps must be >= 1; got {anneal_steps}")
         self.h0 = int(h0)
         self.anneal_steps = int(anneal_steps)
-        self.horizon = self.h0
+        self._params[:3] = (self.h0, self.anneal_steps, self.h0)
+
+    @property
+    def horizon(self) -> int:
+        """Guide steps of the current episode."""
+        return int(self._params[2])
 
     def guide_steps(self, t: int) -> int:
         """Guide steps ``h`` of an episode beginning at learning step ``t``."""
         return roll_in_steps(self.h0, self.anneal_steps, int(t))
-
-    def begin_episode(self, t: int) -> None:
-        """Start an episode at learning step ``t``: fix its roll-in length."""
-        super().begin_episode(t)
-        self.horizon = self.guide_steps(t)
 
     def weights_at(self, t: int) -> np.ndarray:
         """One-hot on the guide (skills) during the roll-in, on the learner after it."""
         if self.h < self.horizon:
             return np.concatenate(([0.0], self.skill_weights / self.skill_weights.sum()))
         return np.concatenate(([1.0], np.zeros(self.skill_weights.size)))
-
-    def select(
-        self, rng: np.random.Generator, p_sources: np.ndarray, t: int = 0, check: bool = True
-    ) -> int:
-        """The guide samples during the roll-in; afterwards the learner's rule on ``p_0``."""
-        p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        return self._guide_or_learner(rng, p, self.h < self.horizon)
 
 
 class ProductMixture(ECM):
@@ -282,9 +413,15 @@ class ProductMixture(ECM):
         self.rule = rule
         self.epsilon = check_rule(rule, epsilon)
 
+    kernel_choose = staticmethod(product_choose)
+
     def weights_at(self, t: int) -> np.ndarray:
         """The exponents ``w_j`` (fixed)."""
         return self.weights
+
+    def kernel_arrays(self, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
+        """The exponents, and no table (:func:`product_choose`)."""
+        return np.array(self.weights, dtype=float), no_table()
 
     def distribution(self, p_sources: np.ndarray, t: int = 0, check: bool = True) -> np.ndarray:
         """``prod_j p_j^{w_j}``, normalised; ``p_0`` if the product vanishes.

@@ -23,7 +23,7 @@ from priorlab.checks import check_seed
 from priorlab.cluster import map_units
 from priorlab.ecm.adaptive import AdaptiveMixture
 from priorlab.ecm.mixture import Mixture
-from priorlab.ecm.rivals import EpisodicECM, PolicyReuse, ProductMixture, RollIn
+from priorlab.ecm.rivals import PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
@@ -55,13 +55,6 @@ __all__ = [
     "run_conditions_cached",
 ]
 
-_METHOD_CODES = {
-    "mixture": akernel.METHOD_MIXTURE,
-    "adaptive": akernel.METHOD_ADAPTIVE,
-    "policy_reuse": akernel.METHOD_POLICY_REUSE,
-    "roll_in": akernel.METHOD_ROLL_IN,
-    "product": akernel.METHOD_PRODUCT,
-}
 
 
 def wrong_goal_cell(world: Any) -> tuple[int, int]:
@@ -270,11 +263,10 @@ def run_reference(
                 break
         if t >= budget:
             break
-        if ep_len == 0 and isinstance(ecm, EpisodicECM):
-            ecm.begin_episode(t)
+        if ep_len == 0:
+            ecm.begin_episode(t)  # the ECM's hooks: most do nothing here
         p_sources = np.array([p0_distribution(learner, s, config)] + [k(s) for k in skills])
-        if isinstance(ecm, AdaptiveMixture):  # weights from the learner's evidence (Sec. 6)
-            ecm.observe(s, learner.q[s], p_sources)
+        ecm.observe(s, learner.q[s], p_sources)  # the adaptive ECM learns from Q (Sec. 6)
         a = ecm.select(rng, p_sources, t, check=False)
         s_next, _, terminated, _, _ = env.step(a)
         learner.update(s, a, float(reward[s, a]), s_next, terminated)  # Eq. (1)
@@ -323,31 +315,19 @@ def _run_rule(
     rng: np.random.Generator,
     budget: int,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """One compiled run of a condition's ECM; also the ECM's final ``(params, table)``."""
     m = setup.world.model
     q_init, reward = _learner_arrays(setup, condition, config)
     codes = kernel_codes(config)
-    c = condition
-    params = np.array(
-        [
-            c.eta,
-            c.loss_scale,
-            float(c.per_state),
-            c.psi,
-            c.upsilon,
-            c.h0,
-            c.anneal_steps,
-            c.eta_quality,
-        ],
-        float,
-    )
-    return akernel.run_rule(
+    ecm = _ecm(condition, config, setup.world.n_states)
+    params, table = ecm.kernel_arrays(m.next_state.shape[1])
+    eval_t, eval_steps, q, steps = akernel.kernel_for(type(ecm))(
         rng,
         m.next_state,
         reward,
         m.terminal,
         m.start,
-        skill_stack(setup, c.skills),
-        np.asarray(c.weights, dtype=float),
+        skill_stack(setup, condition.skills),
         q_init,
         float(config.alpha),
         float(config.gamma),
@@ -355,16 +335,17 @@ def _run_rule(
         float(codes["p0_parameter"]),
         codes["rule"],
         float(config.rule_epsilon),
-        _METHOD_CODES[c.method],
         params,
+        table,
         int(budget),
         int(config.eval_every),
         int(config.eval_cap),
         int(config.episode_cap or 0),
         setup.dist,
         setup.v_star,
-        gkernel.STOP_CERTIFIED if _stops(c, config, q_init) else gkernel.STOP_NEVER,
+        gkernel.STOP_CERTIFIED if _stops(condition, config, q_init) else gkernel.STOP_NEVER,
     )
+    return eval_t, eval_steps, q, params, table, steps
 
 
 def final_weights(
@@ -386,8 +367,9 @@ def final_weights(
     check_rng(rng)
     if condition.method != "adaptive":
         raise ValueError(f"condition {condition.name!r} is not adaptive")
-    out = _run_rule(setup, condition, config, rng, budget)
-    return out[3], out[4]
+    table = _run_rule(setup, condition, config, rng, budget)[4]
+    rows = table.shape[0] - 4  # the weight table, then g (see priorlab.ecm.adaptive_observe)
+    return table[:rows].copy(), table[rows].copy()
 
 
 def _one_run(

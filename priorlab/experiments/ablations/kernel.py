@@ -1,78 +1,67 @@
-"""Compiled (numba) form of the new ECM rules and learner options of the ablations.
+"""Compiled (numba) form of the ablations' learning runs: one loop, an ECM's hooks compiled in.
 
-The readable reference form is :func:`priorlab.experiments.ablations.run_reference`, built from
-:class:`~priorlab.ecm.adaptive.AdaptiveMixture`, :class:`~priorlab.ecm.rivals.PolicyReuse`,
-:class:`~priorlab.ecm.rivals.RollIn` and :class:`~priorlab.ecm.rivals.ProductMixture`. Both forms
+The readable reference form is :func:`priorlab.experiments.ablations.run_reference`. Both
 consume the run's generator in the same order, so for the same seed they agree bit for bit
 (``tests/test_experiments_ablations.py``).
 
-The loop is the grid-world experiment's (:func:`priorlab.experiments.gridworld.kernel.run_agent`:
-act, learn by Eq. (1), replay each episode in reverse, evaluate every ``eval_every`` steps) and is
-built from that kernel's pieces (:func:`~priorlab.experiments.gridworld.kernel.run_buffers`,
-``evaluate_point``, ``p0_row``, ``learn_and_replay``, and its compiled ``mixture_distribution``,
-``select_action`` and ``categorical``). The rules' own formulas are the library's functions,
-compiled by :func:`priorlab.jit.compiled`: :func:`priorlab.ecm.adaptive.source_losses`,
-:func:`~priorlab.ecm.adaptive.adapt_weights`, :func:`~priorlab.ecm.adaptive.adaptive_weights`,
-:func:`~priorlab.ecm.adaptive.normalise_by_max`, :func:`priorlab.ecm.rivals.product_distribution`
-and :func:`~priorlab.ecm.rivals.roll_in_steps`. What is new here: the ECM rule is a code
-(:data:`METHOD_MIXTURE`, ...), the initial Q-table is an array (Q-initialisation from a skill),
-and the reward array may carry a shaping term.
+:func:`run_ecm` is the grid-world experiment's loop (act, learn by Eq. (1), replay each
+episode in reverse, evaluate every ``eval_every`` steps), built from that kernel's pieces
+(:func:`~priorlab.experiments.gridworld.kernel.run_buffers`, ``evaluate_point``, ``p0_row``,
+``learn_and_replay``). It does not know which ECM it runs: at each episode's first step it calls
+``begin_episode(params, table, t)`` and at every step ``choose(gen, s, Q(s, .), p_sources,
+params, table, rule, epsilon, p_ecm)``, the two hooks every ECM class carries
+(:attr:`priorlab.ecm.base.ECM.kernel_begin`, ``kernel_choose``; its state is
+``ECM.kernel_arrays``). :func:`kernel_for` compiles the loop once per ECM class with that
+class's hooks compiled in (:func:`priorlab.jit.compiled`), each hook from its own source, and
+the library's formulas the hooks call swapped for their compiled twins (:data:`TWINS`). So a new
+ECM variant needs no code here: its class, with its two hooks, is enough.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from priorlab.ecm import adaptive, rivals
+from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.experiments.gridworld.kernel import (
-    categorical,
     evaluate_point,
     learn_and_replay,
-    mixture_distribution,
     p0_row,
     run_buffers,
-    select_action,
 )
-from priorlab.jit import compiled, njit
+from priorlab.jit import compiled
 
-__all__ = [
-    "METHOD_MIXTURE",
-    "METHOD_ADAPTIVE",
-    "METHOD_POLICY_REUSE",
-    "METHOD_ROLL_IN",
-    "METHOD_PRODUCT",
-    "run_rule",
-]
+__all__ = ["TWINS", "kernel_for", "run_ecm"]
 
-#: The paper's mixture (fixed weights), Sec. 4.2.1.
-METHOD_MIXTURE = 0
-#: :class:`priorlab.ecm.adaptive.AdaptiveMixture`.
-METHOD_ADAPTIVE = 1
-#: :class:`priorlab.ecm.rivals.PolicyReuse`.
-METHOD_POLICY_REUSE = 2
-#: :class:`priorlab.ecm.rivals.RollIn`.
-METHOD_ROLL_IN = 3
-#: :class:`priorlab.ecm.rivals.ProductMixture`.
-METHOD_PRODUCT = 4
-
-# The rules' own functions, compiled from their source (priorlab.jit.compiled), not rewritten.
-normalise_by_max = compiled(adaptive.normalise_by_max)
-source_losses = compiled(adaptive.source_losses)
-adapt_weights = compiled(adaptive.adapt_weights, normalise_by_max=normalise_by_max)
-adaptive_weights = compiled(adaptive.adaptive_weights)
-product_distribution = compiled(rivals.product_distribution)
-roll_in_steps = compiled(rivals.roll_in_steps)
+#: The library's formulas an ECM's hooks may call, by name, compiled from their own source.
+TWINS: dict[str, Any] = {
+    "index_from_uniform": gkernel.index_from_uniform,
+    "categorical": gkernel.categorical,
+    "uniform_argmax": gkernel.uniform_argmax,
+    "mixture_distribution": gkernel.mixture_distribution,
+    "select_action": gkernel.select_action,
+    "roll_in_steps": compiled(rivals.roll_in_steps),
+    "product_distribution": compiled(rivals.product_distribution),
+    "source_losses": compiled(adaptive.source_losses),
+    "adaptive_weights": compiled(adaptive.adaptive_weights),
+}
+TWINS["normalise_by_max"] = compiled(adaptive.normalise_by_max)
+TWINS["adapt_weights"] = compiled(
+    adaptive.adapt_weights, normalise_by_max=TWINS["normalise_by_max"]
+)
+TWINS["guide_or_learner"] = compiled(rivals.guide_or_learner, **TWINS)
+TWINS["adaptive_observe"] = compiled(adaptive.adaptive_observe, **TWINS)
 
 
-@njit(cache=True, nogil=True)
-def run_rule(
+def run_ecm(
     gen: np.random.Generator,
     next_state: np.ndarray,
     reward: np.ndarray,
     terminal: np.ndarray,
     start: int,
     skills: np.ndarray,
-    weights: np.ndarray,
     q_init: np.ndarray,
     alpha: float,
     gamma: float,
@@ -80,8 +69,8 @@ def run_rule(
     p0_parameter: float,
     rule: int,
     epsilon: float,
-    method: int,
     params: np.ndarray,
+    table: np.ndarray,
     budget: int,
     eval_every: int,
     eval_cap: int,
@@ -89,8 +78,8 @@ def run_rule(
     dist: np.ndarray,
     v_star: np.ndarray,
     stop_rule: int,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
-    """One learning run with an ablation's ECM rule: the fast form of ``ablations.run_reference``.
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One learning run with an ECM's hooks (compiled by :func:`kernel_for`; not called as is).
 
     Args:
         gen: The run's random generator.
@@ -99,7 +88,6 @@ def run_rule(
         terminal: Model ``terminal[s, a]``.
         start: Start state.
         skills: Tabulated skills, shape ``(K, S, A)``.
-        weights: ``w_0..w_K`` (prior weights, skill weights or exponents, by method).
         q_init: Initial Q-table, shape ``(S, A)`` (copied).
         alpha: Step size of Eq. (1).
         gamma: Discount factor.
@@ -108,10 +96,8 @@ def run_rule(
             one (unused by a greedy one).
         rule: Selection-rule code (``gridworld.kernel.RULE_*``).
         epsilon: Epsilon of the epsilon-greedy rule.
-        method: :data:`METHOD_MIXTURE`, :data:`METHOD_ADAPTIVE`, :data:`METHOD_POLICY_REUSE`,
-            :data:`METHOD_ROLL_IN` or :data:`METHOD_PRODUCT`.
-        params: ``[eta, loss_scale, per_state, psi, upsilon, h0, anneal_steps, eta_quality]``
-            (each used only by its method).
+        params: The ECM's settings and running values (``ECM.kernel_arrays``), updated.
+        table: The ECM's table (``ECM.kernel_arrays``), updated.
         budget: Learning steps in the run.
         eval_every: Learning steps between evaluations (the first at step 0).
         eval_cap: Step cap of an evaluation run.
@@ -121,38 +107,15 @@ def run_rule(
         stop_rule: ``gridworld.kernel.STOP_*``.
 
     Returns:
-        ``(eval_t, eval_steps, q, w, quality, steps_taken)``: as ``run_agent``, plus the adaptive
-        rule's local weight table and quality factors at the end (ones for the other methods).
+        ``(eval_t, eval_steps, q, steps_taken)`` as ``gridworld.kernel.run_agent``; the ECM's
+        final state is left in ``params`` and ``table``.
     """
-    n_states, n_actions = next_state.shape
+    n_actions = next_state.shape[1]
     n_skills = skills.shape[0]
     q = q_init.copy()
     eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm = run_buffers(
         budget, eval_every, episode_cap, n_skills + 1, n_actions
     )
-    eta = params[0]
-    loss_scale = params[1]
-    per_state = params[2] > 0.0
-    psi = params[3]
-    upsilon = params[4]
-    h0 = int(params[5])
-    anneal = int(params[6])
-    eta_quality = params[7]
-    rows = n_states if (method == METHOD_ADAPTIVE and per_state) else 1
-    w_table = np.ones((rows, n_skills + 1))
-    quality = np.ones(n_skills + 1)
-    w_row = np.empty(n_skills + 1)
-    losses = np.empty((2, n_skills + 1))
-    if method == METHOD_ADAPTIVE:
-        prior = weights.copy()
-        normalise_by_max(prior)
-        for r in range(rows):
-            for j in range(n_skills + 1):
-                w_table[r, j] = prior[j]
-    skill_w = weights[1:]
-    psi_h = psi
-    horizon = 0
-    h = 0
     s = start
     ep_len = k = t = 0
     while True:
@@ -167,43 +130,34 @@ def run_rule(
         if t >= budget:
             break
         if ep_len == 0:
-            h = 0
-            psi_h = psi
-            horizon = roll_in_steps(h0, anneal, t)
+            begin_episode(params, table, t)  # noqa: F821  (the ECM's hook, see kernel_for)
         p0_row(q[s], p0_kind, p0_parameter, p_sources[0])
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]
-        if method == METHOD_MIXTURE:
-            mixture_distribution(weights, p_sources, p_ecm)
-            a = select_action(gen, p_ecm, rule, epsilon)
-        elif method == METHOD_ADAPTIVE:
-            row = s if per_state else 0
-            source_losses(q[s], p_sources, loss_scale, losses)
-            adapt_weights(w_table[row], quality, losses[0], losses[1], eta, eta_quality)
-            adaptive_weights(w_table[row], quality, w_row)
-            mixture_distribution(w_row, p_sources, p_ecm)
-            a = select_action(gen, p_ecm, rule, epsilon)
-        elif method == METHOD_POLICY_REUSE:
-            if gen.random() < psi_h:
-                mixture_distribution(skill_w, p_sources[1:], p_ecm)
-                a = categorical(gen, p_ecm)
-            else:
-                a = select_action(gen, p_sources[0], rule, epsilon)
-            psi_h = psi_h * upsilon  # psi_h = psi upsilon^h, as PolicyReuse.select
-        elif method == METHOD_ROLL_IN:
-            if h < horizon:
-                mixture_distribution(skill_w, p_sources[1:], p_ecm)
-                a = categorical(gen, p_ecm)
-            else:
-                a = select_action(gen, p_sources[0], rule, epsilon)
-        else:
-            product_distribution(weights, p_sources, p_ecm)
-            a = select_action(gen, p_ecm, rule, epsilon)
-        h += 1
+        a = choose(gen, s, q[s], p_sources, params, table, rule, epsilon, p_ecm)  # noqa: F821
         ep_len = learn_and_replay(
             q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_s.size
         )
         s = start if ep_len == 0 else next_state[s, a]
         t += 1
-    return eval_t[:k].copy(), eval_steps[:k].copy(), q, w_table, quality, t
+    return eval_t[:k].copy(), eval_steps[:k].copy(), q, t
+
+
+def kernel_for(ecm_class: type) -> Any:
+    """:func:`run_ecm` compiled with ``ecm_class``'s hooks (made once per class and process).
+
+    Args:
+        ecm_class: A subclass of :class:`priorlab.ecm.base.ECM` with a ``kernel_choose``.
+
+    Returns:
+        The compiled run.
+
+    Raises:
+        ValueError: If the class has no compiled form.
+    """
+    if getattr(ecm_class, "kernel_choose", None) is None:
+        raise ValueError(f"{ecm_class.__name__} has no compiled form (no kernel_choose)")
+    begin = compiled(ecm_class.kernel_begin, **TWINS)
+    choose = compiled(ecm_class.kernel_choose, **TWINS)
+    return compiled(run_ecm, begin_episode=begin, choose=choose)
