@@ -194,3 +194,15 @@ def test_conclusion_one_names_the_costliest_skill_and_every_comparison_with_tra(
     for world in ("10x10", "25x25"):
         for bad in BAD:
             assert f"{world}: `{bad}` is" in text.markdown
+
+
+@pytest.mark.parametrize("faster", [True, False])
+def test_state_weights_says_which_is_faster_both_ways(faster):
+    """STATE:OA+GH against OA+GH: the word follows the numbers, by mean and by median."""
+    steps = 700 if faster else 2_000
+    rows = [_row("10x10", "OA+GH", 10, 1_000, 900), _row("10x10", "STATE:OA+GH", 10, steps, steps)]
+    text = narrate.state_weights(pd.DataFrame(rows))
+    _sound(text)
+    word = _words(text, "10x10 STATE:OA+GH vs OA+GH by mean")
+    assert word == ("faster than" if faster else "slower than")
+    assert "25x25" not in text.markdown  # a world without both conditions is left out

@@ -34,7 +34,7 @@ moves toward the learner's own distribution -- the behaviour Sec. 3.2 asks of an
 
 The rule is four plain functions over arrays -- :func:`source_losses`, :func:`adapt_weights`,
 :func:`normalise_by_max`, :func:`adaptive_weights` -- which :class:`AdaptiveMixture` calls and
-which the compiled loop of :mod:`priorlab.experiments.ablations.kernel` runs compiled
+which the compiled loop (:func:`priorlab.experiments.gridworld.kernel.kernel_for`) runs compiled
 (:func:`priorlab.jit.compiled`), so both forms give the same bits. The agent that feeds the ECM
 before each action on any Gymnasium environment is :class:`priorlab.agent.AdaptiveECMAgent`.
 """

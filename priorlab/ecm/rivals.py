@@ -16,7 +16,9 @@ Two more rivals change the learner rather than the ECM and live in
 The episodic rules (:class:`PolicyReuse`, :class:`RollIn`) need to know where an episode starts:
 an agent loop calls :meth:`EpisodicECM.begin_episode` at each episode's first step. Every random
 choice is one ``rng.random()`` draw (see :mod:`priorlab.sampling`) so the compiled forms in
-:mod:`priorlab.experiments.ablations.kernel` reproduce them bit for bit.
+the compiled loop (:func:`priorlab.experiments.gridworld.kernel.kernel_for`) reproduces them
+bit for bit: each rule's state is one array and its step one function (``reuse_begin``,
+``reuse_choose``, ...), which the readable class calls and the compiled loop compiles.
 """
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ from .nb06_cliff import RETURN as _RETURN
 from .nb06_cliff import count as _int
 
 __all__ = ["BAD_SKILLS", "reading", "bad_advice", "ignored_skill", "rivals"]
-__all__ += ["cliff_safe", "cliff_edge", "conclusions"]
+__all__ += ["state_weights", "cliff_safe", "cliff_edge", "conclusions"]
 
 #: The bad skills of section 1, each mixed 1:1 with the learner.
 BAD_SKILLS = ("WALL", "AVOID", "GH-WRONG")
@@ -221,6 +221,23 @@ def ignored_skill(quality: Any, below: float, changed: int, steps: int) -> Prose
         f"{text.num(below, '{:.0%}', what='WALL below')} of the {_int(text, changed)} "
         f"states whose weights have changed. {everywhere}"
     )
+    return text
+
+
+def state_weights(stats: pd.DataFrame) -> Prose:
+    """Fixed weights that vary over the states (``STATE:OA+GH``) against the SBA's (``OA+GH``).
+
+    Args:
+        stats: The statistics table of both conditions (and any others).
+
+    Returns:
+        One line per world: by censored mean, by censored median and by converged runs.
+    """
+    table, text = _table(stats), Prose()
+    text.add("With obstacle avoidance counted only where the way ahead is blocked:\n")
+    for world in _worlds(table):
+        if _has(table, world, "STATE:OA+GH") and _has(table, world, "OA+GH"):
+            text.add(f"* {world}: {_against(text, table, world, 'STATE:OA+GH', 'OA+GH')}.\n")
     return text
 
 

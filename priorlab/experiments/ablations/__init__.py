@@ -25,7 +25,8 @@ Conditions (:data:`CONDITIONS`; a condition's name is its key in ``summary.json`
 
 The paper's fixed-weight conditions run on the grid-world experiment's own fast form
 (:func:`~priorlab.experiments.gridworld.run_fast`); the others on
-:mod:`priorlab.experiments.ablations.kernel`, whose readable reference form is
+the same compiled loop with each condition's ECM class
+(:func:`priorlab.experiments.gridworld.kernel.kernel_for`), whose readable reference form is
 :func:`run_reference` (tested equal for the same seed).
 
 The files of this package:
@@ -39,7 +40,6 @@ The files of this package:
   returns one tidy row per run x evaluation (``*_cached``: shared within a session);
 * ``learner_options.py``: what the rivals change in the learner: its initial Q-table
   (:func:`q_init_from_skill`) and its reward (:func:`shaping_reward`, :func:`shaped_optimal_q`);
-* ``kernel.py``: the compiled loop of the conditions the grid-world kernel does not run;
 * ``sweeps.py``: one setting at a time: :func:`weight_sweep`, :func:`temperature_sweep`,
   :func:`rule_comparison`;
 * ``cliff.py``: the ECM on Gymnasium's CliffWalking-v1 (:func:`cliff_walking_comparison`);

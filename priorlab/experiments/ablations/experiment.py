@@ -21,16 +21,13 @@ import pandas as pd
 
 from priorlab.checks import check_seed
 from priorlab.cluster import map_units
-from priorlab.ecm.adaptive import AdaptiveMixture
-from priorlab.ecm.mixture import Mixture
-from priorlab.ecm.rivals import PolicyReuse, ProductMixture, RollIn
 from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.experiments.gridworld.loop import (
     evaluate_point,
-    kernel_codes,
     p0_distribution,
+    run_settings,
     skill_stack,
 )
 from priorlab.learners.tabular import QLearner
@@ -38,9 +35,8 @@ from priorlab.memo import Memo
 from priorlab.sampling import check_rng
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
 
-from . import kernel as akernel
 from .learner_options import _learner_arrays
-from .sweep import CONDITIONS, Condition
+from .sweep import CONDITIONS, ECMS, Condition
 
 __all__ = [
     "wrong_goal_cell",
@@ -54,7 +50,6 @@ __all__ = [
     "run_conditions",
     "run_conditions_cached",
 ]
-
 
 
 def wrong_goal_cell(world: Any) -> tuple[int, int]:
@@ -195,22 +190,9 @@ def prepare_world_cached(
     return SETUPS.get(key, lambda: prepare_world(spec, config, key[2], key[3]))
 
 
-def _ecm(condition: Condition, config: gw.GridConfig, n_states: int) -> Any:
-    """The reference ECM object of a condition."""
-    w = condition.weights
-    rule, eps = config.rule, config.rule_epsilon
-    if condition.method == "adaptive":
-        c = condition
-        return AdaptiveMixture(
-            w, c.eta, c.eta_quality, c.loss_scale, c.per_state, n_states, rule, eps
-        )
-    if condition.method == "policy_reuse":
-        return PolicyReuse(w[1:], condition.psi, condition.upsilon, rule, eps)
-    if condition.method == "roll_in":
-        return RollIn(w[1:], condition.h0, condition.anneal_steps, rule, eps)
-    if condition.method == "product":
-        return ProductMixture(w, rule, eps)
-    return Mixture(w, rule=rule, epsilon=eps)
+def _ecm(condition: Condition, config: gw.GridConfig, setup: gw.Setup) -> Any:
+    """The ECM object of a condition (:data:`~.sweep.ECMS`)."""
+    return ECMS[condition.method](condition, config, setup)
 
 
 def _stops(condition: Condition, config: gw.GridConfig, q_init: np.ndarray) -> bool:
@@ -244,7 +226,7 @@ def run_reference(
     q_init, reward = _learner_arrays(setup, condition, config)
     learner = QLearner(env.n_states, 3, alpha=config.alpha, gamma=config.gamma, replay=True)
     learner.q[:] = q_init
-    ecm = _ecm(condition, config, env.n_states)
+    ecm = _ecm(condition, config, setup)
     skills = [setup.skills[name] for name in condition.skills]
     episode_cap = config.episode_cap or budget
     stops = _stops(condition, config, q_init)
@@ -292,7 +274,7 @@ def run_fast(
 
     The paper's fixed-weight conditions go to the grid-world experiment's own fast form
     (:func:`priorlab.experiments.gridworld.run_fast`); the others to
-    :func:`priorlab.experiments.ablations.kernel.run_rule`.
+    :func:`priorlab.experiments.gridworld.kernel.kernel_for` with the condition's ECM class.
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``.
@@ -318,32 +300,21 @@ def _run_rule(
     """One compiled run of a condition's ECM; also the ECM's final ``(params, table)``."""
     m = setup.world.model
     q_init, reward = _learner_arrays(setup, condition, config)
-    codes = kernel_codes(config)
-    ecm = _ecm(condition, config, setup.world.n_states)
+    ecm = _ecm(condition, config, setup)
     params, table = ecm.kernel_arrays(m.next_state.shape[1])
-    eval_t, eval_steps, q, steps = akernel.kernel_for(type(ecm))(
+    eval_t, eval_steps, q, steps = gkernel.kernel_for(type(ecm))(
         rng,
         m.next_state,
         reward,
         m.terminal,
         m.start,
-        skill_stack(setup, condition.skills),
-        q_init,
-        float(config.alpha),
-        float(config.gamma),
-        codes["p0_kind"],
-        float(codes["p0_parameter"]),
-        codes["rule"],
-        float(config.rule_epsilon),
-        params,
-        table,
-        int(budget),
-        int(config.eval_every),
-        int(config.eval_cap),
-        int(config.episode_cap or 0),
         setup.dist,
         setup.v_star,
-        gkernel.STOP_CERTIFIED if _stops(condition, config, q_init) else gkernel.STOP_NEVER,
+        skill_stack(setup, condition.skills),
+        q_init,
+        run_settings(config, budget, _stops(condition, config, q_init)),
+        params,
+        table,
     )
     return eval_t, eval_steps, q, params, table, steps
 

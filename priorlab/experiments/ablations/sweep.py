@@ -9,13 +9,23 @@ ablations' own runs and budgets (:data:`ABLATION_WORLDS`, :func:`paper_worlds`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
-from priorlab.ecm.mixture import check_weights
+import numpy as np
+
+from priorlab.ecm.adaptive import AdaptiveMixture
+from priorlab.ecm.mixture import Mixture, check_weights
+from priorlab.ecm.rivals import PolicyReuse, ProductMixture, RollIn
+from priorlab.ecm.state_weights import StateMixture, masked_weights
+from priorlab.envs.gridworld import FWD
 from priorlab.experiments import gridworld as gw
 
 __all__ = [
+    "ECMS",
     "METHODS",
+    "STATE_CONDITIONS",
     "SHAPINGS",
     "Condition",
     "PAPER_CONDITIONS",
@@ -28,8 +38,43 @@ __all__ = [
     "CLIFF_AGENTS",
 ]
 
+
+def _oa_where_blocked(c: Any, config: gw.GridConfig, setup: Any) -> StateMixture:
+    """``"state"``: the paper's weights, but OA counts only where the way ahead is blocked."""
+    m = setup.world.model
+    blocked = m.next_state[:, FWD] == np.arange(m.n_states)
+    masks = [None, *(blocked if k == "OA" else None for k in c.skills)]
+    return StateMixture(masked_weights(c.weights, masks), config.rule, config.rule_epsilon)
+
+
+#: Where the ECM variants are listed: a condition's ``method`` -> the ECM it runs, made from
+#: the condition, the shared settings and the prepared world (for its states). A new variant
+#: is its class (with its hooks), its test, and one entry here.
+ECMS: dict[str, Callable[[Any, gw.GridConfig, Any], Any]] = {
+    "mixture": lambda c, config, setup: Mixture(
+        c.weights, rule=config.rule, epsilon=config.rule_epsilon
+    ),
+    "adaptive": lambda c, config, setup: AdaptiveMixture(
+        c.weights,
+        c.eta,
+        c.eta_quality,
+        c.loss_scale,
+        c.per_state,
+        setup.world.n_states,
+        config.rule,
+        config.rule_epsilon,
+    ),  # fmt: skip
+    "policy_reuse": lambda c, config, setup: PolicyReuse(
+        c.weights[1:], c.psi, c.upsilon, config.rule, config.rule_epsilon
+    ),
+    "roll_in": lambda c, config, setup: RollIn(
+        c.weights[1:], c.h0, c.anneal_steps, config.rule, config.rule_epsilon
+    ),
+    "product": lambda c, config, setup: ProductMixture(c.weights, config.rule, config.rule_epsilon),
+    "state": _oa_where_blocked,
+}
 #: The ECM rules a condition may use (see :attr:`Condition.method`).
-METHODS = ("mixture", "adaptive", "policy_reuse", "roll_in", "product")
+METHODS = tuple(ECMS)
 #: The learner's reward shapings (see :func:`~priorlab.experiments.ablations.shaping_reward`).
 SHAPINGS = ("none", "potential", "naive")
 
@@ -47,8 +92,10 @@ class Condition:
         method: ``"mixture"`` (the paper's, Sec. 4.2.1), ``"adaptive"``
             (:class:`~priorlab.ecm.adaptive.AdaptiveMixture`), ``"policy_reuse"``
             (:class:`~priorlab.ecm.rivals.PolicyReuse`), ``"roll_in"``
-            (:class:`~priorlab.ecm.rivals.RollIn`) or ``"product"``
-            (:class:`~priorlab.ecm.rivals.ProductMixture`).
+            (:class:`~priorlab.ecm.rivals.RollIn`), ``"product"``
+            (:class:`~priorlab.ecm.rivals.ProductMixture`) or ``"state"`` (weights that vary
+            over the states, :class:`~priorlab.ecm.state_weights.StateMixture`: OA's weight only
+            where the way ahead is blocked); :data:`ECMS` lists them.
         eta: Learning rate of the adaptive per-state weights (default 0.2, our choice, the same
             for every task).
         eta_quality: Learning rate of the adaptive quality factors (default 0.3, ours: the best
@@ -95,7 +142,7 @@ class Condition:
             raise ValueError(f"method must be one of {METHODS}; got {self.method!r}")
         if self.shaping not in SHAPINGS:
             raise ValueError(f"shaping must be one of {SHAPINGS}; got {self.shaping!r}")
-        if self.method in ("policy_reuse", "roll_in", "product") and not self.skills:
+        if self.method in ("policy_reuse", "roll_in", "product", "state") and not self.skills:
             raise ValueError(f"method {self.method!r} needs at least one skill")
         if self.method in ("policy_reuse", "roll_in") and not any(w > 0 for w in self.weights[1:]):
             raise ValueError("the reused / guide policy needs a skill weight > 0")
@@ -162,6 +209,11 @@ CONDITIONS = (
     Condition("REUSE:WALL", ("WALL",), (0.0, 1.0), "policy_reuse", description="pi-reuse, WALL"),
     Condition("ROLLIN:WALL", ("WALL",), (0.0, 1.0), "roll_in", description="roll-in, WALL"),
     Condition("PRODUCT:WALL", ("WALL",), (1.0, 1.0), "product", description="product, WALL"),
+)
+#: Weights that vary over the state space (Sec. 6; notebook 06): the SBA's sources with OA's
+#: weight only where the way ahead is blocked. Not in :data:`CONDITIONS` (the report's table).
+STATE_CONDITIONS = (
+    Condition("STATE:OA+GH", _OAGH, (1.0, 1.0, 1.0), "state", description="OA only where blocked"),
 )
 
 

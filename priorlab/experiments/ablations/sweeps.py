@@ -36,28 +36,26 @@ def _index_of(spec: gw.WorldSpec) -> int:
 def _setting_sweep(
     spec: gw.WorldSpec,
     conditions: tuple[Condition, ...],
-    config: gw.GridConfig,
-    seed: int,
-    field: str,
+    points: tuple[tuple[Any, gw.GridConfig], ...],
     column: str,
-    values: tuple[Any, ...],
+    seed: int,
     skill_config: gw.GridConfig | None = None,
+    temperatures_of: gw.GridConfig | None = None,
 ) -> pd.DataFrame:
-    """The convergence table of ``conditions``, ``config.field`` set to each of ``values`` in turn.
+    """The convergence table of ``conditions`` at each point ``(value, config)`` of a sweep.
 
-    Goal homing is learned with the swept config, or with ``skill_config`` if one is given;
-    the value of each row is in the column ``column``. The rows are
-    :func:`~priorlab.experiments.ablations.run_conditions`' at each value; a swept
-    ``gh_temperature`` re-tabulates the skills learned once with ``config``
-    (:func:`~priorlab.experiments.ablations.with_gh_temperature`, the same tables).
+    Goal homing is learned with each point's config, or with ``skill_config`` if one is given;
+    with ``temperatures_of`` it is learned once with that config and re-tabulated at each
+    point's ``gh_temperature`` (:func:`~priorlab.experiments.ablations.with_gh_temperature`, the
+    same tables). The value of each row is in the column ``column``; the rows are
+    :func:`~priorlab.experiments.ablations.run_conditions`' at each point.
     """
     index = _index_of(spec)
     frames = []
-    for value in values:
-        cfg = replace(config, **{field: value})
-        if skill_config is None and field == "gh_temperature":
-            setup, seeds = prepare_world_cached(spec, config, seed, index)
-            setup = with_gh_temperature(setup, value)
+    for value, cfg in points:
+        if temperatures_of is not None:
+            setup, seeds = prepare_world_cached(spec, temperatures_of, seed, index)
+            setup = with_gh_temperature(setup, cfg.gh_temperature)
         else:
             setup, seeds = prepare_world_cached(spec, skill_config or cfg, seed, index)
         results = pd.concat(_runs_of_world(setup, seeds, spec, conditions, cfg), ignore_index=True)
@@ -120,7 +118,8 @@ def temperature_sweep(
     """
     config = gw.GridConfig() if config is None else config
     values = tuple(float(temp) for temp in temperatures)
-    return _setting_sweep(spec, conditions, config, seed, "gh_temperature", "temperature", values)
+    points = tuple((v, replace(config, gh_temperature=v)) for v in values)
+    return _setting_sweep(spec, conditions, points, "temperature", seed, temperatures_of=config)
 
 
 def rule_comparison(
@@ -144,7 +143,8 @@ def rule_comparison(
         The convergence table with a ``rule`` column (``"sample"``, ``"epsilon_greedy"``).
     """
     config = gw.GridConfig() if config is None else config
-    return _setting_sweep(spec, conditions, config, seed, "rule", "rule", RULES, config)
+    points = tuple((rule, replace(config, rule=rule)) for rule in RULES)
+    return _setting_sweep(spec, conditions, points, "rule", seed, skill_config=config)
 
 
 #: Memo of :func:`rule_comparison_cached`: one convergence table per world x condition x rule.
@@ -184,7 +184,12 @@ def rule_comparison_cached(
                 RULE_TABLES.get(
                     key,
                     lambda cond=cond, rule=rule: _setting_sweep(
-                        spec, (cond,), config, seed, "rule", "rule", (rule,), config
+                        spec,
+                        (cond,),
+                        ((rule, replace(config, rule=rule)),),
+                        "rule",
+                        seed,
+                        skill_config=config,
                     ),
                 )
             )

@@ -25,8 +25,10 @@ What is written here is the loop around them, in small ``@njit`` pieces:
   one evaluation point;
 * :func:`learn_and_replay` -- Eq. (1) on one step, and the reverse replay at an episode's end;
 * :func:`run_buffers` -- the working arrays of a run;
-* :func:`run_agent` -- one run: act, learn, replay each episode in reverse, evaluate. The
-  ablations' kernel runs the same loop from the same pieces, with other ECM rules.
+* :func:`run_ecm` -- one run: act, learn, replay each episode in reverse, evaluate; the one
+  compiled loop of the tabular learner, whatever the ECM: :func:`kernel_for` compiles it with
+  an ECM class's own hooks (the paper's :class:`~priorlab.ecm.Mixture` here, the ablations'
+  rules in :mod:`priorlab.experiments.ablations`), its settings one :class:`RunSettings`.
 
 The pieces called once per step are inlined (``inline="always"``) or are plain calls that
 return nothing: a compiled function that returns an array costs a reference count on every
@@ -35,10 +37,12 @@ call, so the formulas write into preallocated rows (their ``out`` argument) inst
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
 from priorlab import sampling
-from priorlab.ecm import base, mixture
+from priorlab.ecm import adaptive, base, mixture, rivals
 from priorlab.jit import compiled, njit
 from priorlab.learners import tabular
 from priorlab.skills import gridworld as skills
@@ -52,7 +56,10 @@ __all__ = [
     "STOP_NEVER",
     "STOP_OPTIMAL",
     "STOP_CERTIFIED",
-    "run_agent",
+    "RunSettings",
+    "TWINS",
+    "kernel_for",
+    "run_ecm",
     "learn_and_replay",
     "evaluate_point",
     "evaluate_greedy",
@@ -273,67 +280,104 @@ def run_buffers(
     )
 
 
-@njit(cache=True, nogil=True)
-def run_agent(
+class RunSettings(NamedTuple):
+    """The settings of one compiled run, passed whole (a numba-friendly named tuple).
+
+    Attributes:
+        alpha: Step size of Eq. (1).
+        gamma: Discount factor.
+        p0_kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
+        p0_parameter: Epsilon of an epsilon-greedy ``p_0``, or the temperature of a Boltzmann
+            one (unused by a greedy one).
+        rule: :data:`RULE_SAMPLE` or :data:`RULE_EPSILON_GREEDY`.
+        rule_epsilon: Epsilon of the epsilon-greedy selection rule.
+        budget: Learning steps (actions taken) in the run.
+        eval_every: Learning steps between evaluations (the first is at step 0).
+        eval_cap: Step cap of an evaluation run.
+        episode_cap: Step cap of a learning episode (0 for none).
+        stop_rule: :data:`STOP_NEVER` (run the whole budget), :data:`STOP_OPTIMAL` (stop at
+            the first evaluation point where every greedy path from S is shortest) or
+            :data:`STOP_CERTIFIED` (stop once that holds with exact values).
+    """
+
+    alpha: float
+    gamma: float
+    p0_kind: int
+    p0_parameter: float
+    rule: int
+    rule_epsilon: float
+    budget: int
+    eval_every: int
+    eval_cap: int
+    episode_cap: int
+    stop_rule: int
+
+
+#: The library's formulas an ECM's hooks may call, by name, each compiled from its own source.
+TWINS: dict[str, Any] = {
+    "index_from_uniform": index_from_uniform,
+    "categorical": categorical,
+    "uniform_argmax": uniform_argmax,
+    "mixture_distribution": mixture_distribution,
+    "select_action": select_action,
+    "roll_in_steps": compiled(rivals.roll_in_steps),
+    "product_distribution": compiled(rivals.product_distribution),
+    "source_losses": compiled(adaptive.source_losses),
+    "adaptive_weights": compiled(adaptive.adaptive_weights),
+    "normalise_by_max": compiled(adaptive.normalise_by_max),
+}
+TWINS["adapt_weights"] = compiled(adaptive.adapt_weights, **TWINS)
+TWINS["guide_or_learner"] = compiled(rivals.guide_or_learner, **TWINS)
+TWINS["adaptive_observe"] = compiled(adaptive.adaptive_observe, **TWINS)
+
+
+def run_ecm(
     gen: np.random.Generator,
     next_state: np.ndarray,
     reward: np.ndarray,
     terminal: np.ndarray,
     start: int,
-    skills: np.ndarray,
-    weights: np.ndarray,
-    alpha: float,
-    gamma: float,
-    q0: float,
-    p0_kind: int,
-    p0_parameter: float,
-    rule: int,
-    epsilon: float,
-    budget: int,
-    eval_every: int,
-    eval_cap: int,
-    episode_cap: int,
     dist: np.ndarray,
     v_star: np.ndarray,
-    stop_rule: int,
+    skills: np.ndarray,
+    q_init: np.ndarray,
+    settings: RunSettings,
+    params: np.ndarray,
+    table: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """One learning run of the agent: the fast form of ``run_reference``.
+    """One learning run: the fast form of ``run_reference`` (compiled by :func:`kernel_for`).
+
+    The loop does not know which ECM it runs: at each episode's first step it calls the ECM's
+    ``begin_episode(params, table, t)`` and at every step its ``choose(gen, s, Q(s, .),
+    p_sources, params, table, rule, epsilon, p_ecm)``, the hooks every ECM class carries
+    (:attr:`priorlab.ecm.base.ECM.kernel_begin`, ``kernel_choose``, ``kernel_arrays``).
 
     Args:
         gen: The run's random generator.
         next_state: Model ``next_state[s, a]``.
-        reward: Model ``reward[s, a]``.
+        reward: Reward ``reward[s, a]`` the learner receives (the model's, or shaped).
         terminal: Model ``terminal[s, a]``.
         start: Start state.
-        skills: Tabulated skills, shape ``(K, S, A)`` (``K = 0`` for the tabula rasa agent).
-        weights: ``w_0..w_K``, ``w_0`` on the learner's own distribution.
-        alpha: Step size of Eq. (1).
-        gamma: Discount factor.
-        q0: Initial Q value.
-        p0_kind: :data:`P0_GREEDY`, :data:`P0_EPSILON_GREEDY` or :data:`P0_BOLTZMANN`.
-        p0_parameter: Epsilon of an epsilon-greedy ``p_0``, or the temperature of a Boltzmann
-            one (unused by a greedy one).
-        rule: :data:`RULE_SAMPLE` or :data:`RULE_EPSILON_GREEDY`.
-        epsilon: Epsilon of the epsilon-greedy selection rule.
-        budget: Learning steps (actions taken) in the run.
-        eval_every: Learning steps between evaluations (the first is at step 0).
-        eval_cap: Step cap of an evaluation run.
-        episode_cap: Step cap of a learning episode (0 for none).
         dist: Distance to G of every state (BFS on the model).
         v_star: Optimal value of every state (for the certificate).
-        stop_rule: :data:`STOP_NEVER` (run the whole budget), :data:`STOP_OPTIMAL` (stop at
-            the first evaluation point where every greedy path from S is shortest) or
-            :data:`STOP_CERTIFIED` (stop once that holds with exact values).
+        skills: Tabulated skills, shape ``(K, S, A)`` (``K = 0`` for the tabula rasa agent).
+        q_init: Initial Q-table, shape ``(S, A)`` (copied).
+        settings: The run's settings (:class:`RunSettings`).
+        params: The ECM's settings and running values (``ECM.kernel_arrays``), updated.
+        table: The ECM's table (``ECM.kernel_arrays``), updated.
 
     Returns:
         ``(eval_t, eval_steps, q, steps_taken)``: learning steps at each evaluation, the greedy
-        policy's steps to G there, the final Q-table, and the learning steps taken.
+        policy's steps to G there, the final Q-table, and the learning steps taken; the ECM's
+        final state is left in ``params`` and ``table``.
     """
     n_actions = next_state.shape[1]
     n_skills = skills.shape[0]
-    q = np.full(next_state.shape, q0)
+    budget, eval_every = settings.budget, settings.eval_every
+    rule, epsilon = settings.rule, settings.rule_epsilon
+    q = q_init.copy()
     eval_t, eval_steps, ep_s, ep_a, p_sources, p_ecm = run_buffers(
-        budget, eval_every, episode_cap, n_skills + 1, n_actions
+        budget, eval_every, settings.episode_cap, n_skills + 1, n_actions
     )
     s = start
     ep_len = k = t = 0
@@ -341,22 +385,47 @@ def run_agent(
         if t % eval_every == 0:
             eval_t[k] = t
             eval_steps[k], stop = evaluate_point(
-                gen, q, next_state, terminal, start, eval_cap, dist, v_star, stop_rule
-            )
+                gen, q, next_state, terminal, start, settings.eval_cap, dist, v_star,
+                settings.stop_rule,
+            )  # fmt: skip
             k += 1
             if stop:
                 break
         if t >= budget:
             break
-        p0_row(q[s], p0_kind, p0_parameter, p_sources[0])
+        if ep_len == 0:
+            begin_episode(params, table, t)  # noqa: F821  (the ECM's hook, see kernel_for)
+        p0_row(q[s], settings.p0_kind, settings.p0_parameter, p_sources[0])
         for j in range(n_skills):
             for i in range(n_actions):
                 p_sources[j + 1, i] = skills[j, s, i]
-        mixture_distribution(weights, p_sources, p_ecm)
-        a = select_action(gen, p_ecm, rule, epsilon)
+        a = choose(gen, s, q[s], p_sources, params, table, rule, epsilon, p_ecm)  # noqa: F821
         ep_len = learn_and_replay(
-            q, s, a, next_state, reward, terminal, alpha, gamma, ep_s, ep_a, ep_len, ep_s.size
-        )
+            q, s, a, next_state, reward, terminal, settings.alpha, settings.gamma, ep_s, ep_a,
+            ep_len, ep_s.size,
+        )  # fmt: skip
         s = start if ep_len == 0 else next_state[s, a]
         t += 1
     return eval_t[:k].copy(), eval_steps[:k].copy(), q, t
+
+
+def kernel_for(ecm_class: type) -> Any:
+    """:func:`run_ecm` compiled with ``ecm_class``'s hooks (made once per class and process).
+
+    Each hook is compiled from its own source, the library's formulas it calls swapped for
+    their compiled twins (:data:`TWINS`), so a new ECM variant needs no code here.
+
+    Args:
+        ecm_class: A subclass of :class:`priorlab.ecm.base.ECM` with a ``kernel_choose``.
+
+    Returns:
+        The compiled run.
+
+    Raises:
+        ValueError: If the class has no compiled form.
+    """
+    if getattr(ecm_class, "kernel_choose", None) is None:
+        raise ValueError(f"{ecm_class.__name__} has no compiled form (no kernel_choose)")
+    begin = compiled(ecm_class.kernel_begin, **TWINS)
+    choose = compiled(ecm_class.kernel_choose, **TWINS)
+    return compiled(run_ecm, begin_episode=begin, choose=choose)

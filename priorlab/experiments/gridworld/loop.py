@@ -4,8 +4,9 @@
   env, a :class:`~priorlab.learners.tabular.QLearner` with the paper's replay (Eq. (1)), a
   :class:`~priorlab.ecm.Mixture` (Sec. 4.2.1) over the learner's own ``p_0`` and the skills;
 * :func:`run_fast` -- the same run through the compiled loop,
-  :func:`priorlab.experiments.gridworld.kernel.run_agent`: the skills stacked into one array
-  (:func:`skill_stack`), the settings turned into the kernel's codes (:func:`kernel_codes`),
+  :func:`priorlab.experiments.gridworld.kernel.run_ecm` with the Mixture's hooks: the skills
+  stacked into one array
+  (:func:`skill_stack`), the settings as the kernel's one value (:func:`run_settings`),
   nothing more per run.
 
 Both consume the run's generator in the same order, so for the same seed they return the same
@@ -278,7 +279,7 @@ def p0_distribution(learner: QLearner, s: int, config: GridConfig) -> np.ndarray
     """The learner's own distribution ``p_0^t(.|s)`` chosen by ``config.p0``.
 
     Reference form of :func:`priorlab.experiments.gridworld.kernel.p0_row`, with the code and
-    number :func:`kernel_codes` gives it.
+    number :func:`run_settings` gives it.
 
     Args:
         learner: The learner (its Q-table is read).
@@ -293,27 +294,38 @@ def p0_distribution(learner: QLearner, s: int, config: GridConfig) -> np.ndarray
     return learner.distribution(s, config.p0_epsilon if config.p0 == "epsilon_greedy" else 0.0)
 
 
-def kernel_codes(config: GridConfig) -> dict[str, Any]:
-    """The compiled loops' codes and numbers for ``config``'s ``p_0``, selection rule and stop.
+def run_settings(config: GridConfig, budget: int, stops: bool | None = None) -> Any:
+    """``config`` as the compiled run's one settings value (:class:`~.kernel.RunSettings`).
 
     Args:
         config: Shared settings.
+        budget: Learning steps of the run.
+        stops: Whether the run may stop at the certificate (default: ``config.stops_early``).
 
     Returns:
-        ``p0_kind`` (``kernel.P0_*``), ``p0_parameter`` (its epsilon or temperature),
-        ``rule`` (``kernel.RULE_*``) and ``stop_rule`` (``kernel.STOP_*``).
+        The :class:`~.kernel.RunSettings`: codes for ``config``'s ``p_0``, rule and stop.
     """
     p0_kind = {
         "greedy": kernel.P0_GREEDY,
         "epsilon_greedy": kernel.P0_EPSILON_GREEDY,
         "boltzmann": kernel.P0_BOLTZMANN,
     }
-    return {
-        "p0_kind": p0_kind[config.p0],
-        "p0_parameter": config.p0_temperature if config.p0 == "boltzmann" else config.p0_epsilon,
-        "rule": kernel.RULE_SAMPLE if config.rule == "sample" else kernel.RULE_EPSILON_GREEDY,
-        "stop_rule": kernel.STOP_CERTIFIED if config.stops_early else kernel.STOP_NEVER,
-    }
+    stops = config.stops_early if stops is None else stops
+    return kernel.RunSettings(
+        alpha=float(config.alpha),
+        gamma=float(config.gamma),
+        p0_kind=p0_kind[config.p0],
+        p0_parameter=float(
+            config.p0_temperature if config.p0 == "boltzmann" else config.p0_epsilon
+        ),
+        rule=kernel.RULE_SAMPLE if config.rule == "sample" else kernel.RULE_EPSILON_GREEDY,
+        rule_epsilon=float(config.rule_epsilon),
+        budget=int(budget),
+        eval_every=int(config.eval_every),
+        eval_cap=int(config.eval_cap),
+        episode_cap=int(config.episode_cap or 0),
+        stop_rule=kernel.STOP_CERTIFIED if stops else kernel.STOP_NEVER,
+    )
 
 
 def skill_stack(setup: Setup, names: Sequence[str]) -> np.ndarray:
@@ -357,27 +369,19 @@ def run_fast(
     """
     check_rng(rng)
     m = setup.world.model
-    codes = kernel_codes(config)
-    return kernel.run_agent(
+    ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.rule_epsilon)
+    params, table = ecm.kernel_arrays(m.next_state.shape[1])
+    return kernel.kernel_for(Mixture)(
         rng,
         m.next_state,
         m.reward,
         m.terminal,
         m.start,
-        skill_stack(setup, agent.skills),
-        np.asarray(agent.weights, dtype=float),
-        float(config.alpha),
-        float(config.gamma),
-        float(config.q0),
-        codes["p0_kind"],
-        float(codes["p0_parameter"]),
-        codes["rule"],
-        float(config.rule_epsilon),
-        int(budget),
-        int(config.eval_every),
-        int(config.eval_cap),
-        int(config.episode_cap or 0),
         setup.dist,
         setup.v_star,
-        codes["stop_rule"],
+        skill_stack(setup, agent.skills),
+        np.full(m.next_state.shape, float(config.q0)),
+        run_settings(config, budget),
+        params,
+        table,
     )
