@@ -546,7 +546,9 @@ def test_the_sandbox_shows_only_what_a_kernel_needs(tmp_path, grader):
     import priorlab
 
     clone = Path(priorlab.__file__).resolve().parent.parent
-    from priorlab.jit import CACHE_DIR
+    from priorlab.jit import cache_dir
+
+    CACHE_DIR = cache_dir()
 
     grader_files = [str(CACHE_DIR)] if CACHE_DIR is not None else []
     hidden = ["/etc/shadow", str(INSTRUCTOR), str(clone / "README.md"), *grader_files]

@@ -25,12 +25,10 @@ from priorlab.experiments import gridworld as gw
 from priorlab.experiments.common import quiet, world_seeds
 from priorlab.experiments.gridworld import kernel as gkernel
 from priorlab.experiments.gridworld.loop import (
-    evaluate_point,
-    p0_distribution,
+    run_ecm_reference,
     run_settings,
     skill_stack,
 )
-from priorlab.learners.tabular import QLearner
 from priorlab.memo import Memo
 from priorlab.sampling import check_rng
 from priorlab.skills.bad import WallSeeking, goal_avoiding, misplaced_goal_world
@@ -221,46 +219,12 @@ def run_reference(
     Raises:
         ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
-    check_rng(rng)
-    env = setup.world
     q_init, reward = _learner_arrays(setup, condition, config)
-    learner = QLearner(env.n_states, 3, alpha=config.alpha, gamma=config.gamma, replay=True)
-    learner.q[:] = q_init
     ecm = _ecm(condition, config, setup)
-    skills = [setup.skills[name] for name in condition.skills]
-    episode_cap = config.episode_cap or budget
     stops = _stops(condition, config, q_init)
-    eval_t: list[int] = []
-    eval_steps: list[int] = []
-    s, _ = env.reset()
-    t = ep_len = 0
-    while True:
-        if t % config.eval_every == 0:  # evaluate the greedy policy, no learning
-            steps, stop = evaluate_point(
-                learner.q, env, rng, config.eval_cap, setup.dist, setup.v_star, stops
-            )
-            eval_t.append(t)
-            eval_steps.append(steps)
-            if stop:
-                break
-        if t >= budget:
-            break
-        if ep_len == 0:
-            ecm.begin_episode(t)  # the ECM's hooks: most do nothing here
-        p_sources = np.array([p0_distribution(learner, s, config)] + [k(s) for k in skills])
-        ecm.observe(s, learner.q[s], p_sources)  # the adaptive ECM learns from Q (Sec. 6)
-        a = ecm.select(rng, p_sources, t, check=False)
-        s_next, _, terminated, _, _ = env.step(a)
-        learner.update(s, a, float(reward[s, a]), s_next, terminated)  # Eq. (1)
-        t += 1
-        ep_len += 1
-        if terminated or ep_len >= episode_cap:
-            learner.end_episode()  # replay the episode in reverse (shaped rewards remembered)
-            s, _ = env.reset()
-            ep_len = 0
-        else:
-            s = s_next
-    return np.array(eval_t), np.array(eval_steps), learner.q, t
+    return run_ecm_reference(
+        setup, ecm, condition.skills, config, rng, budget, q_init, reward, stops
+    )
 
 
 def run_fast(

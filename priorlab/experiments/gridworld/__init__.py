@@ -29,7 +29,8 @@ The files of this package:
 
 * ``sweep.py`` -- the settings as data: :class:`GridConfig` (our choices), :data:`AGENTS`,
   :data:`PAPER_WORLDS` and :func:`paper_world`;
-* ``loop.py`` -- one run: :class:`Setup`, :func:`run_reference`, :func:`run_fast`, the
+* ``loop.py`` -- one run: :class:`Setup`, :func:`run_reference` (the paper's agent through the
+  one readable loop, :func:`run_ecm_reference`), :func:`run_fast`, the
   evaluation (:func:`evaluate_greedy`, :func:`greedy_path`, :func:`evaluate_point`) and the
   certificate;
 * ``kernel.py`` -- the compiled loop that :func:`run_fast` drives;
@@ -86,6 +87,7 @@ from priorlab.experiments.gridworld.loop import (
     evaluate_point,
     greedy_path,
     optimal_values,
+    run_ecm_reference,
     run_fast,
     run_reference,
 )
@@ -120,6 +122,7 @@ __all__ = [
     "evaluate_greedy",
     "evaluate_point",
     "greedy_path",
+    "run_ecm_reference",
     "run_reference",
     "run_fast",
     "learn_homing_q",

@@ -221,7 +221,7 @@ def run_reference(
     rng: np.random.Generator,
     budget: int,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """One run, readable form: the algorithm's story top to bottom.
+    """One run of the paper's agent, readable form: :func:`run_ecm_reference` with its Mixture.
 
     Args:
         setup: The prepared world (its skills are used by name).
@@ -236,14 +236,55 @@ def run_reference(
     Raises:
         ValueError: If ``rng`` is not a ``np.random.Generator``.
     """
+    ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.rule_epsilon)
+    return run_ecm_reference(setup, ecm, agent.skills, config, rng, budget)
+
+
+def run_ecm_reference(
+    setup: Setup,
+    ecm: Any,
+    skill_names: Sequence[str],
+    config: GridConfig,
+    rng: np.random.Generator,
+    budget: int,
+    q_init: np.ndarray | None = None,
+    reward: np.ndarray | None = None,
+    stops: bool | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """One learning run with any ECM: the readable loop, the algorithm's story top to bottom.
+
+    The one readable form of :func:`priorlab.experiments.gridworld.kernel.run_ecm`, for the
+    paper's agent (:func:`run_reference`) and every condition of the ablations
+    (:func:`priorlab.experiments.ablations.run_reference`): the same draws in the same order.
+
+    Args:
+        setup: The prepared world (its skills are used by name).
+        ecm: The ECM (:class:`priorlab.ecm.base.ECM`): its hooks ``begin_episode`` (each
+            episode's first step), ``observe`` and ``select`` (every step).
+        skill_names: The skills of sources 1..N, by name.
+        config: Shared settings.
+        rng: The run's generator; every random choice draws from it.
+        budget: Learning steps (actions taken).
+        q_init: The initial Q-table (default: ``config.q0`` everywhere).
+        reward: The reward the learner receives per ``(s, a)`` (default: the world's).
+        stops: Whether the run may stop at the certificate (default: ``config.stops_early``).
+
+    Returns:
+        ``(eval_t, eval_steps, q, steps_taken)`` as :func:`run_fast`.
+
+    Raises:
+        ValueError: If ``rng`` is not a ``np.random.Generator``.
+    """
     check_rng(rng)
     env = setup.world
     learner = QLearner(
         env.n_states, 3, alpha=config.alpha, gamma=config.gamma, q0=config.q0, replay=True
     )
-    ecm = Mixture(agent.weights, rule=config.rule, epsilon=config.rule_epsilon)
-    skills = [setup.skills[name] for name in agent.skills]
+    if q_init is not None:
+        learner.q[:] = q_init
+    skills = [setup.skills[name] for name in skill_names]
     episode_cap = config.episode_cap or budget
+    stops = config.stops_early if stops is None else stops
     eval_t: list[int] = []
     eval_steps: list[int] = []
     s, _ = env.reset()
@@ -251,7 +292,7 @@ def run_reference(
     while True:
         if t % config.eval_every == 0:  # evaluate the greedy policy, no learning
             steps, stop = evaluate_point(
-                learner.q, env, rng, config.eval_cap, setup.dist, setup.v_star, config.stops_early
+                learner.q, env, rng, config.eval_cap, setup.dist, setup.v_star, stops
             )
             eval_t.append(t)
             eval_steps.append(steps)
@@ -259,10 +300,14 @@ def run_reference(
                 break
         if t >= budget:
             break
+        if ep_len == 0:
+            ecm.begin_episode(t)  # the ECM's hooks: most do nothing here
         # the ECM mixes the learner's own distribution with the skills' (Sec. 4.2.1)
         p_sources = np.array([p0_distribution(learner, s, config)] + [k(s) for k in skills])
-        a = ecm.select(rng, p_sources)
+        ecm.observe(s, learner.q[s], p_sources)  # e.g. the adaptive ECM learns from Q (Sec. 6)
+        a = ecm.select(rng, p_sources, t, check=False)
         s_next, r, terminated, _, _ = env.step(a)
+        r = r if reward is None else float(reward[s, a])  # shaped, for some ablations
         learner.update(s, a, r, s_next, terminated)  # Eq. (1), remembered for replay
         t += 1
         ep_len += 1
