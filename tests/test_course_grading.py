@@ -577,3 +577,19 @@ def test_the_feedback_pages_and_graded_copies_are_written_per_student(tmp_path):
     outputs = [o for c in copy.cells if c.cell_type == "code" for o in c.get("outputs", [])]
     assert outputs, "the graded copy holds the run's outputs"
     assert sorted(p.name for p in (graded / "alice").iterdir()) == [INSTRUCTOR.name]
+
+
+@needs_bwrap
+def test_a_folder_under_tmp_the_kernel_needs_stays_visible(tmp_path, monkeypatch):
+    """A clone or venv under /tmp: its bind comes after the sandbox's own /tmp, not under it."""
+    sandbox = course.choose_sandbox("bwrap")
+    needed = tmp_path / "venv" / "lib"
+    needed.mkdir(parents=True)
+    (needed / "probe.txt").write_text("seen\n")
+    assert str(needed).startswith("/tmp/")
+    monkeypatch.setattr(type(sandbox), "visible", lambda self: [needed])
+    private = tmp_path / "private"
+    (private / "work").mkdir(parents=True)
+    command = sandbox.kernel_command(private, ["/bin/cat", str(needed / "probe.txt")])
+    result = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and result.stdout == "seen\n", result.stderr

@@ -202,7 +202,9 @@ class Sandbox:
         if self.kind == "none":
             return [*start, *command]
         assert self.bwrap is not None
-        args = [self.bwrap]
+        # /tmp first: a folder the kernel needs may itself live under /tmp (a clone or a venv
+        # there), and a later --tmpfs /tmp would hide its bind
+        args = [self.bwrap, "--tmpfs", "/tmp"]
         for folder in _SYSTEM:
             if Path(folder).exists() and not Path(folder).is_symlink():
                 args += ["--ro-bind", folder, folder]
@@ -219,8 +221,6 @@ class Sandbox:
             "/proc",
             "--dev",
             "/dev",
-            "--tmpfs",
-            "/tmp",
             "--bind",
             str(private),
             str(private),
