@@ -378,16 +378,20 @@ def test_a_stop_signal_ends_grading_within_5_s_and_keeps_what_is_done(tmp_path, 
     csv = tmp_path / "grades.csv"
     done = submission(tmp_path / "done", RIGHT)
     looping = submission(tmp_path / "loop", WRONG, before=["while True:\n    pass"])
+    own_tmp = tmp_path / "tmp"  # this grader's temporaries alone (others may grade meanwhile)
+    own_tmp.mkdir()
     proc = subprocess.Popen(
         [sys.executable, "-m", "priorlab", "course", "grade", str(done), str(looping),
          "--csv", str(csv), "--cell-time-limit", "300", "--time-limit", "300"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        env={**os.environ, "TMPDIR": str(own_tmp)},
     )  # fmt: skip
     deadline = time.monotonic() + 120
     out = ""
     while "8 / 8 points" not in out and time.monotonic() < deadline:
         out += proc.stdout.readline()
     time.sleep(3)  # the looping one is running now
+    assert list(own_tmp.glob("priorlab-grade-*")), "the grader keeps its temporaries in TMPDIR"
     sent = time.monotonic()
     proc.send_signal(sig)
     rest, err = proc.communicate(timeout=60)
@@ -396,7 +400,7 @@ def test_a_stop_signal_ends_grading_within_5_s_and_keeps_what_is_done(tmp_path, 
     assert "Traceback" not in err, err
     assert err.strip().splitlines()[-1].startswith(f"priorlab: interrupted by {sig.name}")
     assert "8" in csv.read_text()
-    left = [p for p in Path(os.environ.get("TMPDIR", "/tmp")).glob("priorlab-grade-*")]
+    left = list(own_tmp.iterdir())
     assert not left, left
     alive = subprocess.run(["pgrep", "-f", str(tmp_path)], capture_output=True, text=True)
     assert alive.stdout.strip() == "", "a kernel outlived the grader"

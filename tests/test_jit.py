@@ -168,8 +168,15 @@ def test_every_compiled_twin_uses_the_c_librarys_math_not_numpys():
 
     from priorlab import jit
 
-    for name in ("mdp", "divergence", "gridworld", "ablations", "tag"):
+    for name in ("mdp", "divergence", "gridworld", "tag"):
         importlib.import_module(f"priorlab.experiments.{name}.kernel")
+    from priorlab.ecm import AdaptiveMixture, Mixture
+    from priorlab.ecm.rivals import PolicyReuse, ProductMixture, RollIn
+    from priorlab.ecm.state_weights import StateMixture
+    from priorlab.experiments.gridworld.kernel import kernel_for
+
+    for ecm in (Mixture, AdaptiveMixture, PolicyReuse, RollIn, ProductMixture, StateMixture):
+        kernel_for(ecm)  # the loop with this ECM's hooks: every hook's twin is made
     assert len(jit._TWINS) >= 20  # every kernel's formulas
     found = []
     for twin in jit._TWINS.values():
