@@ -108,7 +108,7 @@ def test_the_stored_run_has_no_prose_problem():
     """The stored outputs' claims hold and no number is typed into a template."""
     stored = nbformat.read(NOTEBOOK, as_version=4)
     assert prose_problems(stored) == []
-    assert len(shown_prose(stored)) == 7  # the seven paragraphs
+    assert len(shown_prose(stored)) == 8  # the eight paragraphs
 
 
 #: The numbers fixed Markdown may state, each with why no setting changes it.
