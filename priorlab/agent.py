@@ -5,8 +5,11 @@ action from the learner's own distribution (source 0) and any prior-knowledge sk
 1..N). This loop speaks only the Gymnasium API (``reset``/``step``), so it runs on priorlab's
 environments and on Gymnasium's own (FrozenLake, CliffWalking, Taxi) alike. The grid-world
 experiment has its own array-based reference loop and compiled fast form for speed.
-:class:`AdaptiveECMAgent` is the agent whose ECM adapts its weights from the learner's ``Q``
-(:class:`~priorlab.ecm.adaptive.AdaptiveMixture`, the paper's future work of Sec. 6).
+The agent calls every ECM's hooks the same way: ``begin_episode`` at each episode's start,
+``observe`` (the state, ``Q(s, .)``, the sources) before each ``select``, so an episodic ECM
+(pi-reuse, roll-in), the adaptive one (Sec. 6) and one whose weights vary over the states all
+run in it. :class:`AdaptiveECMAgent` is the agent with an adaptive ECM
+(:class:`~priorlab.ecm.adaptive.AdaptiveMixture`), checked as such.
 """
 
 from __future__ import annotations
@@ -124,16 +127,21 @@ class ECMAgent:
             The action.
 
         Raises:
-            ValueError: If ``rng`` is not a ``np.random.Generator``.
+            ValueError: If ``rng`` is not a ``np.random.Generator`` (checked before the ECM's
+                state changes).
         """
-        return self.ecm.select(check_rng(rng), self.sources(observation), self.t, check=False)
+        check_rng(rng)
+        p = self.sources(observation)
+        self.ecm.observe(observation, self.learner.q[int(observation)], p)  # most ECMs: nothing
+        return self.ecm.select(rng, p, self.t, check=False)
 
 
 class AdaptiveECMAgent(ECMAgent):
     """:class:`ECMAgent` with an adaptive ECM, fed the learner's evidence before each action.
 
-    Before choosing each action it calls ``ecm.observe(observation, Q(observation, .), p)``, so
-    the adaptive ECM (Sec. 6's future work) works on any discrete Gymnasium environment through
+    Every :class:`ECMAgent` calls ``ecm.observe(observation, Q(observation, .), p)`` before
+    choosing each action; this class only checks that the ECM is the adaptive one (Sec. 6's
+    future work), which learns from it, on any discrete Gymnasium environment through
     :func:`run_episodes`.
 
     Attributes:
@@ -149,25 +157,6 @@ class AdaptiveECMAgent(ECMAgent):
         if not isinstance(self.ecm, AdaptiveMixture):
             raise ValueError(f"ecm must be an AdaptiveMixture; got {type(self.ecm).__name__}")
         super().__post_init__()
-
-    def act(self, rng: np.random.Generator, observation: int) -> int:
-        """Update the ECM's weights from the learner's Q in ``observation``, then choose.
-
-        Args:
-            rng: Random generator.
-            observation: The current state.
-
-        Returns:
-            The action.
-
-        Raises:
-            ValueError: If ``rng`` is not a ``np.random.Generator`` (checked before the ECM's
-                weights change).
-        """
-        check_rng(rng)
-        p = self.sources(observation)
-        self.ecm.observe(observation, self.learner.q[int(observation)], p)
-        return self.ecm.select(rng, p, self.t, check=False)
 
 
 def run_episodes(
@@ -227,6 +216,7 @@ def run_episodes(
     for episode in range(episodes):
         if episode:
             obs, _ = env.reset()
+        agent.ecm.begin_episode(agent.t)  # the episodic ECMs (pi-reuse, roll-in) start over
         total, length, done = 0.0, 0, False
         while not done:
             if length == max_steps:

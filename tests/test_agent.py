@@ -215,3 +215,28 @@ def test_an_environment_whose_states_do_not_start_at_zero_is_refused():
     agent = ECMAgent(QLearner(4, 2))
     with pytest.raises(ValueError, match="observation space must be a Discrete space starting"):
         run_episodes(Shifted(), agent, 1, np.random.default_rng(0))
+
+
+def test_an_episodic_ecm_starts_over_every_episode():
+    """pi-reuse in the agent: psi_h is back to psi at each episode's start (the begin hook)."""
+    import gymnasium
+
+    from priorlab.ecm.rivals import PolicyReuse
+    from priorlab.learners.tabular import QLearner
+    from priorlab.skills.base import UniformSkill
+
+    env = gymnasium.make("FrozenLake-v1", is_slippery=False)
+    ecm = PolicyReuse([1.0], psi=1.0, upsilon=0.5)
+    starts = []
+    original = ecm.begin_episode
+
+    def begin(t):
+        original(t)
+        starts.append((t, ecm.psi_h, ecm.h))
+
+    ecm.begin_episode = begin
+    learner = QLearner(16, 4, replay=True)
+    agent = ECMAgent(learner, ecm, [UniformSkill(4)])
+    frame = run_episodes(env, agent, 5, np.random.default_rng(0))
+    assert [t for t, _, _ in starts] == [0, *frame["learning_steps"][:-1]]
+    assert all(psi == 1.0 and h == 0 for _, psi, h in starts)
