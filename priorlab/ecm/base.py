@@ -182,7 +182,9 @@ class ECM:
     #: The compiled form's hooks, plain functions that the kernels compile
     #: (:func:`priorlab.jit.compiled`): ``kernel_begin(params, table, t)`` at each episode's
     #: first step, and ``kernel_choose(gen, s, q_row, p_sources, params, table, rule, epsilon,
-    #: p_ecm) -> action`` at every step; ``params`` and ``table`` are :meth:`kernel_arrays`.
+    #: p_ecm) -> action`` at every step: the run's generator, the state, the learner's
+    #: ``Q(s, .)``, the sources' rows ``(N + 1, A)``, the ECM's arrays (:meth:`kernel_arrays`,
+    #: updated in place), the selection rule's code and epsilon, and room for ``p_ECM``.
     kernel_begin: Any = staticmethod(begin_nothing)
     kernel_choose: Any = None
 

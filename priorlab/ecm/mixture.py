@@ -206,16 +206,7 @@ def mixture_choose(
     The paper's formula and rule, :func:`~priorlab.ecm.base.mixture_distribution` and
     :func:`select_action`, in the order :meth:`Mixture.select` applies them.
 
-    Args:
-        gen: The run's generator.
-        s: The state (unused).
-        q_row: The learner's ``Q(s, .)`` (unused).
-        p_sources: The sources' rows, shape ``(N + 1, A)``.
-        params: The weights ``w_0..w_N``.
-        table: Unused.
-        rule: The selection rule's code (:data:`RULE_SAMPLE`, :data:`RULE_EPSILON_GREEDY`).
-        epsilon: Epsilon of the epsilon-greedy rule.
-        p_ecm: Room for ``p_ECM``, written.
+    The arguments are the hooks' own (:attr:`priorlab.ecm.base.ECM.kernel_choose`).
 
     Returns:
         The action.

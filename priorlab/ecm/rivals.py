@@ -240,6 +240,7 @@ class EpisodicECM(ECM):
         self.n_sources = 1 + self.skill_weights.size
         self.rule = rule
         self.epsilon = check_rule(rule, epsilon)
+        self._rule = SELECTION_RULES.index(rule)  # the rule's code, as the compiled hook takes it
         self._params = np.concatenate((np.zeros(4), self.skill_weights))
         self._table = no_table()
 
@@ -262,7 +263,7 @@ class EpisodicECM(ECM):
     ) -> int:
         """The guide or the learner acts, as this rule decides (its compiled hook, run here)."""
         p = check_source_distributions(p_sources, self.n_sources) if check else p_sources
-        rule = SELECTION_RULES.index(self.rule)
+        rule = self._rule
         out = np.empty(p.shape[1])
         return type(self).kernel_choose(
             rng, 0, p[0], p, self._params, self._table, rule, self.epsilon, out

@@ -40,16 +40,7 @@ def state_mixture_choose(
 ) -> int:
     """The compiled form's step: the paper's mixture with the weights of state ``s``, the rule.
 
-    Args:
-        gen: The run's generator.
-        s: The state: its row ``table[s]`` holds ``w_0(s)..w_N(s)``.
-        q_row: Unused.
-        p_sources: The sources' rows, shape ``(N + 1, A)``.
-        params: Unused.
-        table: The weighting function, shape ``(S, N + 1)``.
-        rule: The selection rule's code.
-        epsilon: Epsilon of the epsilon-greedy rule.
-        p_ecm: Room for ``p_ECM``, written.
+    The arguments are the hooks' own (:attr:`priorlab.ecm.base.ECM.kernel_choose`).
 
     Returns:
         The action.

@@ -147,9 +147,7 @@ def _direction(ratio: float, paper_ratio: float) -> str:
 def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
     """Markdown for ``report.md``: our Figs. 9 and 10 numbers beside the paper's (Sec. 4.1.3)."""
     tag = paper["tag"] if "tag" in paper else paper
-    tr, inc = summary["tabula_rasa"], summary["incremental"]
-    ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
-    paper_ratio = tag["p_score"]["incremental"]["value"] / tag["p_score"]["tabula_rasa"]["value"]
+    ratio, paper_ratio = _score_ratios(summary, tag)
     lines = [
         *_method_table(summary, tag),
         *_result_lines(summary, tag),
@@ -164,6 +162,14 @@ def report_section(summary: dict[str, Any], paper: dict[str, Any]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _score_ratios(summary: dict[str, Any], tag: dict[str, Any]) -> tuple[float, float]:
+    """Incremental P(score) over tabula rasa's, ours and the paper's (ours ``inf`` at 0)."""
+    tr, inc = summary["tabula_rasa"], summary["incremental"]
+    ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
+    paper = tag["p_score"]["incremental"]["value"] / tag["p_score"]["tabula_rasa"]["value"]
+    return ratio, paper
 
 
 def _method_table(summary: dict[str, Any], tag: dict[str, Any]) -> list[str]:
@@ -193,8 +199,7 @@ def _result_lines(summary: dict[str, Any], tag: dict[str, Any]) -> list[str]:
     """The report's paragraphs on the paired difference, the two intervals and the days."""
     tr, inc = summary["tabula_rasa"], summary["incremental"]
     seeds = inc["seeds"]
-    ratio = inc["p_score"] / tr["p_score"] if tr["p_score"] > 0 else float("inf")
-    paper_ratio = tag["p_score"]["incremental"]["value"] / tag["p_score"]["tabula_rasa"]["value"]
+    ratio, paper_ratio = _score_ratios(summary, tag)
     days_ratio = tr["learning_sim_days"] / inc["learning_sim_days"]
     paper_days = tag["learning_sim_days"]
     paper_days_ratio = paper_days["tabula_rasa"]["value"] / paper_days["incremental"]["value"]
